@@ -1,0 +1,277 @@
+"""Semantic checks a schema cannot express, run before anything is emitted.
+
+Each check raises :class:`ModelError` at the element that is wrong, with a
+sentence that says how to fix it. The first error stops compilation: the
+expert fixes one thing at a time and nothing half-valid is written.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+
+from compiler.errors import ModelError, SourceRef
+from compiler.model import Effects, Fact, FactKind, Signature, UseCase
+
+#: Names the formalization adds itself; a model may not declare them.
+RESERVED = frozenset(
+    {"can-continue", "restore", "restore-action", "island-number", "count", "next", "less", "object"}
+)
+
+
+def check(model: UseCase) -> None:
+    """Run every check in the order an expert would fix the mistakes."""
+    _check_types(model)
+    _check_signatures(model)
+    _check_workflow_facts(model)
+    _check_actions(model)
+    _check_islands(model)
+    _check_reachability(model)
+    _check_loops(model)
+    _check_events(model)
+    for problem in model.problems:
+        _check_problem(model, problem)
+
+
+def _fail(where: SourceRef, message: str) -> None:
+    raise ModelError(where, message)
+
+
+def _check_types(model: UseCase) -> None:
+    seen: dict[str, int] = {}
+    for decl in model.types:
+        if decl.name in seen:
+            _fail(decl.where, f"type '{decl.name}' is declared twice (first at line {seen[decl.name]}); keep one")
+        if decl.name in RESERVED - {"object"}:
+            _fail(decl.where, f"'{decl.name}' is reserved by the compiler; rename the type")
+        seen[decl.name] = decl.where.line
+    for decl in model.types:
+        if decl.parent and decl.parent != "object" and decl.parent not in seen:
+            _fail(decl.where, f"type '{decl.name}' has undefined parent type '{decl.parent}'; declare it first")
+        _check_no_type_cycle(model, decl.name, decl.where)
+
+
+def _check_no_type_cycle(model: UseCase, name: str, where: SourceRef) -> None:
+    seen = {name}
+    parent = model.type_parents.get(name)
+    while parent:
+        if parent in seen:
+            _fail(where, f"type '{name}' is its own ancestor; break the cycle in the parent types")
+        seen.add(parent)
+        parent = model.type_parents.get(parent)
+
+
+def _known_type(model: UseCase, type_: str | None) -> bool:
+    return type_ is None or type_ == "object" or type_ in model.type_parents
+
+
+def _check_signatures(model: UseCase) -> None:
+    for signature in (*model.predicates.values(), *model.functions.values()):
+        if signature.name in RESERVED:
+            _fail(signature.where, f"'{signature.name}' is reserved by the compiler; rename it")
+        for param in signature.params:
+            if not _known_type(model, param.type):
+                _fail(signature.where, f"'{signature.name}' uses undefined type '{param.type}'; declare it in <types>")
+    clash = set(model.predicates) & set(model.functions)
+    if clash:
+        name = sorted(clash)[0]
+        _fail(model.functions[name].where, f"'{name}' is both a predicate and a function; rename one")
+
+
+def _check_fact(model: UseCase, fact: Fact, *, variables: bool) -> Signature:
+    signature = model.predicates.get(fact.predicate)
+    if signature is None:
+        _fail(fact.where, f"undefined predicate '{fact.predicate}'; declare it in <predicates>")
+    _check_arity(signature, fact.args, fact.where)
+    if variables:
+        for arg in fact.args:
+            if not arg.startswith("?"):
+                _fail(fact.where, f"'{arg}' in ({fact.predicate} ...) must be a variable like ?{arg}")
+    return signature
+
+
+def _check_arity(signature: Signature, args: tuple[str, ...], where: SourceRef) -> None:
+    if len(args) != signature.arity:
+        expected = " ".join(f"?{p.name}" for p in signature.params)
+        _fail(
+            where,
+            f"'{signature.name}' takes {signature.arity} argument(s) ({signature.name} {expected}), "
+            f"got {len(args)}",
+        )
+
+
+def _check_function(model: UseCase, name: str, args: tuple[str, ...], where: SourceRef) -> Signature:
+    signature = model.functions.get(name)
+    if signature is None:
+        _fail(where, f"undefined function '{name}'; declare it in <functions>")
+    _check_arity(signature, args, where)
+    return signature
+
+
+def _domain_facts(model: UseCase) -> Iterator[Fact]:
+    for state in model.states.values():
+        yield from state.facts
+        if state.enabling:
+            yield state.enabling
+    for action in model.actions:
+        if action.enabling:
+            yield action.enabling
+    for loop in model.while_loops:
+        yield loop.until
+    for event in model.events:
+        for corrective in event.corrective_actions:
+            yield from corrective.preconditions
+
+
+def _check_workflow_facts(model: UseCase) -> None:
+    for fact in _domain_facts(model):
+        _check_fact(model, fact, variables=True)
+
+
+def _check_effects(model: UseCase, owner: str, effects: Effects) -> None:
+    for fact in (*effects.add, *effects.delete):
+        signature = _check_fact(model, fact, variables=True)
+        if signature.kind is FactKind.STATIC:
+            _fail(fact.where, f"'{owner}' changes static predicate '{fact.predicate}'; mark it sensed or internal")
+    for update in effects.numeric:
+        signature = _check_function(model, update.function, update.args, update.where)
+        if signature.kind is FactKind.STATIC:
+            _fail(update.where, f"'{owner}' changes static function '{update.function}'; mark it internal")
+
+
+def _check_actions(model: UseCase) -> None:
+    names: dict[str, int] = {}
+    corrective = [c for e in model.events for c in e.corrective_actions]
+    for action in (*model.actions, *corrective):
+        if action.name in names:
+            _fail(action.where, f"action '{action.name}' is defined twice (first at line {names[action.name]})")
+        names[action.name] = action.where.line
+        _check_effects(model, action.name, action.effects)
+    for action in model.actions:
+        for end, label in ((action.source, "from"), (action.target, "to")):
+            if end is not None and end not in model.states:
+                _fail(action.where, f"action '{action.name}' {label}='{end}' names no state; define <state id='{end}'>")
+
+
+def _check_islands(model: UseCase) -> None:
+    for island in model.islands:
+        point = model.states.get(island.restoration_point)
+        if point is None or point.island != island.number:
+            _fail(
+                island.where,
+                f"restoration point '{island.restoration_point}' of island '{island.name}' must be a state "
+                "inside that island",
+            )
+        if not any(a.source == island.restoration_point for a in model.actions):
+            _fail(island.where, f"no action leaves restoration point '{island.restoration_point}'; add one")
+
+
+def _check_reachability(model: UseCase) -> None:
+    if model.start is None:
+        return
+    if model.start not in model.states:
+        _fail(model.where, f"workflow start='{model.start}' names no state; define it")
+    reached = {model.start}
+    frontier = [model.start]
+    while frontier:
+        here = frontier.pop()
+        for action in model.actions:
+            if action.source == here and action.target and action.target not in reached:
+                reached.add(action.target)
+                frontier.append(action.target)
+    for state in model.states.values():
+        if state.id not in reached and state.enabling is None:
+            _fail(
+                state.where,
+                f"no action reaches state '{state.id}' from start '{model.start}'; connect it or remove it",
+            )
+
+
+def _check_loops(model: UseCase) -> None:
+    for loop in model.for_loops:
+        _check_loop_state(model, loop.state, loop.exit, loop.where)
+        counter = _check_function(model, loop.counter, loop.counter_args, loop.where)
+        if counter.kind is not FactKind.INTERNAL:
+            _fail(loop.where, f"for-loop counter '{loop.counter}' must be an internal function")
+        _check_function(model, loop.bound, loop.bound_args, loop.where)
+        last = model.action(loop.last)
+        if last is None or last.target != loop.state:
+            _fail(loop.where, f"last='{loop.last}' must be an action that returns to loop state '{loop.state}'")
+    for loop in model.while_loops:
+        _check_loop_state(model, loop.state, loop.exit, loop.where)
+        if model.predicates[loop.until.predicate].kind is not FactKind.SENSED:
+            _fail(loop.where, f"while-loop condition '{loop.until.predicate}' must be a sensed predicate")
+
+
+def _check_loop_state(model: UseCase, state: str, exit_name: str, where: SourceRef) -> None:
+    if state not in model.states:
+        _fail(where, f"loop state '{state}' names no state; define it")
+    leaving = [a for a in model.actions if a.source == state]
+    exit_action = model.action(exit_name)
+    if exit_action is None or exit_action.source != state or exit_action.target == state:
+        _fail(where, f"the loop at state '{state}' has no exit: exit='{exit_name}' must be an action leaving it")
+    if len(leaving) < 2:
+        _fail(where, f"the loop at state '{state}' has no body: add an action besides '{exit_name}' leaving it")
+
+
+def _check_events(model: UseCase) -> None:
+    for event in model.events:
+        if not model.islands:
+            _fail(
+                event.where,
+                f"event '{event.name}' has no way back to an island: put the nominal flow in an <island> "
+                "with a restoration point",
+            )
+        params = {f"?{p.name}" for p in event.params}
+        for param in event.params:
+            if not _known_type(model, param.type):
+                _fail(event.where, f"event '{event.name}' uses undefined type '{param.type}'")
+        for fact in (*event.adds, *event.deletes):
+            _check_fact(model, fact, variables=True)
+        for fact in event.adds:
+            unbound = [a for a in fact.args if a not in params]
+            if unbound:
+                _fail(fact.where, f"event fact uses {unbound[0]} which is not a <param> of event '{event.name}'")
+
+
+def _check_problem(model, problem) -> None:
+    objects: dict[str, str | None] = {}
+    for obj in problem.objects:
+        if obj.name in objects:
+            _fail(obj.where, f"object '{obj.name}' is declared twice in problem '{problem.name}'")
+        if not _known_type(model, obj.type):
+            _fail(obj.where, f"object '{obj.name}' has undefined type '{obj.type}'; declare it in <types>")
+        objects[obj.name] = obj.type
+    for fact in (*problem.init_facts, *problem.goals):
+        signature = _check_fact(model, fact, variables=False)
+        _check_objects(model, signature, fact.args, objects, fact.where)
+    for value in problem.init_values:
+        signature = _check_function(model, value.function, value.args, value.where)
+        _check_objects(model, signature, value.args, objects, value.where)
+    _check_goals_producible(model, problem)
+
+
+def _check_objects(model, signature: Signature, args, objects, where: SourceRef) -> None:
+    for arg, param in zip(args, signature.params):
+        if arg not in objects:
+            _fail(where, f"'{arg}' is not an object of the problem; add <object name='{arg}'>")
+        if not model.is_subtype(objects[arg], param.type):
+            _fail(where, f"'{arg}' is a {objects[arg]}, but '{signature.name}' expects a {param.type} there")
+
+
+def _produced_predicates(model: UseCase) -> Iterable[str]:
+    corrective = [c for e in model.events for c in e.corrective_actions]
+    for action in (*model.actions, *corrective):
+        yield from (f.predicate for f in action.effects.add)
+
+
+def _check_goals_producible(model: UseCase, problem) -> None:
+    produced = set(_produced_predicates(model))
+    initial = {(f.predicate, f.args) for f in problem.init_facts}
+    for goal in problem.goals:
+        if goal.negated or goal.predicate in produced or (goal.predicate, goal.args) in initial:
+            continue
+        _fail(
+            goal.where,
+            f"no state can produce goal ({goal.predicate} {' '.join(goal.args)}): no action adds "
+            f"'{goal.predicate}' and the initial state lacks it",
+        )

@@ -1,0 +1,29 @@
+"""One error type for every problem found in a model, always with file and line.
+
+A domain expert fixes a model from the message alone, so every message names
+where the mistake is and what to do about it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class SourceRef:
+    """Where an element of the model was written."""
+
+    file: str
+    line: int
+
+
+class ModelError(Exception):
+    """A model that cannot be compiled: malformed, invalid or inconsistent."""
+
+    def __init__(self, where: SourceRef, message: str) -> None:
+        super().__init__(f"{where.file}:{where.line}: {message}")
+        self.where = where
+        self.message = message
+
+    def __str__(self) -> str:
+        return f"{self.where.file}:{self.where.line}: {self.message}"

@@ -1,0 +1,101 @@
+"""Model file in, the texts of every output file out: read, check, formalize, render."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from compiler import catalogue_skeleton, checks
+from compiler.classical import check_classical, classical_domain, classical_problem
+from compiler.errors import ModelError
+from compiler.formalize import Formalizer, restorer_name
+from compiler.model import FactKind, UseCase
+from compiler.problems import numeric_problem
+from compiler.reader import read_model
+from compiler.syntax import Not
+from compiler.writer import render_domain, render_problem
+
+TARGETS = ("numeric", "classical")
+
+
+@dataclass(frozen=True)
+class CompiledUseCase:
+    """The generated texts, keyed by file name, and the model they came from."""
+
+    model: UseCase
+    target: str
+    files: dict[str, str]
+
+    @property
+    def domain(self) -> str:
+        return self.files["domain.pddl"]
+
+    def problem_files(self) -> list[str]:
+        return sorted(n for n in self.files if n.startswith("problem"))
+
+
+def compile_file(path: str | Path, target: str = "numeric", problem: str | None = None) -> CompiledUseCase:
+    """Compile one model; raise :class:`ModelError` before producing anything if it is wrong."""
+    if target not in TARGETS:
+        raise ValueError(f"unknown target {target!r}; choose one of {', '.join(TARGETS)}")
+    model = read_model(path)
+    checks.check(model)
+    if target == "classical":
+        check_classical(model)
+    problems = list(model.problems)
+    if problem is not None:
+        problems = [p for p in problems if p.name == problem]
+        if not problems:
+            names = ", ".join(p.name for p in model.problems) or "none"
+            raise ModelError(model.where, f"no problem named '{problem}' in the model (problems: {names})")
+    domain = Formalizer(model).domain()
+    pddl_problems = [numeric_problem(model, p) for p in problems]
+    if any(isinstance(g, Not) for p in pddl_problems for g in p.goals):
+        if ":negative-preconditions" not in domain.requirements:
+            domain.requirements.append(":negative-preconditions")
+    if target == "classical":
+        domain = classical_domain(domain, [i.number for i in model.islands])
+        pddl_problems = [classical_problem(p, domain) for p in pddl_problems]
+    files = {"domain.pddl": render_domain(domain)}
+    for pddl_problem in pddl_problems:
+        name = "problem.pddl" if len(pddl_problems) == 1 else f"problem-{pddl_problem.name}.pddl"
+        files[name] = render_problem(pddl_problem)
+    sensed = {s.name: s.arity for s in model.predicates.values() if s.kind is FactKind.SENSED}
+    files["high_to_low.yaml"] = catalogue_skeleton.high_to_low(domain)
+    files["low_to_high.yaml"] = catalogue_skeleton.low_to_high(model.name, sensed)
+    files["usecase.yaml"] = _manifest(model, target)
+    return CompiledUseCase(model, target, files)
+
+
+def _manifest(model: UseCase, target: str) -> str:
+    """What the architecture needs to know beyond PDDL: sensed facts, islands, events."""
+    body = {
+        "format": 1,
+        "name": model.name,
+        "target": target,
+        "sensed": sorted(s.name for s in model.predicates.values() if s.kind is FactKind.SENSED),
+        "static": sorted(s.name for s in model.predicates.values() if s.kind is FactKind.STATIC),
+        "islands": [
+            {
+                "number": i.number,
+                "name": i.name,
+                "restoration_point_actions": [a.name for a in model.actions if a.source == i.restoration_point],
+                "restorer": restorer_name(i),
+            }
+            for i in model.islands
+        ],
+        "events": {
+            e.name: {
+                "params": [{"name": p.name, "type": p.type} for p in e.params],
+                "add": [[f.predicate, *f.args] for f in e.adds],
+                "delete": [[f.predicate, *f.args] for f in e.deletes],
+                "corrective_actions": [c.name for c in e.corrective_actions],
+            }
+            for e in model.events
+        },
+    }
+    return "# What the architecture needs beyond the PDDL files (generated; do not edit).\n" + yaml.safe_dump(
+        body, sort_keys=False
+    )

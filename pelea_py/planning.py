@@ -1,0 +1,67 @@
+"""Planning through unified-planning: engine choice, solving, plan validation.
+
+Decision support and the tests share this module so that a plan the tests
+accept is exactly a plan the running system would dispatch.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from unified_planning.engines import PlanGenerationResultStatus, ValidationResultStatus
+from unified_planning.model import Problem
+from unified_planning.plans import SequentialPlan
+from unified_planning.shortcuts import OneshotPlanner, PlanValidator
+
+import pelea_py.world  # noqa: F401  (silences UP's credits banner)
+
+CLASSICAL_ENGINE = "fast-downward"
+NUMERIC_ENGINE = "enhsp-opt"
+SOLVED = (PlanGenerationResultStatus.SOLVED_SATISFICING, PlanGenerationResultStatus.SOLVED_OPTIMALLY)
+
+PlanStep = tuple[str, tuple[str, ...]]
+
+
+@dataclass(frozen=True)
+class PlanOutcome:
+    """What one planner call produced, with the engine and the wall time it took."""
+
+    steps: tuple[PlanStep, ...] | None
+    engine: str
+    seconds: float
+    status: str
+
+    @property
+    def solved(self) -> bool:
+        return self.steps is not None
+
+
+def engine_for(problem: Problem) -> str:
+    """Fast Downward for classical problems, ENHSP when numeric fluents are involved."""
+    kind = problem.kind
+    numeric = kind.has_numeric_fluents() or kind.has_int_fluents() or kind.has_real_fluents()
+    return NUMERIC_ENGINE if numeric else CLASSICAL_ENGINE
+
+
+def steps_of(plan: SequentialPlan) -> tuple[PlanStep, ...]:
+    return tuple((a.action.name, tuple(str(p.object().name) for p in a.actual_parameters)) for a in plan.actions)
+
+
+def solve(problem: Problem, engine: str | None = None, timeout: float | None = None) -> PlanOutcome:
+    """Plan with ``engine`` (or the one the problem's kind calls for) and validate the plan."""
+    name = engine or engine_for(problem)
+    started = time.perf_counter()
+    with OneshotPlanner(name=name) as planner:
+        result = planner.solve(problem, timeout=timeout)
+    seconds = time.perf_counter() - started
+    if result.status not in SOLVED or result.plan is None:
+        return PlanOutcome(None, name, seconds, result.status.name.lower())
+    if not is_valid(problem, result.plan):
+        return PlanOutcome(None, name, seconds, "invalid_plan")
+    return PlanOutcome(steps_of(result.plan), name, seconds, "solved")
+
+
+def is_valid(problem: Problem, plan: SequentialPlan) -> bool:
+    with PlanValidator(problem_kind=problem.kind, plan_kind=plan.kind) as validator:
+        return validator.validate(problem, plan).status is ValidationResultStatus.VALID

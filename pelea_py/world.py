@@ -1,0 +1,129 @@
+"""A PDDL task and its states, in plain Python values the nodes can send.
+
+Every node needs to talk about states: monitoring believes one, the simulated
+robot holds the true one, decision support plans from one. A state here is
+a set of true ground atoms plus the values of numeric fluents, each atom a
+tuple ``(name, arg, ...)``; unified-planning does the semantics (reading the
+PDDL, applying actions, checking goals), never hand-written code.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+
+from unified_planning.shortcuts import get_environment
+from unified_planning.engines.sequential_simulator import UPSequentialSimulator
+from unified_planning.io import PDDLReader
+from unified_planning.model import Problem, UPState
+from unified_planning.plans import ActionInstance
+
+get_environment().credits_stream = None
+
+GroundAtom = tuple[str, ...]
+
+
+def atom_text(atom: GroundAtom) -> str:
+    """``("at", "p1", "gym")`` as ``(at p1 gym)``: the form users read and type."""
+    return f"({' '.join(atom)})"
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """True ground atoms and numeric fluent values (everything else is false)."""
+
+    facts: frozenset[GroundAtom]
+    values: dict[GroundAtom, float] = field(default_factory=dict)
+
+    def with_changes(
+        self,
+        add: Iterable[GroundAtom] = (),
+        delete: Iterable[GroundAtom] = (),
+        values: dict[GroundAtom, float] | None = None,
+    ) -> WorldState:
+        deleted = set(delete)
+        facts = (self.facts - deleted) | set(add)
+        return WorldState(frozenset(facts), {**self.values, **(values or {})})
+
+
+def _key(fluent_expression) -> GroundAtom:
+    return (fluent_expression.fluent().name, *(str(a.object().name) for a in fluent_expression.args))
+
+
+def _number(value) -> float:
+    constant = value.constant_value()
+    return float(Fraction(constant)) if not isinstance(constant, float) else constant
+
+
+class Task:
+    """One loaded domain/problem pair, with UP doing the semantics."""
+
+    def __init__(self, problem: Problem) -> None:
+        self.problem = problem
+        self._fluents = {_key(f): f for f in problem.initial_values}
+        self._simulator = UPSequentialSimulator(problem, error_on_failed_checks=False)
+
+    @classmethod
+    def from_files(cls, domain: str | Path, problem: str | Path) -> Task:
+        return cls(PDDLReader().parse_problem(str(domain), str(problem)))
+
+    def is_fact(self, atom: GroundAtom) -> bool:
+        fluent = self._fluents.get(atom)
+        return fluent is not None and fluent.fluent().type.is_bool_type()
+
+    def knows(self, atom: GroundAtom) -> bool:
+        return atom in self._fluents
+
+    def initial_state(self) -> WorldState:
+        return self._from_up(self.problem.initial_values)
+
+    def _from_up(self, values: dict) -> WorldState:
+        facts, numbers = set(), {}
+        for fluent, value in values.items():
+            key = _key(fluent)
+            if fluent.fluent().type.is_bool_type():
+                if value.bool_constant_value():
+                    facts.add(key)
+            else:
+                numbers[key] = _number(value)
+        return WorldState(frozenset(facts), numbers)
+
+    def _to_up(self, state: WorldState) -> dict:
+        manager = self.problem.environment.expression_manager
+        values = {}
+        for key, fluent in self._fluents.items():
+            if fluent.fluent().type.is_bool_type():
+                values[fluent] = manager.Bool(key in state.facts)
+            else:
+                values[fluent] = manager.Real(Fraction(state.values.get(key, 0)))
+        return values
+
+    def action_instance(self, name: str, args: Iterable[str]) -> ActionInstance:
+        action = self.problem.action(name)
+        objects = tuple(self.problem.object(a) for a in args)
+        return ActionInstance(action, objects)
+
+    def applicable(self, state: WorldState, name: str, args: Iterable[str]) -> bool:
+        return self._simulator.is_applicable(self._up_state(state), self.action_instance(name, args))
+
+    def _up_state(self, state: WorldState) -> UPState:
+        return UPState(self._to_up(state), self.problem)
+
+    def apply(self, state: WorldState, name: str, args: Iterable[str]) -> WorldState | None:
+        """The successor state, or None when the action is not applicable in ``state``."""
+        successor = self._simulator.apply(self._up_state(state), self.action_instance(name, args))
+        if successor is None:
+            return None
+        return self._from_up({f: successor.get_value(f) for f in self._fluents.values()})
+
+    def goals_hold(self, state: WorldState) -> bool:
+        return self._simulator.is_goal(self._up_state(state))
+
+    def problem_from(self, state: WorldState) -> Problem:
+        """A copy of the problem whose initial state is ``state``: what replanning solves."""
+        replanned = self.problem.clone()
+        for fluent, value in self._to_up(state).items():
+            replanned.set_initial_value(fluent, value)
+        return replanned

@@ -1,0 +1,1 @@
+"""The simulated robot: ground-truth world, commands with durations, exogenous events."""
