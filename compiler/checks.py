@@ -95,7 +95,7 @@ def _check_arity(signature: Signature, args: tuple[str, ...], where: SourceRef) 
         _fail(
             where,
             f"'{signature.name}' takes {signature.arity} argument(s) ({signature.name} {expected}), "
-            f"got {len(args)}",
+            f"got {len(args)}; fix the args",
         )
 
 
@@ -143,7 +143,7 @@ def _check_actions(model: UseCase) -> None:
     corrective = [c for e in model.events for c in e.corrective_actions]
     for action in (*model.actions, *corrective):
         if action.name in names:
-            _fail(action.where, f"action '{action.name}' is defined twice (first at line {names[action.name]})")
+            _fail(action.where, f"action '{action.name}' is defined twice (first at line {names[action.name]}); rename one")
         names[action.name] = action.where.line
         _check_effects(model, action.name, action.effects)
     for action in model.actions:
@@ -191,7 +191,7 @@ def _check_loops(model: UseCase) -> None:
         _check_loop_state(model, loop.state, loop.exit, loop.where)
         counter = _check_function(model, loop.counter, loop.counter_args, loop.where)
         if counter.kind is not FactKind.INTERNAL:
-            _fail(loop.where, f"for-loop counter '{loop.counter}' must be an internal function")
+            _fail(loop.where, f"for-loop counter '{loop.counter}' must be an internal function; declare it kind=\"internal\"")
         _check_function(model, loop.bound, loop.bound_args, loop.where)
         last = model.action(loop.last)
         if last is None or last.target != loop.state:
@@ -199,7 +199,7 @@ def _check_loops(model: UseCase) -> None:
     for loop in model.while_loops:
         _check_loop_state(model, loop.state, loop.exit, loop.where)
         if model.predicates[loop.until.predicate].kind is not FactKind.SENSED:
-            _fail(loop.where, f"while-loop condition '{loop.until.predicate}' must be a sensed predicate")
+            _fail(loop.where, f"while-loop condition '{loop.until.predicate}' must be a sensed predicate; declare it kind=\"sensed\"")
 
 
 def _check_loop_state(model: UseCase, state: str, exit_name: str, where: SourceRef) -> None:
@@ -230,7 +230,7 @@ def _check_events(model: UseCase) -> None:
         for fact in event.adds:
             unbound = [a for a in fact.args if a not in params]
             if unbound:
-                _fail(fact.where, f"event fact uses {unbound[0]} which is not a <param> of event '{event.name}'")
+                _fail(fact.where, f"event '{event.name}' adds a fact with {unbound[0]}, which is not one of its <param>s; add <param name='{unbound[0][1:]}'>")
 
 
 def _check_problem(model, problem) -> None:
@@ -273,5 +273,5 @@ def _check_goals_producible(model: UseCase, problem) -> None:
         _fail(
             goal.where,
             f"no state can produce goal ({goal.predicate} {' '.join(goal.args)}): no action adds "
-            f"'{goal.predicate}' and the initial state lacks it",
+            f"'{goal.predicate}' and the initial state lacks it; add an action that adds it or put it in <init>",
         )

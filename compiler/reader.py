@@ -70,11 +70,16 @@ def _parse_xml(file: str) -> etree._Element:
 
 
 def _validate(file: str, root: etree._Element) -> None:
+    if root.tag != "use-case":
+        raise ModelError(
+            SourceRef(file, root.sourceline or 1),
+            f"<{root.tag}> is not a use-case model: the root element must be <use-case name=... format=\"1\">",
+        )
     schema = _schema()
     if schema.validate(root):
         return
     first = schema.error_log[0]
-    message = first.message.replace("{", "").replace("}", "")
+    message = first.message.replace("{", "").replace("}", "").rstrip(".")
     raise ModelError(SourceRef(file, first.line or 1), f"invalid model: {message}; {_FORMAT_HINT}")
 
 

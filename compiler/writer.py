@@ -19,12 +19,10 @@ def _conjunction(parts: list[str], indent: str) -> str:
 
 
 def render_action(action: Action) -> str:
-    return (
-        f"  (:action {action.name}\n"
-        f"   :parameters ({_typed_list(action.parameters)})\n"
-        f"   :precondition {_conjunction([c.render() for c in action.preconditions], ' ' * 22)}\n"
-        f"   :effect {_conjunction([e.render() for e in action.effects], ' ' * 16)})"
-    )
+    lines = [f"  (:action {action.name}", f"   :parameters ({_typed_list(action.parameters)})"]
+    lines.append(f"   :precondition {_conjunction([c.render() for c in action.preconditions], ' ' * 22)}")
+    lines.append(f"   :effect {_conjunction([e.render() for e in action.effects], ' ' * 16)})")
+    return "\n".join(lines)
 
 
 def _types_block(types: list[tuple[str, str | None]]) -> str:

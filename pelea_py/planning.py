@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from unified_planning.engines import PlanGenerationResultStatus, ValidationResultStatus
 from unified_planning.model import Problem
-from unified_planning.plans import SequentialPlan
+from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import OneshotPlanner, PlanValidator
 
 import pelea_py.world  # noqa: F401  (silences UP's credits banner)
@@ -65,3 +65,11 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
 def is_valid(problem: Problem, plan: SequentialPlan) -> bool:
     with PlanValidator(problem_kind=problem.kind, plan_kind=plan.kind) as validator:
         return validator.validate(problem, plan).status is ValidationResultStatus.VALID
+
+
+def plan_from_steps(problem: Problem, steps: tuple[PlanStep, ...]) -> SequentialPlan:
+    """A UP plan for ``problem`` from named steps, e.g. to check a plan against another domain."""
+    instances = [
+        ActionInstance(problem.action(name), tuple(problem.object(a) for a in args)) for name, args in steps
+    ]
+    return SequentialPlan(instances)

@@ -1,0 +1,31 @@
+# Two commands do all set-up on a fresh machine: `make demo` and `make test`.
+# Both create .venv/ when it is missing and install the project into it.
+
+VENV   ?= .venv
+PYTHON ?= python3
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed-stamp
+
+.PHONY: setup demo test soak bench clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+
+$(STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+demo: $(STAMP)
+	$(VENV)/bin/pelea compile scenarios/rehabilitation/model.xml -o out/rehabilitation
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+soak: $(STAMP)
+	$(PY) -m pytest -m soak -o addopts=""
+
+clean:
+	rm -rf out runs .pytest_cache

@@ -1,0 +1,76 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- IPC blocksworld (4 operators), the paper's Figure 11 island 1 without the player change.
+     Untyped STRIPS with the IPC names, so the IPC problem files run against the generated domain. -->
+<use-case name="blocks" format="1">
+  <description>Classical 4-operator blocksworld: one hand stacks blocks into a goal tower.</description>
+  <predicates>
+    <predicate name="on" kind="sensed"><param name="x"/><param name="y"/></predicate>
+    <predicate name="ontable" kind="sensed"><param name="x"/></predicate>
+    <predicate name="clear" kind="sensed"><param name="x"/></predicate>
+    <predicate name="handempty" kind="sensed"/>
+    <predicate name="holding" kind="sensed"><param name="x"/></predicate>
+  </predicates>
+  <workflow>
+    <state id="free-block-on-table" x="40" y="40">
+      <fact predicate="clear" args="?x"/>
+      <fact predicate="ontable" args="?x"/>
+      <fact predicate="handempty"/>
+    </state>
+    <action name="pick-up" from="free-block-on-table" to="holding-block" x="160" y="40">
+      <delete predicate="ontable" args="?x"/>
+      <delete predicate="clear" args="?x"/>
+      <delete predicate="handempty"/>
+      <add predicate="holding" args="?x"/>
+    </action>
+    <state id="holding-block" x="280" y="40">
+      <fact predicate="holding" args="?x"/>
+    </state>
+    <action name="put-down" from="holding-block" to="free-block-on-table" x="160" y="120">
+      <delete predicate="holding" args="?x"/>
+      <add predicate="clear" args="?x"/>
+      <add predicate="handempty"/>
+      <add predicate="ontable" args="?x"/>
+    </action>
+    <state id="holding-above-free-block" x="280" y="200">
+      <fact predicate="holding" args="?x"/>
+      <fact predicate="clear" args="?y"/>
+    </state>
+    <action name="stack" from="holding-above-free-block" to="free-block-on-block" x="400" y="200">
+      <delete predicate="holding" args="?x"/>
+      <delete predicate="clear" args="?y"/>
+      <add predicate="clear" args="?x"/>
+      <add predicate="handempty"/>
+      <add predicate="on" args="?x ?y"/>
+    </action>
+    <state id="free-block-on-block" x="520" y="200">
+      <fact predicate="on" args="?x ?y"/>
+      <fact predicate="clear" args="?x"/>
+      <fact predicate="handempty"/>
+    </state>
+    <action name="unstack" from="free-block-on-block" to="holding-block" x="400" y="120">
+      <add predicate="holding" args="?x"/>
+      <add predicate="clear" args="?y"/>
+      <delete predicate="clear" args="?x"/>
+      <delete predicate="handempty"/>
+      <delete predicate="on" args="?x ?y"/>
+    </action>
+  </workflow>
+  <problems>
+    <!-- IPC probBLOCKS-4-0 -->
+    <problem name="blocks-4-0">
+      <objects>
+        <object name="d"/><object name="b"/><object name="a"/><object name="c"/>
+      </objects>
+      <init>
+        <fact predicate="clear" args="c"/><fact predicate="clear" args="a"/>
+        <fact predicate="clear" args="b"/><fact predicate="clear" args="d"/>
+        <fact predicate="ontable" args="c"/><fact predicate="ontable" args="a"/>
+        <fact predicate="ontable" args="b"/><fact predicate="ontable" args="d"/>
+        <fact predicate="handempty"/>
+      </init>
+      <goal>
+        <fact predicate="on" args="d c"/><fact predicate="on" args="c b"/><fact predicate="on" args="b a"/>
+      </goal>
+    </problem>
+  </problems>
+</use-case>

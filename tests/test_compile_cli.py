@@ -1,0 +1,77 @@
+"""`pelea compile` as a user runs it: what it writes, what it keeps, what it selects."""
+
+from __future__ import annotations
+
+import shutil
+
+import yaml
+from unified_planning.io import PDDLReader
+
+from pelea_py.cli import main
+from tests.conftest import model_path
+
+MINI = model_path("rehabilitation").parents[2] / "tests" / "models" / "mini.xml"
+
+
+def test_compile_writes_domain_problem_catalogues_and_manifest(tmp_path, capsys):
+    assert main(["compile", str(model_path("rehabilitation")), "-o", str(tmp_path / "out")]) == 0
+    names = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert names == ["domain.pddl", "high_to_low.yaml", "low_to_high.yaml", "problem.pddl", "usecase.yaml"]
+    high = yaml.safe_load((tmp_path / "out" / "high_to_low.yaml").read_text())
+    assert high["actions"]["greet-patient"] == {
+        "parameters": ["r", "p"],
+        "commands": [{"command": "greet-patient", "args": ["{r}", "{p}"]}],
+    }
+    low = yaml.safe_load((tmp_path / "out" / "low_to_high.yaml").read_text())
+    assert set(low["predicates"]) == {"detected-patient", "at-training-area", "patient-left"}
+    assert "numeric target" in capsys.readouterr().out
+
+
+def test_recompiling_keeps_edited_catalogues(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["compile", str(MINI), "-o", str(out)]) == 0
+    (out / "high_to_low.yaml").write_text("# edited by the engineer\n")
+    (out / "domain.pddl").write_text("stale")
+    assert main(["compile", str(MINI), "-o", str(out), "--target", "classical"]) == 0
+    assert (out / "high_to_low.yaml").read_text() == "# edited by the engineer\n"
+    assert "(:constants n0 - count)" in (out / "domain.pddl").read_text()
+    assert "kept your edited high_to_low.yaml" in capsys.readouterr().out
+
+
+def test_several_problems_get_one_file_each_and_can_be_selected(tmp_path):
+    model = tmp_path / "two.xml"
+    text = MINI.read_text()
+    second = text[text.index("    <problem name=\"one\">") : text.index("  </problems>")].replace('"one"', '"two"')
+    model.write_text(text.replace("  </problems>", second + "  </problems>"))
+    assert main(["compile", str(model), "-o", str(tmp_path / "all")]) == 0
+    assert sorted(p.name for p in (tmp_path / "all").glob("problem*")) == ["problem-one.pddl", "problem-two.pddl"]
+    for problem in ("problem-one.pddl", "problem-two.pddl"):
+        PDDLReader().parse_problem(str(tmp_path / "all" / "domain.pddl"), str(tmp_path / "all" / problem))
+    assert main(["compile", str(model), "-o", str(tmp_path / "one"), "--problem", "two"]) == 0
+    assert [p.name for p in (tmp_path / "one").glob("problem*")] == ["problem.pddl"]
+    assert "(define (problem two)" in (tmp_path / "one" / "problem.pddl").read_text()
+
+
+def test_an_unknown_problem_name_is_an_error(tmp_path, capsys):
+    assert main(["compile", str(MINI), "-o", str(tmp_path / "out"), "--problem", "three"]) == 2
+    assert "no problem named 'three' in the model (problems: one)" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_mini_model_solves_in_both_targets(tmp_path):
+    from pelea_py.planning import solve
+    from pelea_py.world import Task
+
+    for target in ("numeric", "classical"):
+        out = tmp_path / target
+        assert main(["compile", str(MINI), "-o", str(out), "--target", target]) == 0
+        outcome = solve(Task.from_files(out / "domain.pddl", out / "problem.pddl").problem)
+        assert [name for name, _ in outcome.steps] == ["look", "wave", "wave", "finish"]
+
+
+def test_output_folder_in_a_read_only_place_is_a_clear_error(tmp_path, capsys):
+    blocked = tmp_path / "file"
+    blocked.write_text("not a folder")
+    assert main(["compile", str(MINI), "-o", str(blocked / "out")]) == 2
+    assert "cannot write the output" in capsys.readouterr().err
+    shutil.rmtree(tmp_path / "file", ignore_errors=True)

@@ -1,0 +1,76 @@
+"""The rehabilitation use case solves, walks its islands in order, and recovers at the PDDL level."""
+
+from __future__ import annotations
+
+import pytest
+
+from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, solve
+from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.world import Task
+
+POSE_NUMBER = 3  # the value the shipped problem gives (pose-number e1)
+ISLAND_1 = ["greet-patient", "go-to-training-area", "start-training"]
+LOOP = ["execute-pose", "correct-pose", "finish-pose"]
+
+
+def _task(compiled_dir, target: str) -> Task:
+    out = compiled_dir("rehabilitation", target)
+    return Task.from_files(out / "domain.pddl", out / "problem.pddl")
+
+
+def _info(compiled_dir, target: str) -> UseCaseInfo:
+    return UseCaseInfo.load(compiled_dir("rehabilitation", target) / "usecase.yaml")
+
+
+@pytest.mark.parametrize(("target", "engine"), [("numeric", NUMERIC_ENGINE), ("classical", CLASSICAL_ENGINE)])
+def test_nominal_plan_walks_island_1_then_island_2_with_pose_number_iterations(compiled_dir, target, engine):
+    task = _task(compiled_dir, target)
+    outcome = solve(task.problem)
+    assert outcome.engine == engine
+    assert outcome.solved, outcome.status
+    names = [name for name, _ in outcome.steps]
+    assert names == ["detect-patient", "identify-patient", *ISLAND_1, *LOOP * POSE_NUMBER, "finish-exercise"]
+
+
+def _state_after(task: Task, steps, count: int):
+    state = task.initial_state()
+    for name, args in steps[:count]:
+        state = task.apply(state, name, args)
+        assert state is not None, f"{name} not applicable"
+    return state
+
+
+@pytest.mark.parametrize("target", ["numeric", "classical"])
+@pytest.mark.parametrize(
+    ("island", "executed", "restoration_action"),
+    [
+        (1, 3, "greet-patient"),  # after greet-patient, before going to the training area
+        (2, 9, "execute-pose"),  # in the second pose of the exercise loop
+    ],
+)
+def test_patient_left_recovers_through_corrective_restorer_and_restoration_point(
+    compiled_dir, target, island, executed, restoration_action
+):
+    task = _task(compiled_dir, target)
+    nominal = solve(task.problem)
+    state = _state_after(task, nominal.steps, executed)
+    state = interrupt_nominal_flow(_info(compiled_dir, target).apply_event(state, "patient-left", ["p1"]))
+    assert ("patient-left", "p1") in state.facts
+    assert ("can-continue",) not in state.facts
+
+    recovery = solve(task.problem_from(state))
+
+    assert recovery.solved, recovery.status
+    names = [name for name, _ in recovery.steps]
+    assert names[:3] == ["search-patient", f"restore-island-{island}", restoration_action]
+    final = _state_after(task.__class__(task.problem_from(state)), recovery.steps, len(recovery.steps))
+    assert task.goals_hold(final)
+    assert names.count("finish-pose") == POSE_NUMBER  # the exercise restarts from its first pose
+
+
+def test_without_the_event_the_nominal_flow_cannot_be_resumed_by_a_restorer(compiled_dir):
+    """A restorer needs (restore-action): only a corrective action makes it applicable."""
+    task = _task(compiled_dir, "numeric")
+    state = interrupt_nominal_flow(task.initial_state())
+    assert not task.applicable(state, "restore-island-1", ["nao", "p1", "s1"])
+    assert not task.applicable(state, "detect-patient", ["nao", "p1"])
