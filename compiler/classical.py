@@ -8,7 +8,8 @@ this target rewrites the numeric formalization:
 * ``(< (c) (b ?e))`` becomes ``(c ?c-value) (b ?e ?b-value) (less ?c-value ?b-value)``,
   ``(= (c) (b ?e))`` shares one value variable, and ``(increase (c) 1)`` moves
   the counter along ``(next ?n ?m)``;
-* the island number becomes one flag per island, ``(in-island-k)``.
+* the island number becomes one flag per island, ``(in-island-k)``, with
+  ``(in-island-0)`` for "no island entered yet".
 """
 
 from __future__ import annotations
@@ -157,6 +158,7 @@ def classical_problem(problem: Problem, domain: Domain) -> Problem:
             continue
         fluent, value = item
         if fluent == ISLAND_NUMBER:
+            init.append(island_flag(int(value)))
             continue
         largest = max(largest, int(value))
         init.append(Atom(fluent.function, (*fluent.args, count_object(value))))

@@ -12,6 +12,10 @@
 * Corrective actions add ``(restore-action)``; one restorer per island removes
   what the island added, so the flow restarts at its restoration point
   (Figure 10).
+* An event before any island was entered (``island-number`` still 0) has
+  nothing to undo: ``resume-nominal-flow`` gives back ``(can-continue)``, so
+  the flow goes on from where it was, as the paper describes for a flow
+  without islands.
 * A model with neither islands nor events gets no flags at all.
 """
 
@@ -28,6 +32,9 @@ CAN_CONTINUE = Atom("can-continue")
 RESTORE = Atom("restore")
 RESTORE_ACTION = Atom("restore-action")
 ISLAND_NUMBER = Fluent("island-number")
+
+#: Recovery before any island was entered: nothing to undo, the flow resumes where it stopped.
+RESUME_NOMINAL_FLOW = "resume-nominal-flow"
 
 
 def restorer_name(island: Island) -> str:
@@ -120,6 +127,8 @@ class Formalizer:
         actions = [self.nominal_action(a) for a in model.actions]
         actions += [self.corrective_action(c) for e in model.events for c in e.corrective_actions]
         actions += [self.restorer(i) for i in model.islands]
+        if model.events:
+            actions.append(self.resume_before_islands())
         return Domain(
             name=model.name,
             requirements=_requirements(model, actions),
@@ -207,6 +216,15 @@ class Formalizer:
         pddl.add_effect(RESTORE)
         pddl.add_effect(Not(RESTORE_ACTION))
         return _typed(self.model, pddl, island.where)
+
+    def resume_before_islands(self) -> PddlAction:
+        """The island-0 case the paper leaves open: an event before the first restoration point."""
+        pddl = PddlAction(RESUME_NOMINAL_FLOW, [])
+        pddl.add_precondition(RESTORE_ACTION)
+        pddl.add_precondition(Compare("=", ISLAND_NUMBER, 0))
+        pddl.add_effect(CAN_CONTINUE)
+        pddl.add_effect(Not(RESTORE_ACTION))
+        return pddl
 
     def island_additions(self, island: Island) -> list[Atom]:
         """Internal, non-persistent facts the island's actions add (sensed ones are re-sensed)."""

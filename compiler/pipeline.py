@@ -56,7 +56,7 @@ def compile_file(path: str | Path, target: str = "numeric", problem: str | None 
         if ":negative-preconditions" not in domain.requirements:
             domain.requirements.append(":negative-preconditions")
     if target == "classical":
-        domain = classical_domain(domain, [i.number for i in model.islands])
+        domain = classical_domain(domain, [0, *(i.number for i in model.islands)] if model.has_recovery else [])
         pddl_problems = [classical_problem(p, domain) for p in pddl_problems]
     files = {"domain.pddl": render_domain(domain)}
     for pddl_problem in pddl_problems:

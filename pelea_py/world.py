@@ -15,6 +15,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from unified_planning.shortcuts import get_environment
+from unified_planning.engines.compilers.grounder import GrounderHelper
 from unified_planning.engines.sequential_simulator import UPSequentialSimulator
 from unified_planning.io import PDDLReader
 from unified_planning.model import Problem, UPState
@@ -57,13 +58,26 @@ def _number(value) -> float:
     return float(Fraction(constant)) if not isinstance(constant, float) else constant
 
 
+class _DynamicWorldSimulator(UPSequentialSimulator):
+    """UP's simulator without folding "static" fluents into the grounded actions.
+
+    UP treats a fluent no action changes as a constant of the initial state. On a
+    robot such facts still change (the sensors report them, events happen), so
+    the simulator must read them from each state instead.
+    """
+
+    def __init__(self, problem: Problem) -> None:
+        super().__init__(problem, error_on_failed_checks=False)
+        self._grounder = GrounderHelper(problem, prune_actions=False)
+
+
 class Task:
     """One loaded domain/problem pair, with UP doing the semantics."""
 
     def __init__(self, problem: Problem) -> None:
         self.problem = problem
         self._fluents = {_key(f): f for f in problem.initial_values}
-        self._simulator = UPSequentialSimulator(problem, error_on_failed_checks=False)
+        self._simulator = _DynamicWorldSimulator(problem)
 
     @classmethod
     def from_files(cls, domain: str | Path, problem: str | Path) -> Task:

@@ -29,7 +29,9 @@
     <predicate name="exercise-finished" kind="internal"/>
   </predicates>
   <workflow>
-    <state id="welcome" x="40" y="200"/>
+    <state id="welcome" x="40" y="200">
+      <fact predicate="exercise-finished" negated="true"/>
+    </state>
     <action name="start-game" from="welcome" x="120" y="200">
       <add predicate="play-time"/>
     </action>
