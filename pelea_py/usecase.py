@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-from pelea_py.world import GroundAtom, WorldState
+from pelea_py.state import GroundAtom, WorldState
 
 CAN_CONTINUE: GroundAtom = ("can-continue",)
 

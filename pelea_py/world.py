@@ -10,7 +10,6 @@ PDDL, applying actions, checking goals), never hand-written code.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 
@@ -21,33 +20,9 @@ from unified_planning.io import PDDLReader
 from unified_planning.model import Problem, UPState
 from unified_planning.plans import ActionInstance
 
+from pelea_py.state import GroundAtom, WorldState
+
 get_environment().credits_stream = None
-
-GroundAtom = tuple[str, ...]
-
-
-def atom_text(atom: GroundAtom) -> str:
-    """``("at", "p1", "gym")`` as ``(at p1 gym)``: the form users read and type."""
-    return f"({' '.join(atom)})"
-
-
-@dataclass(frozen=True)
-class WorldState:
-    """True ground atoms and numeric fluent values (everything else is false)."""
-
-    facts: frozenset[GroundAtom]
-    values: dict[GroundAtom, float] = field(default_factory=dict)
-
-    def with_changes(
-        self,
-        add: Iterable[GroundAtom] = (),
-        delete: Iterable[GroundAtom] = (),
-        values: dict[GroundAtom, float] | None = None,
-    ) -> WorldState:
-        deleted = set(delete)
-        facts = (self.facts - deleted) | set(add)
-        return WorldState(frozenset(facts), {**self.values, **(values or {})})
-
 
 def _key(fluent_expression) -> GroundAtom:
     return (fluent_expression.fluent().name, *(str(a.object().name) for a in fluent_expression.args))

@@ -1,0 +1,195 @@
+"""Starting the six nodes as separate processes, and stopping every one of them.
+
+There is no ``ros2 launch`` on PyPI, so this is ours: it prepares a run folder
+(compiled PDDL, parameters file, logs), starts each node with the localhost-only
+environment, and on exit stops every child it started — SIGTERM, a short
+wait, then SIGKILL — so no process is ever left behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from compiler import compile_file
+from compiler.output import write_outputs
+from pelea_py.pddl_input import load_task
+from pelea_py.ros import ros_environment
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios"
+CATALOGUES = ROOT / "catalogues"
+
+#: Node name -> module run as ``python -m MODULE``.
+NODES = {
+    "sim_robot": "sim_robot.node",
+    "low_to_high": "pelea_py.nodes.low_to_high",
+    "high_to_low": "pelea_py.nodes.high_to_low",
+    "execution": "pelea_py.nodes.execution",
+    "decision_support": "pelea_py.nodes.decision_support",
+    "monitoring": "pelea_py.nodes.monitoring",
+}
+
+
+class LaunchError(Exception):
+    """A run that cannot start: unknown scenario, bad PDDL, a node that dies at once."""
+
+
+@dataclass
+class RunConfig:
+    """Everything the nodes need, gathered in the run folder."""
+
+    name: str
+    run_dir: Path
+    domain: Path
+    problem: Path
+    usecase: Path | None = None
+    high_to_low: Path | None = None
+    low_to_high: Path | None = None
+    settings: dict[str, dict] = field(default_factory=dict)
+
+    def parameters(self) -> dict:
+        common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.run_dir.name}
+        if self.usecase:
+            common["usecase"] = str(self.usecase)
+        per_node = {name: dict(values) for name, values in self.settings.items()}
+        if self.high_to_low:
+            per_node.setdefault("high_to_low", {})["catalogue"] = str(self.high_to_low)
+        if self.low_to_high:
+            per_node.setdefault("low_to_high", {})["catalogue"] = str(self.low_to_high)
+            per_node.setdefault("sim_robot", {})["catalogue"] = str(self.low_to_high)
+        document = {"/**": {"ros__parameters": common}}
+        for name, values in per_node.items():
+            document[f"/{name}"] = {"ros__parameters": values}
+        return document
+
+
+def new_run_dir(runs_root: Path, name: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    run_dir = runs_root / f"{stamp}-{name}-{os.getpid()}"
+    (run_dir / "logs").mkdir(parents=True)
+    return run_dir
+
+
+def scenario_config(scenario: str, runs_root: Path, target: str = "numeric") -> RunConfig:
+    """Compile a shipped scenario (or a model file) into a fresh run folder."""
+    model = Path(scenario)
+    if not model.suffix == ".xml":
+        model = SCENARIOS / scenario / "model.xml"
+    if not model.is_file():
+        known = ", ".join(sorted(p.name for p in SCENARIOS.iterdir() if (p / "model.xml").is_file()))
+        raise LaunchError(f"unknown scenario '{scenario}' (scenarios: {known}; or give a model .xml)")
+    compiled = compile_file(model, target=target)
+    name = compiled.model.name
+    run_dir = new_run_dir(runs_root, name)
+    out = run_dir / "compiled"
+    write_outputs(out, compiled.files)
+    problems = compiled.problem_files()
+    if not problems:
+        raise LaunchError(f"{model}: the model defines no problem to run")
+    shipped = CATALOGUES / name
+    return RunConfig(
+        name=name,
+        run_dir=run_dir,
+        domain=out / "domain.pddl",
+        problem=out / problems[0],
+        usecase=out / "usecase.yaml",
+        high_to_low=_first_existing(shipped / "high_to_low.yaml", out / "high_to_low.yaml"),
+        low_to_high=_first_existing(shipped / "low_to_high.yaml", out / "low_to_high.yaml"),
+    )
+
+
+def pddl_config(domain: Path, problem: Path, runs_root: Path) -> RunConfig:
+    """Any domain/problem pair, with identity catalogues: checked before any node starts."""
+    load_task(domain, problem)
+    run_dir = new_run_dir(runs_root, Path(problem).stem)
+    return RunConfig(name=Path(problem).stem, run_dir=run_dir, domain=Path(domain).resolve(),
+                     problem=Path(problem).resolve())
+
+
+def _first_existing(*paths: Path) -> Path | None:
+    return next((p for p in paths if p.is_file()), None)
+
+
+def choose_domain_id() -> int:
+    """The caller's ROS_DOMAIN_ID if it set one, else a private one for this run."""
+    given = os.environ.get("ROS_DOMAIN_ID")
+    return int(given) if given and given.isdigit() else 1 + os.getpid() % 100
+
+
+class Launcher:
+    """Owns the node processes of one run."""
+
+    def __init__(self, config: RunConfig, domain_id: int) -> None:
+        self.config = config
+        self.domain_id = domain_id
+        self.env = ros_environment(domain_id)
+        self.params_file = config.run_dir / "params.yaml"
+        self.processes: dict[str, subprocess.Popen] = {}
+        self.logs: list = []
+
+    def start(self) -> None:
+        self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
+        for name in NODES:
+            self.start_node(name)
+
+    def start_node(self, name: str) -> None:
+        log = open(self.config.run_dir / "logs" / f"{name}.log", "ab")
+        self.logs.append(log)
+        command = [sys.executable, "-m", NODES[name], "--ros-args", "--params-file", str(self.params_file)]
+        self.processes[name] = subprocess.Popen(
+            command, env=self.env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+
+    def dead_nodes(self) -> dict[str, int]:
+        return {n: p.returncode for n, p in self.processes.items() if p.poll() is not None}
+
+    def log_tail(self, name: str, lines: int = 5) -> str:
+        text = (self.config.run_dir / "logs" / f"{name}.log").read_text(errors="replace").strip().splitlines()
+        return "\n".join(text[-lines:])
+
+    def stop(self, grace: float = 1.5) -> None:
+        """SIGTERM every child, wait ``grace`` seconds, SIGKILL what is left; reap all."""
+        for process in self.processes.values():
+            if process.poll() is None:
+                _signal_group(process, signal.SIGTERM)
+        deadline = time.monotonic() + grace
+        for process in self.processes.values():
+            remaining = max(0.0, deadline - time.monotonic())
+            try:
+                process.wait(timeout=remaining)
+            except subprocess.TimeoutExpired:
+                _signal_group(process, signal.SIGKILL)
+                process.wait(timeout=5)
+        for log in self.logs:
+            log.close()
+
+    def write_current_run(self, runs_root: Path, objects: list[str]) -> Path:
+        """What ``pelea inject`` and ``pelea status`` need to find this run."""
+        path = runs_root / "current-run.json"
+        info = {
+            "pid": os.getpid(),
+            "domain_id": self.domain_id,
+            "run_dir": str(self.config.run_dir),
+            "usecase": str(self.config.usecase) if self.config.usecase else None,
+            "objects": objects,
+            "nodes": {name: process.pid for name, process in self.processes.items()},
+        }
+        path.write_text(json.dumps(info, indent=2))
+        return path
+
+
+def _signal_group(process: subprocess.Popen, sig: int) -> None:
+    try:
+        os.killpg(process.pid, sig)  # the node and anything it started (a planner run)
+    except ProcessLookupError:
+        pass

@@ -1,0 +1,77 @@
+"""EXECUTION: sends the action monitoring authorizes, one at a time, and enforces its time-out."""
+
+from __future__ import annotations
+
+import time
+
+from pelea_py.messages import ActionDispatch, ActionResult, Plan, Status
+from pelea_py.ros import PeleaNode, run_node
+
+
+def dispatch_id(plan_id: int, index: int) -> str:
+    """Deterministic, so a re-sent authorization never performs an action twice."""
+    return f"{plan_id}:{index}"
+
+
+class Execution(PeleaNode):
+    """Holds the plans; dispatches step ``next_index`` of the plan monitoring says is active."""
+
+    def __init__(self) -> None:
+        super().__init__("execution")
+        self.timeout = float(self.param("action_timeout", 10.0))
+        self.plans: dict[int, Plan] = {}
+        self.status: Status | None = None
+        self.dispatched: set[str] = set()
+        self.in_flight: tuple[ActionDispatch, float] | None = None
+        self.listen("/pelea/plan", self.on_plan)
+        self.listen("/pelea/status", self.on_status)
+        self.listen("/pelea/action_result", self.on_result)
+        self.create_timer(0.02, self.check_timeout)
+
+    def on_plan(self, plan: Plan) -> None:
+        self.plans[plan.plan_id] = plan
+        self.dispatch_if_authorized()
+
+    def on_status(self, status: Status) -> None:
+        self.status = status
+        self.dispatch_if_authorized()
+
+    def on_result(self, result: ActionResult) -> None:
+        if self.in_flight and self.in_flight[0].dispatch_id == result.dispatch_id:
+            self.in_flight = None
+            self.dispatch_if_authorized()  # the next authorization may have come first
+
+    def dispatch_if_authorized(self) -> None:
+        status = self.status
+        if status is None or status.phase != "executing" or self.in_flight is not None:
+            return
+        plan = self.plans.get(status.plan_id)
+        if plan is None or status.next_index >= len(plan.steps):
+            return
+        ident = dispatch_id(plan.plan_id, status.next_index)
+        if ident in self.dispatched:
+            return
+        dispatch = ActionDispatch(ident, plan.plan_id, status.next_index, plan.steps[status.next_index])
+        self.dispatched.add(ident)
+        self.in_flight = (dispatch, time.monotonic() + self.timeout)
+        self.send("/pelea/action_dispatch", dispatch)
+
+    def check_timeout(self) -> None:
+        if self.in_flight is None or time.monotonic() < self.in_flight[1]:
+            return
+        dispatch, _ = self.in_flight
+        self.in_flight = None
+        self.get_logger().warning(f"{dispatch.step.text()} timed out after {self.timeout:g} s")
+        self.send(
+            "/pelea/action_result",
+            ActionResult(dispatch.dispatch_id, dispatch.plan_id, dispatch.index, dispatch.step, "timeout",
+                         f"no result within {self.timeout:g} s"),
+        )
+
+
+def main() -> None:
+    run_node(Execution)
+
+
+if __name__ == "__main__":
+    main()

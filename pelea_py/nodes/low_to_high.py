@@ -1,0 +1,44 @@
+"""LOWTOHIGH: sensor readings become predicates; robot feedback becomes action results."""
+
+from __future__ import annotations
+
+from pelea_py.catalogue import LowToHigh
+from pelea_py.messages import ActionResult, Reading, RobotFeedback, SensorReadings, StateSnapshot
+from pelea_py.ros import PeleaNode, run_node
+
+
+def _dispatch_parts(dispatch_id: str) -> tuple[int, int]:
+    plan, _, index = dispatch_id.partition(":")
+    return int(plan), int(index)
+
+
+class LowToHighNode(PeleaNode):
+    def __init__(self) -> None:
+        super().__init__("low_to_high")
+        self.catalogue = LowToHigh(self.param("catalogue", ""))
+        self.listen("/robot/sensors", self.on_sensors)
+        self.listen("/robot/feedback", self.on_feedback)
+
+    def snapshot(self, readings: list[Reading]) -> StateSnapshot:
+        atoms = {self.catalogue.to_atom(r) for r in readings}
+        return StateSnapshot(facts=[list(a) for a in sorted(a for a in atoms if a is not None)])
+
+    def on_sensors(self, message: SensorReadings) -> None:
+        self.send("/pelea/state", self.snapshot(message.readings))
+
+    def on_feedback(self, feedback: RobotFeedback) -> None:
+        plan_id, index = _dispatch_parts(feedback.dispatch_id)
+        status = "succeeded" if feedback.status == "succeeded" else "failed"
+        self.send(
+            "/pelea/action_result",
+            ActionResult(feedback.dispatch_id, plan_id, index, feedback.step, status, feedback.message,
+                         self.snapshot(feedback.readings)),
+        )
+
+
+def main() -> None:
+    run_node(LowToHighNode)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,190 @@
+"""MONITORING: keeps the believed state, checks every action's outcome, asks for new plans.
+
+Monitoring is the session's authority: it authorizes each action (execution
+dispatches step ``next_index`` of the plan named in ``/pelea/status``), so no
+action is dispatched while it is deciding to replan, and every replan has a
+reason that the trace records.
+"""
+
+from __future__ import annotations
+
+import time
+
+from pelea_py.messages import (
+    ActionResult,
+    ExpectedState,
+    Plan,
+    ReplanRequest,
+    StateSnapshot,
+    Status,
+    snapshot_of,
+)
+from pelea_py.monitor import Monitor
+from pelea_py.nodes.execution import dispatch_id
+from pelea_py.pddl_input import load_task
+from pelea_py.ros import PeleaNode, run_node
+from pelea_py.state import atom_text
+from pelea_py.usecase import UseCaseInfo
+
+
+def _facts(snapshot: StateSnapshot | None):
+    return None if snapshot is None else frozenset(tuple(f) for f in snapshot.facts if f)
+
+
+class Monitoring(PeleaNode):
+    def __init__(self) -> None:
+        super().__init__("monitoring")
+        task = load_task(self.param("domain", ""), self.param("problem", ""))
+        usecase = self.param("usecase", "")
+        self.monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
+        self.max_replans = int(self.param("max_replans", 20))
+        self.result_deadline = float(self.param("action_timeout", 10.0)) * 2 + 5.0
+        self.startup_wait = float(self.param("startup_wait", 3.0))
+        self.phase = "starting"
+        self.request_id = 0
+        self.replans = 0
+        self.plan: Plan | None = None
+        self.next_index = 0
+        self.awaiting: tuple[str, float] | None = None
+        self.pending_events: list = []
+        self.handled: set[str] = set()
+        self.started = time.monotonic()
+        self.sensed_once = False
+        self.listen("/pelea/plan", self.on_plan)
+        self.listen("/pelea/action_result", self.on_result)
+        self.listen("/pelea/state", self.on_state)
+        self.publisher("/pelea/replan_request")
+        self.publisher("/pelea/status")
+        self.create_timer(0.05, self.tick)
+
+    # -- session lifecycle -------------------------------------------------------------
+    def tick(self) -> None:
+        if self.phase == "starting" and self.peers_ready():
+            if self.pending_events:
+                self.react_to_events([])
+            else:
+                self.request_plan("initial plan")
+        elif self.awaiting and time.monotonic() > self.awaiting[1]:
+            self.get_logger().warning("no result for the dispatched action: treating it as timed out")
+            self.awaiting = None
+            self.replan("no action result arrived")
+
+    def peers_ready(self) -> bool:
+        matched = self.subscribers_of("/pelea/replan_request") >= 1 and self.subscribers_of("/pelea/status") >= 1
+        return matched and (self.sensed_once or time.monotonic() - self.started > self.startup_wait)
+
+    def publish_status(self, outcome: str = "", message: str = "") -> None:
+        plan_id = self.plan.plan_id if self.plan else 0
+        self.send("/pelea/status", Status(self.phase, plan_id, self.next_index, self.replans, outcome, message))
+
+    def request_plan(self, reason: str) -> None:
+        self.request_id += 1
+        self.phase = "planning"
+        self.awaiting = None
+        self.publish_status(message=reason)
+        self.send("/pelea/replan_request", ReplanRequest(self.request_id, reason, snapshot_of(self.monitor.belief)))
+
+    def replan(self, reason: str) -> None:
+        self.replans += 1
+        if self.replans > self.max_replans:
+            self.finish("gave-up", f"{self.max_replans} replans without reaching the goals; last: {reason}")
+            return
+        self.get_logger().info(f"replanning: {reason}")
+        self.request_plan(reason)
+
+    def finish(self, outcome: str, message: str) -> None:
+        self.phase = "finished"
+        self.awaiting = None
+        self.publish_status(outcome, message)
+        self.get_logger().info(f"session finished: {outcome} ({message})")
+
+    # -- plans and actions ---------------------------------------------------------------
+    def on_plan(self, plan: Plan) -> None:
+        if plan.request_id != self.request_id or self.phase != "planning":
+            return  # an answer to an older request, or a re-delivered one
+        if plan.status != "solved":
+            self.plan = plan
+            self.finish("no-plan", plan.message or plan.status)
+            return
+        self.plan = plan
+        self.authorize(0)
+
+    def authorize(self, index: int) -> None:
+        assert self.plan is not None
+        self.next_index = index
+        if index >= len(self.plan.steps):
+            if self.monitor.goals_hold():
+                self.finish("goal-reached", f"all goals hold after {len(self.plan.steps)} step(s) of plan {self.plan.plan_id}")
+            else:
+                self.replan("the plan ended before the goals")
+            return
+        step = self.plan.steps[index]
+        self.phase = "executing"
+        self.awaiting = (dispatch_id(self.plan.plan_id, index), time.monotonic() + self.result_deadline)
+        predicted = self.monitor.predicted_after(step.name, step.args)
+        if predicted is not None:
+            self.send("/pelea/expected_state", ExpectedState(self.plan.plan_id, index, [list(f) for f in sorted(predicted.facts)]))
+        self.publish_status(message=f"next: {step.text()}")
+
+    def on_result(self, result: ActionResult) -> None:
+        if result.dispatch_id in self.handled or self.phase == "finished":
+            return
+        self.handled.add(result.dispatch_id)
+        sensed = _facts(result.sensed)
+        if sensed is not None:
+            self.pending_events += self.monitor.new_events(sensed)
+        differences: list[str] = []
+        if result.status == "succeeded":
+            differences = self.monitor.action_succeeded(result.step.name, result.step.args, sensed)
+        elif sensed is not None:
+            self.monitor.sensed(sensed)
+        if self.awaiting is None or result.dispatch_id != self.awaiting[0]:
+            # A result that arrives after its time-out still changed the world.
+            if self.phase == "planning" and self.pending_events:
+                self.react_to_events(differences)
+            elif self.phase == "planning" and result.status == "succeeded":
+                self.request_plan(f"late result of {result.step.text()} changed the state")
+            return
+        self.awaiting = None
+        self.judge(result, differences)
+
+    def judge(self, result: ActionResult, differences: list[str]) -> None:
+        step = result.step
+        if self.pending_events:
+            self.react_to_events(differences)
+            return
+        if result.status != "succeeded":
+            self.replan(f"{step.text()} {result.status}: {result.message}")
+            return
+        verdict = self.monitor.remaining_plan_holds([(s.name, s.args) for s in self.plan.steps[result.index + 1 :]])
+        if verdict.keep_plan:
+            self.authorize(result.index + 1)
+        else:
+            detail = f"; sensed {' '.join(differences)}" if differences else ""
+            self.replan(f"mismatch after {step.text()}: {verdict.reason}{detail}")
+
+    def react_to_events(self, differences: list[str]) -> None:
+        """The paper's reaction to an exogenous event: no (can-continue), then a new plan."""
+        events = sorted(set(self.pending_events))
+        self.pending_events = []
+        self.monitor.interrupt()
+        detail = f"; sensed {' '.join(differences)}" if differences else ""
+        self.replan(f"exogenous event {' '.join(atom_text(e) for e in events)}: (can-continue) removed{detail}")
+
+    def on_state(self, snapshot: StateSnapshot) -> None:
+        sensed = _facts(snapshot)
+        self.sensed_once = True
+        self.pending_events += self.monitor.new_events(sensed)
+        if self.awaiting is not None:
+            return  # the action's own result brings the sensed state it left behind
+        self.monitor.sensed(sensed)
+        if self.pending_events and self.phase == "planning":
+            self.react_to_events([])
+
+
+def main() -> None:
+    run_node(Monitoring)
+
+
+if __name__ == "__main__":
+    main()

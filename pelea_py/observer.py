@@ -1,0 +1,117 @@
+"""The launcher's own node: a JSONL trace of every message and a readable timeline.
+
+It listens to every topic as raw text (a malformed message is traced as such,
+never raised), prints what a person wants to follow — plans with engine and
+planning time, dispatches, results, events, replans and why, the outcome — and
+can inject an exogenous event when a given action starts, for demos and tests.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import IO
+
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from pelea_py.messages import TOPICS, RobotEvent, encode
+from pelea_py.ros import qos_for
+
+
+class Observer(Node):
+    def __init__(self, trace_path: Path, echo: Callable[[str], None] = print) -> None:
+        super().__init__("pelea_observer")
+        self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
+        self.echo = echo
+        self.started = time.monotonic()
+        self.outcome: dict | None = None
+        self.injections: list[tuple[str, RobotEvent]] = []
+        self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
+        self.last_phase_message = ""
+        for topic in TOPICS:
+            self.create_subscription(String, topic, self._receiver(topic), qos_for(topic))
+
+    def inject_when(self, action: str, event: RobotEvent) -> None:
+        """Publish ``event`` right after the first dispatch of ``action``."""
+        self.injections.append((action, event))
+
+    def _receiver(self, topic: str):
+        def receive(message: String) -> None:
+            try:
+                envelope = json.loads(message.data)
+            except (json.JSONDecodeError, RecursionError):
+                envelope = None
+            record = {"t": round(time.time(), 6), "topic": topic}
+            if isinstance(envelope, dict):
+                record["message"] = envelope
+            else:
+                record["malformed"] = message.data[:500]
+            self.trace.write(json.dumps(record) + "\n")
+            self.trace.flush()
+            body = envelope.get("body") if isinstance(envelope, dict) else None
+            if isinstance(body, dict):
+                try:
+                    self.show(topic, body)
+                except (KeyError, TypeError, ValueError, AttributeError):
+                    pass  # not ours to judge: the nodes reject it and the trace keeps it
+
+        return receive
+
+    def say(self, text: str) -> None:
+        self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
+
+    def show(self, topic: str, body: dict) -> None:
+        handler = {
+            "/pelea/plan": self.show_plan,
+            "/pelea/action_dispatch": self.show_dispatch,
+            "/pelea/action_result": self.show_result,
+            "/pelea/status": self.show_status,
+            "/robot/events": self.show_event,
+        }.get(topic)
+        if handler:
+            handler(body)
+
+    @staticmethod
+    def step_text(step: dict) -> str:
+        return f"({' '.join([step['name'], *step['args']])})"
+
+    def show_plan(self, plan: dict) -> None:
+        if plan["status"] != "solved":
+            self.say(f"NO PLAN from {plan['engine']} ({plan['message']})")
+            return
+        self.say(f"PLAN {plan['plan_id']}: {len(plan['steps'])} steps by {plan['engine']} in {plan['planning_seconds']:.3f} s")
+        for number, step in enumerate(plan["steps"], 1):
+            self.echo(f"{'':12}{number:3}. {self.step_text(step)}")
+
+    def show_dispatch(self, dispatch: dict) -> None:
+        self.say(f"-> {self.step_text(dispatch['step'])}")
+        for action, event in list(self.injections):
+            if action == dispatch["step"]["name"]:
+                self.injections.remove((action, event))
+                self.publish_event(event)
+
+    def publish_event(self, event: RobotEvent) -> None:
+        self.event_publisher.publish(String(data=encode(event, "observer", 1)))
+
+    def show_result(self, result: dict) -> None:
+        mark = "ok" if result["status"] == "succeeded" else result["status"].upper()
+        detail = f" ({result['message']})" if result["status"] != "succeeded" and result.get("message") else ""
+        self.say(f"   {mark:9} {self.step_text(result['step'])}{detail}")
+
+    def show_event(self, event: dict) -> None:
+        self.say(f"EVENT {event['name']} {' '.join(event['args'])}")
+
+    def show_status(self, status: dict) -> None:
+        if status["phase"] == "planning" and status["message"] != self.last_phase_message:
+            self.say(f"REPLAN: {status['message']}" if status["replans"] else f"planning: {status['message']}")
+        self.last_phase_message = status["message"] if status["phase"] == "planning" else ""
+        if status["phase"] == "finished" and self.outcome is None:
+            self.outcome = status
+            label = "GOAL REACHED" if status["outcome"] == "goal-reached" else f"FINISHED: {status['outcome']}"
+            self.say(f"{label} ({status['message']}; {status['replans']} replan(s))")
+
+    def close(self) -> None:
+        self.trace.close()

@@ -1,0 +1,124 @@
+"""What every pelea node shares: QoS, JSON topics that never crash a node, the spin loop, the environment.
+
+Measured pitfalls this module exists for (DESIGN.md §3): an executor with no
+timer can ignore SIGTERM, so nodes spin with ``spin_once`` and a timeout; a
+malformed message must be logged and dropped, never raised; discovery must
+stay on this machine.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import traceback
+import uuid
+from collections.abc import Callable
+from importlib import resources
+from typing import Any
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from pelea_py.messages import TOPICS, MessageError, decode, encode
+
+#: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
+RELIABLE_QUEUE = QoSProfile(
+    reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=100
+)
+#: The plan and the status are state, not events: a late or restarted node gets the latest.
+LATCHED = QoSProfile(
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+)
+LATCHED_TOPICS = frozenset({"/pelea/plan", "/pelea/status"})
+
+
+def qos_for(topic: str) -> QoSProfile:
+    return LATCHED if topic in LATCHED_TOPICS else RELIABLE_QUEUE
+
+
+def ros_environment(domain_id: int, base: dict[str, str] | None = None) -> dict[str, str]:
+    """The environment every pelea process runs in: localhost discovery, a private domain."""
+    env = dict(os.environ if base is None else base)  # keeps LD_LIBRARY_PATH, or rclpy fails to import
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env["ROS_DOMAIN_ID"] = str(domain_id)
+    env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(resources.files("pelea_py") / "fastdds_profile.xml"))
+    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+class PeleaNode(Node):
+    """A node whose topics carry pelea payloads; bad input is logged and dropped."""
+
+    def __init__(self, name: str) -> None:
+        super().__init__(name)
+        self.session = self.declare_parameter("session", uuid.uuid4().hex[:8]).value
+        self._seq = 0
+        self._publishers_by_topic: dict[str, Any] = {}
+        self.dropped = 0
+
+    def param(self, name: str, default: Any) -> Any:
+        return self.declare_parameter(name, default).value
+
+    def publisher(self, topic: str):
+        if topic not in self._publishers_by_topic:
+            self._publishers_by_topic[topic] = self.create_publisher(String, topic, qos_for(topic))
+        return self._publishers_by_topic[topic]
+
+    def send(self, topic: str, payload: Any) -> None:
+        self._seq += 1
+        self.publisher(topic).publish(String(data=encode(payload, self.session, self._seq)))
+
+    def listen(self, topic: str, handler: Callable[[Any], None]) -> None:
+        expected = TOPICS[topic]
+
+        def receive(message: String) -> None:
+            try:
+                envelope = decode(message.data, expected)
+            except MessageError as error:
+                self.dropped += 1
+                self.get_logger().warning(f"dropped a malformed message on {topic}: {error}")
+                return
+            try:
+                handler(envelope.body)
+            except Exception:  # one bad message must never stop the node
+                self.dropped += 1
+                self.get_logger().error(f"rejected a message on {topic}:\n{traceback.format_exc()}")
+
+        self.create_subscription(String, topic, receive, qos_for(topic))
+
+    def subscribers_of(self, topic: str) -> int:
+        return self.publisher(topic).get_subscription_count()
+
+
+def spin(node: Node, period: float = 0.05) -> None:
+    """Spin until shutdown, waking up regularly so SIGINT/SIGTERM are always seen."""
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=period)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def run_node(factory: Callable[[], Node]) -> None:
+    """Entry point of a node process: ``python -m pelea_py.nodes.X --ros-args --params-file F``."""
+    rclpy.init(args=sys.argv)
+    try:
+        node = factory()
+    except Exception as error:  # a node that cannot start says why, in one line
+        print(f"{factory.__name__ if hasattr(factory, '__name__') else 'node'}: cannot start: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    spin(node)

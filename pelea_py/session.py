@@ -1,0 +1,94 @@
+"""One run of the architecture, from the user's terminal: start, follow, stop.
+
+``pelea run`` lands here: the nodes start as separate processes, the observer
+prints the timeline and writes the trace, and whatever happens — goal, no plan,
+a dead node, a time-out, Ctrl-C — every node is stopped before it returns.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from pelea_py.launcher import Launcher, RunConfig, choose_domain_id
+from pelea_py.messages import RobotEvent
+from pelea_py.pddl_input import load_task
+from pelea_py.ros import ros_environment
+
+EXIT_GOAL, EXIT_FAILED, EXIT_TIMEOUT, EXIT_NODE_DIED, EXIT_INTERRUPTED = 0, 1, 3, 4, 130
+
+
+@dataclass(frozen=True)
+class Injection:
+    """Inject ``event`` when ``after_action`` is first dispatched."""
+
+    after_action: str
+    event: RobotEvent
+
+
+def run_session(
+    config: RunConfig,
+    runs_root: Path,
+    timeout: float = 300.0,
+    injections: list[Injection] = (),
+    echo: Callable[[str], None] = print,
+) -> int:
+    domain_id = choose_domain_id()
+    os.environ.update(ros_environment(domain_id))  # before rclpy reads it
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    from pelea_py.observer import Observer
+
+    interrupted: list[int] = []
+    previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
+    objects = [o.name for o in load_task(config.domain, config.problem).problem.all_objects]
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    observer = Observer(config.run_dir / "trace.jsonl", echo)
+    for injection in injections:
+        observer.inject_when(injection.after_action, injection.event)
+    executor = SingleThreadedExecutor()
+    executor.add_node(observer)
+    launcher = Launcher(config, domain_id)
+    current = None
+    echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}, localhost only)")
+    try:
+        launcher.start()
+        current = launcher.write_current_run(runs_root, objects)
+        code = _follow(executor, observer, launcher, timeout, interrupted, echo)
+    finally:
+        launcher.stop()
+        if current is not None:
+            current.unlink(missing_ok=True)
+        executor.remove_node(observer)
+        observer.close()
+        observer.destroy_node()
+        rclpy.try_shutdown()
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+    echo(f"trace: {config.run_dir / 'trace.jsonl'}")
+    return code
+
+
+def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted: list[int], echo) -> int:
+    deadline = time.monotonic() + timeout
+    while True:
+        executor.spin_once(timeout_sec=0.05)
+        if observer.outcome is not None:
+            return EXIT_GOAL if observer.outcome["outcome"] == "goal-reached" else EXIT_FAILED
+        if interrupted:
+            echo("interrupted: stopping every node")
+            return EXIT_INTERRUPTED
+        dead = launcher.dead_nodes()
+        if dead:
+            name, code = next(iter(dead.items()))
+            echo(f"FAILED: node {name} exited with code {code}:\n{launcher.log_tail(name)}")
+            return EXIT_NODE_DIED
+        if time.monotonic() > deadline:
+            echo(f"FAILED: no outcome within {timeout:g} s")
+            return EXIT_TIMEOUT

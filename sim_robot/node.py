@@ -1,0 +1,119 @@
+"""The simulated robot: ground truth, timed commands, failures, exogenous events, sensors.
+
+It holds the true world (the domain's effects applied by unified-planning's
+simulator), performs each command batch after a configurable duration, can fail
+it (seeded), applies exogenous events from ``/robot/events``, and publishes only
+what its sensors see: the predicates the model marks sensed (every predicate
+for a plain PDDL pair).
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from collections import deque
+
+from pelea_py.catalogue import LowToHigh
+from pelea_py.messages import RobotCommand, RobotEvent, RobotFeedback, SensorReadings
+from pelea_py.pddl_input import load_task
+from pelea_py.ros import PeleaNode, run_node
+from pelea_py.usecase import UnknownEventError, UseCaseInfo
+
+
+def _names(text: str) -> set[str]:
+    return {part.strip() for part in text.split(",") if part.strip()}
+
+
+def _delays(text: str) -> dict[str, float]:
+    """``"execute-pose=5, correct-pose=1"`` -> extra seconds for the first run of each action."""
+    delays = {}
+    for part in _names(text):
+        name, _, seconds = part.partition("=")
+        delays[name.strip()] = float(seconds)
+    return delays
+
+
+class SimRobot(PeleaNode):
+    def __init__(self) -> None:
+        super().__init__("sim_robot")
+        self.task = load_task(self.param("domain", ""), self.param("problem", ""))
+        usecase = self.param("usecase", "")
+        self.info = UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl")
+        self.sensors = LowToHigh(self.param("catalogue", ""))
+        self.duration = float(self.param("command_duration", 0.1))
+        self.failure_probability = float(self.param("failure_probability", 0.0))
+        self.fail_once = _names(self.param("fail_once", ""))
+        self.delay_once = _delays(self.param("delay_once", ""))
+        self.random = random.Random(int(self.param("seed", 0)))
+        self.world = self.task.initial_state()
+        self.queue: deque[RobotCommand] = deque()
+        self.busy_until: float | None = None
+        self.listen("/robot/command", self.on_command)
+        self.listen("/robot/events", self.on_event)
+        self.create_timer(0.01, self.work)
+        self.create_timer(float(self.param("sensor_period", 0.5)), self.publish_sensors)
+
+    def readings(self):
+        sensed = sorted(f for f in self.world.facts if self.info.is_sensed(f[0]))
+        return [self.sensors.to_reading(f) for f in sensed]
+
+    def publish_sensors(self) -> None:
+        self.send("/robot/sensors", SensorReadings(self.readings()))
+
+    def on_command(self, command: RobotCommand) -> None:
+        self.queue.append(command)
+
+    def work(self) -> None:
+        if not self.queue:
+            return
+        now = time.monotonic()
+        head = self.queue[0]
+        if self.busy_until is None:
+            extra = self.delay_once.pop(head.step.name, 0.0)
+            self.busy_until = now + self.duration * max(1, len(head.commands)) + extra
+            return
+        if now < self.busy_until:
+            return
+        self.queue.popleft()
+        self.busy_until = None
+        self.complete(head)
+
+    def complete(self, command: RobotCommand) -> None:
+        step = command.step
+        status, message = "succeeded", ", ".join(f"{c.command}({' '.join(c.args)})" for c in command.commands)
+        if step.name in self.fail_once:
+            self.fail_once.discard(step.name)
+            status, message = "failed", "commanded failure (fail_once)"
+        elif self.random.random() < self.failure_probability:
+            status, message = "failed", "random failure"
+        else:
+            successor = self.task.apply(self.world, step.name, step.args)
+            if successor is None:
+                status, message = "failed", f"{step.text()} cannot be done: its preconditions do not hold"
+            else:
+                self.world = successor
+        self.send("/robot/feedback", RobotFeedback(command.dispatch_id, step, status, message, self.readings()))
+        self.publish_sensors()
+
+    def on_event(self, event: RobotEvent) -> None:
+        try:
+            for arg in event.args:
+                self.task.problem.object(arg)
+        except Exception:
+            self.get_logger().warning(f"rejected event {event.name}: unknown object in {event.args}")
+            return
+        try:
+            self.world = self.info.apply_event(self.world, event.name, event.args)
+        except UnknownEventError as error:
+            self.get_logger().warning(f"rejected event: {error}")
+            return
+        self.get_logger().info(f"exogenous event {event.name} {' '.join(event.args)}")
+        self.publish_sensors()
+
+
+def main() -> None:
+    run_node(SimRobot)
+
+
+if __name__ == "__main__":
+    main()
