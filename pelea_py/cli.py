@@ -130,6 +130,9 @@ def _inject(args: argparse.Namespace) -> int:
             rclpy.spin_once(node, timeout_sec=0.05)
         if publisher.get_subscription_count() < 1:
             return _fail("pelea inject: the simulated robot is not listening on /robot/events; nothing published")
+        settle = time.monotonic() + 0.5  # let every other listener (the run's trace) match too
+        while time.monotonic() < settle:
+            rclpy.spin_once(node, timeout_sec=0.05)
         publisher.publish(String(data=encode(RobotEvent(args.event, list(args.args)), "cli", 1)))
         publisher.wait_for_all_acked(rclpy.duration.Duration(seconds=2))
         print(f"published {args.event} {' '.join(args.args)} to /robot/events")

@@ -8,6 +8,7 @@ wait, then SIGKILL — so no process is ever left behind.
 
 from __future__ import annotations
 
+import ctypes
 import json
 import os
 import signal
@@ -147,7 +148,7 @@ class Launcher:
         command = [sys.executable, "-m", NODES[name], "--ros-args", "--params-file", str(self.params_file)]
         self.processes[name] = subprocess.Popen(
             command, env=self.env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            start_new_session=True,
+            start_new_session=True, preexec_fn=_die_with_parent,
         )
 
     def dead_nodes(self) -> dict[str, int]:
@@ -186,6 +187,15 @@ class Launcher:
         }
         path.write_text(json.dumps(info, indent=2))
         return path
+
+
+def _die_with_parent() -> None:
+    """Linux: a node gets SIGTERM if the launcher dies, even by SIGKILL, so none is left behind."""
+    libc = ctypes.CDLL("libc.so.6", use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+PR_SET_PDEATHSIG = 1
 
 
 def _signal_group(process: subprocess.Popen, sig: int) -> None:

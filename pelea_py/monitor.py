@@ -71,8 +71,12 @@ class Monitor:
             return []
         return describe_differences(self.sensed_part(predicted.facts), self.sensed_part(sensed))
 
-    def sensed(self, sensed: Iterable[GroundAtom]) -> None:
+    def sensed(self, sensed: Iterable[GroundAtom]) -> list[str]:
+        """Take the robot's sensed facts; return how they differ from what was believed."""
+        sensed = frozenset(sensed)
+        differences = describe_differences(self.sensed_part(self.belief.facts), self.sensed_part(sensed))
         self.belief = self.merged(self.belief, sensed)
+        return differences
 
     def interrupt(self) -> None:
         self.belief = interrupt_nominal_flow(self.belief)

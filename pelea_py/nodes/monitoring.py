@@ -137,7 +137,7 @@ class Monitoring(PeleaNode):
         if result.status == "succeeded":
             differences = self.monitor.action_succeeded(result.step.name, result.step.args, sensed)
         elif sensed is not None:
-            self.monitor.sensed(sensed)
+            differences = self.monitor.sensed(sensed)
         if self.awaiting is None or result.dispatch_id != self.awaiting[0]:
             # A result that arrives after its time-out still changed the world.
             if self.phase == "planning" and self.pending_events:
@@ -154,7 +154,8 @@ class Monitoring(PeleaNode):
             self.react_to_events(differences)
             return
         if result.status != "succeeded":
-            self.replan(f"{step.text()} {result.status}: {result.message}")
+            detail = f"; sensed {' '.join(differences)}" if differences else ""
+            self.replan(f"{step.text()} {result.status}: {result.message}{detail}")
             return
         verdict = self.monitor.remaining_plan_holds([(s.name, s.args) for s in self.plan.steps[result.index + 1 :]])
         if verdict.keep_plan:

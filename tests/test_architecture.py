@@ -1,0 +1,168 @@
+"""The six nodes as real processes over real DDS topics, driven through the ``pelea`` CLI."""
+
+from __future__ import annotations
+
+import signal
+import time
+
+import pytest
+
+from compiler import compile_file
+from compiler.output import write_outputs
+from tests.conftest import IPC, model_path
+from tests.system import Session, alive
+
+
+@pytest.fixture()
+def run(tmp_path):
+    sessions: list[Session] = []
+
+    def start(*args: str) -> Session:
+        session = Session(tmp_path / f"s{len(sessions)}", list(args))
+        sessions.append(session)
+        return session
+
+    yield start
+    for session in sessions:
+        session.close()
+
+
+def _index_of(names: list[str], name: str, start: int = 0) -> int:
+    return names.index(name, start)
+
+
+def test_nominal_session_performs_every_plan_action_once_in_order(run):
+    session = run("rehabilitation", "--timeout", "120")
+    assert session.wait() == 0, session.output()
+    (plan,) = session.plans()
+    planned = [s["name"] for s in plan["steps"]]
+    assert session.dispatched() == planned
+    results = session.bodies("/pelea/action_result")
+    assert [r["step"]["name"] for r in results] == planned
+    assert {r["status"] for r in results} == {"succeeded"}
+    assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+    output = session.output()
+    assert f"by {plan['engine']} in" in output and "GOAL REACHED" in output
+
+
+@pytest.mark.parametrize(
+    ("slow_action", "island", "restoration_action"),
+    [("go-to-training-area", 1, "greet-patient"), ("correct-pose", 2, "execute-pose")],
+)
+def test_patient_left_injected_from_the_cli_is_recovered(run, slow_action, island, restoration_action):
+    session = run("rehabilitation", "--timeout", "120", "--set", f"sim_robot.delay_once={slow_action}=5")
+    session.wait_for_dispatch(slow_action)
+    injected = session.cli("inject", "patient-left", "p1")
+    assert injected.returncode == 0, injected.stderr
+    assert session.wait() == 0, session.output()
+
+    statuses = [s["message"] for s in session.bodies("/pelea/status") if s["phase"] == "planning"]
+    assert any("exogenous event (patient-left p1)" in m and "+(patient-left p1)" in m for m in statuses)
+    first, recovery = session.plans()[0], session.plans()[-1]
+    names = [s["name"] for s in recovery["steps"]]
+    assert names[:3] == ["search-patient", f"restore-island-{island}", restoration_action]
+    dispatched = session.dispatched()
+    at = _index_of(dispatched, "search-patient")
+    assert dispatched[at : at + 3] == names[:3]
+    assert len(session.plans()) == 2 and first["plan_id"] < recovery["plan_id"]
+    assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+
+
+def _compiled_blocks_game(tmp_path):
+    out = tmp_path / "blocks-game"
+    write_outputs(out, compile_file(model_path("blocks-game")).files)
+    return out / "domain.pddl", out / "problem.pddl"
+
+
+@pytest.mark.parametrize(
+    "pair",
+    [
+        ("gripper/domain.pddl", "gripper/prob01.pddl"),
+        ("logistics00/domain.pddl", "logistics00/probLOGISTICS-4-0.pddl"),
+        ("blocks/domain.pddl", "blocks/probBLOCKS-4-0.pddl"),
+        "blocks-game",
+    ],
+    ids=["gripper", "logistics", "blocks", "blocks-game"],
+)
+def test_any_pddl_pair_runs_with_the_identity_catalogue(run, tmp_path, pair):
+    domain, problem = _compiled_blocks_game(tmp_path) if pair == "blocks-game" else (IPC / pair[0], IPC / pair[1])
+    session = run("--domain", str(domain), "--problem", str(problem), "--timeout", "120",
+                  "--set", "sim_robot.command_duration=0.0")
+    assert session.wait() == 0, session.output()
+    (plan,) = session.plans()
+    assert session.dispatched() == [s["name"] for s in plan["steps"]]
+    assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+
+
+def test_a_failed_command_leads_to_a_replan_and_still_the_goal(run):
+    session = run("rehabilitation", "--timeout", "120", "--set", "sim_robot.fail_once=correct-pose")
+    assert session.wait() == 0, session.output()
+    failed = [r for r in session.bodies("/pelea/action_result") if r["status"] == "failed"]
+    assert [r["step"]["name"] for r in failed] == ["correct-pose"]
+    replans = [s["message"] for s in session.bodies("/pelea/status") if s["phase"] == "planning" and s["replans"]]
+    assert any("(correct-pose nao e1 p1) failed" in m for m in replans)
+    assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+
+
+def test_an_action_time_out_leads_to_a_replan_and_still_the_goal(run):
+    session = run("rehabilitation", "--timeout", "120", "--set", "execution.action_timeout=1.5",
+                  "--set", "sim_robot.delay_once=identify-patient=3")
+    assert session.wait() == 0, session.output()
+    timed_out = [r for r in session.bodies("/pelea/action_result") if r["status"] == "timeout"]
+    assert [r["step"]["name"] for r in timed_out] == ["identify-patient"]
+    assert any("timeout" in s["message"] for s in session.bodies("/pelea/status") if s["phase"] == "planning")
+    assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+
+
+def test_an_unreachable_goal_ends_with_no_plan_and_leaves_no_process(run):
+    session = run("--domain", str(IPC / "gripper" / "domain.pddl"), "--problem", str(IPC.parent / "unreachable-gripper.pddl"),
+                  "--timeout", "120")
+    session.wait_for(lambda: session.node_pids(), 30, "the nodes to start")
+    pids = session.node_pids()
+    assert session.wait() == 1
+    assert "FINISHED: no-plan" in session.output()
+    assert not [name for name, pid in pids.items() if alive(pid)]
+
+
+def test_ctrl_c_stops_every_node_within_two_seconds(run):
+    session = run("rehabilitation", "--timeout", "120", "--set", "sim_robot.delay_once=greet-patient=30")
+    session.wait_for_dispatch("greet-patient")
+    pids = session.node_pids()
+    assert len(pids) == 6
+    started = time.monotonic()
+    session.process.send_signal(signal.SIGINT)
+    assert session.wait(timeout=10) == 130
+    stopped = time.monotonic() - started
+    assert not [name for name, pid in pids.items() if alive(pid)]
+    assert stopped < 2.5, f"took {stopped:.2f} s"
+    assert not (session.runs / "current-run.json").exists()
+
+
+def test_inject_rejects_bad_events_and_status_and_echo_show_the_session(run):
+    session = run("rehabilitation", "--timeout", "120", "--set", "sim_robot.delay_once=greet-patient=6")
+    session.wait_for_dispatch("greet-patient")
+    unknown = session.cli("inject", "patient-fell", "p1")
+    assert unknown.returncode == 2
+    assert "unknown event 'patient-fell' for use case 'rehabilitation' (events: patient-left); nothing published" in unknown.stderr
+    arity = session.cli("inject", "patient-left")
+    assert arity.returncode == 2 and "takes 1 argument(s) (p), got 0" in arity.stderr
+    stranger = session.cli("inject", "patient-left", "bob")
+    assert stranger.returncode == 2 and "'bob' is not an object" in stranger.stderr
+
+    status = session.cli("status")
+    assert status.returncode == 0 and "phase=executing" in status.stdout and "next: (greet-patient nao p1)" in status.stdout
+    echo = session.cli("echo", "/robot/sensors", "--count", "1", "--timeout", "10")
+    assert echo.returncode == 0 and "person-tracker/in-zone" in echo.stdout
+
+    assert session.wait() == 0, session.output()
+    assert session.bodies("/robot/events") == []
+
+
+def test_inject_without_a_running_session_says_so(tmp_path):
+    from tests.system import session_env
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-m", "pelea_py.cli", "inject", "patient-left", "p1"],
+                            env=session_env(tmp_path / "runs", 1), capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and "no running session found" in result.stderr
