@@ -19,7 +19,8 @@ $(STAMP): pyproject.toml | $(PY)
 setup: $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/pelea compile scenarios/rehabilitation/model.xml -o out/rehabilitation
+	$(VENV)/bin/pelea run rehabilitation --set sim_robot.command_duration=0.3 \
+	    --inject-after correct-pose "patient-left p1"
 
 test: $(STAMP)
 	$(PY) -m pytest
