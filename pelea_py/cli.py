@@ -125,20 +125,30 @@ def _inject(args: argparse.Namespace) -> int:
     try:
         node = rclpy.create_node("pelea_inject")
         publisher = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
-        deadline = time.monotonic() + 5.0
-        while publisher.get_subscription_count() < 1 and time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.05)
-        if publisher.get_subscription_count() < 1:
+        if not _wait_for_robot(rclpy, node, publisher, "/robot/events", timeout=10.0):
             return _fail("pelea inject: the simulated robot is not listening on /robot/events; nothing published")
-        settle = time.monotonic() + 0.5  # let every other listener (the run's trace) match too
-        while time.monotonic() < settle:
-            rclpy.spin_once(node, timeout_sec=0.05)
         publisher.publish(String(data=encode(RobotEvent(args.event, list(args.args)), "cli", 1)))
         publisher.wait_for_all_acked(rclpy.duration.Duration(seconds=2))
         print(f"published {args.event} {' '.join(args.args)} to /robot/events")
         return 0
     finally:
         rclpy.try_shutdown()
+
+
+def _wait_for_robot(rclpy, node, publisher, topic: str, timeout: float) -> bool:
+    """Until sim_robot, and every other listener discovery knows of, is matched to ``publisher``.
+
+    Events are not latched (a restarted robot must not replay an old one), so a
+    message sent before the robot matched would be lost.
+    """
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.05)
+        listeners = node.get_subscriptions_info_by_topic(topic)
+        robot_listens = any(info.node_name == "sim_robot" for info in listeners)
+        if robot_listens and publisher.get_subscription_count() >= len(listeners):
+            return True
+    return False
 
 
 def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, show) -> int:

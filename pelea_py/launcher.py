@@ -148,7 +148,7 @@ class Launcher:
         command = [sys.executable, "-m", NODES[name], "--ros-args", "--params-file", str(self.params_file)]
         self.processes[name] = subprocess.Popen(
             command, env=self.env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            start_new_session=True, preexec_fn=_die_with_parent,
+            start_new_session=True, preexec_fn=die_with_parent,
         )
 
     def dead_nodes(self) -> dict[str, int]:
@@ -189,7 +189,7 @@ class Launcher:
         return path
 
 
-def _die_with_parent() -> None:
+def die_with_parent() -> None:
     """Linux: a node gets SIGTERM if the launcher dies, even by SIGKILL, so none is left behind."""
     libc = ctypes.CDLL("libc.so.6", use_errno=True)
     libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)

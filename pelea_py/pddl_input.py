@@ -19,6 +19,7 @@ import pddl
 from pddl.core import Domain
 from pddl.formatter import domain_to_string
 from pddl.logic import Predicate, Variable
+from unified_planning.environment import Environment
 from unified_planning.io import PDDLReader
 from unified_planning.model import Problem
 
@@ -29,13 +30,16 @@ class PddlInputError(Exception):
     """A domain or problem file that cannot be loaded, with where and why."""
 
 
-def load_task(domain: str | Path, problem: str | Path) -> Task:
-    """Read a domain/problem pair into a :class:`Task`, repairing known benign quirks."""
+def load_task(domain: str | Path, problem: str | Path, environment: Environment | None = None) -> Task:
+    """Read a domain/problem pair into a :class:`Task`, repairing known benign quirks.
+
+    ``environment``: a separate UP environment, for a task used from another thread.
+    """
     for path in (domain, problem):
         if not Path(path).is_file():
             raise PddlInputError(f"{path}:1: no such file")
     try:
-        return Task(_read(domain, problem))
+        return Task(_read(domain, problem, environment))
     except Exception as first:  # UP raises SyntaxError, UPException and others
         repaired = _distinct_declaration_parameters(domain)
         if repaired is None:
@@ -44,13 +48,13 @@ def load_task(domain: str | Path, problem: str | Path) -> Task:
             fixed = Path(folder) / "domain.pddl"
             fixed.write_text(repaired, encoding="utf-8")
             try:
-                return Task(_read(fixed, problem))
+                return Task(_read(fixed, problem, environment))
             except Exception as second:
                 raise PddlInputError(_describe(domain, problem, second)) from None
 
 
-def _read(domain: str | Path, problem: str | Path) -> Problem:
-    return PDDLReader().parse_problem(str(domain), str(problem))
+def _read(domain: str | Path, problem: str | Path, environment: Environment | None) -> Problem:
+    return PDDLReader(environment=environment).parse_problem(str(domain), str(problem))
 
 
 def _distinct_declaration_parameters(domain: str | Path) -> str | None:

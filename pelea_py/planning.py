@@ -12,7 +12,6 @@ from dataclasses import dataclass
 from unified_planning.engines import PlanGenerationResultStatus, ValidationResultStatus
 from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
-from unified_planning.shortcuts import OneshotPlanner, PlanValidator
 
 import pelea_py.world  # noqa: F401  (silences UP's credits banner)
 
@@ -49,10 +48,14 @@ def steps_of(plan: SequentialPlan) -> tuple[PlanStep, ...]:
 
 
 def solve(problem: Problem, engine: str | None = None, timeout: float | None = None) -> PlanOutcome:
-    """Plan with ``engine`` (or the one the problem's kind calls for) and validate the plan."""
+    """Plan with ``engine`` (or the one the problem's kind calls for) and validate the plan.
+
+    The engines come from the problem's own UP environment, so a background
+    thread with its own environment can plan beside the main one.
+    """
     name = engine or engine_for(problem)
     started = time.perf_counter()
-    with OneshotPlanner(name=name) as planner:
+    with problem.environment.factory.OneshotPlanner(name=name) as planner:
         result = planner.solve(problem, timeout=timeout)
     seconds = time.perf_counter() - started
     if result.status not in SOLVED or result.plan is None:
@@ -63,7 +66,7 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
 
 
 def is_valid(problem: Problem, plan: SequentialPlan) -> bool:
-    with PlanValidator(problem_kind=problem.kind, plan_kind=plan.kind) as validator:
+    with problem.environment.factory.PlanValidator(problem_kind=problem.kind, plan_kind=plan.kind) as validator:
         return validator.validate(problem, plan).status is ValidationResultStatus.VALID
 
 

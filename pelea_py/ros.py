@@ -28,14 +28,15 @@ from pelea_py.messages import TOPICS, MessageError, decode, encode
 RELIABLE_QUEUE = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=100
 )
-#: The plan and the status are state, not events: a late or restarted node gets the latest.
+#: The plan, the status and the pending replan request are state, not events: a late or
+#: restarted node gets the latest one (a request sent before decision support is up is not lost).
 LATCHED = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
     history=HistoryPolicy.KEEP_LAST,
     depth=1,
 )
-LATCHED_TOPICS = frozenset({"/pelea/plan", "/pelea/status"})
+LATCHED_TOPICS = frozenset({"/pelea/plan", "/pelea/status", "/pelea/replan_request"})
 
 
 def qos_for(topic: str) -> QoSProfile:

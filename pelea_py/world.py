@@ -13,6 +13,7 @@ from collections.abc import Iterable
 from fractions import Fraction
 from pathlib import Path
 
+from unified_planning.environment import Environment
 from unified_planning.shortcuts import get_environment
 from unified_planning.engines.compilers.grounder import GrounderHelper
 from unified_planning.engines.sequential_simulator import UPSequentialSimulator
@@ -55,8 +56,8 @@ class Task:
         self._simulator = _DynamicWorldSimulator(problem)
 
     @classmethod
-    def from_files(cls, domain: str | Path, problem: str | Path) -> Task:
-        return cls(PDDLReader().parse_problem(str(domain), str(problem)))
+    def from_files(cls, domain: str | Path, problem: str | Path, environment: Environment | None = None) -> Task:
+        return cls(PDDLReader(environment=environment).parse_problem(str(domain), str(problem)))
 
     def is_fact(self, atom: GroundAtom) -> bool:
         fluent = self._fluents.get(atom)
@@ -106,6 +107,18 @@ class Task:
         if successor is None:
             return None
         return self._from_up({f: successor.get_value(f) for f in self._fluents.values()})
+
+    def reaches_goals(self, state: WorldState, steps: Iterable[tuple[str, Iterable[str]]]) -> bool:
+        """Whether ``steps`` apply one after the other from ``state`` and end where the goals hold."""
+        current = self._up_state(state)
+        for name, args in steps:
+            try:
+                current = self._simulator.apply(current, self.action_instance(name, args))
+            except Exception:  # an unknown action or object: not a plan for this task
+                return False
+            if current is None:
+                return False
+        return self._simulator.is_goal(current)
 
     def goals_hold(self, state: WorldState) -> bool:
         return self._simulator.is_goal(self._up_state(state))

@@ -109,7 +109,8 @@ def test_an_action_time_out_leads_to_a_replan_and_still_the_goal(run):
                   "--set", "sim_robot.delay_once=identify-patient=3")
     assert session.wait() == 0, session.output()
     timed_out = [r for r in session.bodies("/pelea/action_result") if r["status"] == "timeout"]
-    assert [r["step"]["name"] for r in timed_out] == ["identify-patient"]
+    # the robot is still busy with the slow run, so a fast re-dispatch may time out once more
+    assert timed_out and {r["step"]["name"] for r in timed_out} == {"identify-patient"}
     assert any("timeout" in s["message"] for s in session.bodies("/pelea/status") if s["phase"] == "planning")
     assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
 

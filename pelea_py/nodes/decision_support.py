@@ -1,11 +1,16 @@
-"""DECISION SUPPORT: plans from the state monitoring sends, through unified-planning."""
+"""DECISION SUPPORT: plans from the state monitoring sends, through unified-planning.
+
+The warm path (:mod:`pelea_py.replanner`) answers first when it can; the plan
+message names the path that served (``plan-library``, ``fast-downward-warm``
+or the UP engine) and the time it took.
+"""
 
 from __future__ import annotations
 
 from pelea_py.messages import Plan, ReplanRequest, Step, state_of
-from pelea_py.pddl_input import load_task
-from pelea_py.planning import solve
+from pelea_py.replanner import Replanner
 from pelea_py.ros import PeleaNode, run_node
+from pelea_py.usecase import UseCaseInfo
 
 
 class DecisionSupport(PeleaNode):
@@ -13,19 +18,24 @@ class DecisionSupport(PeleaNode):
 
     def __init__(self) -> None:
         super().__init__("decision_support")
-        self.task = load_task(self.param("domain", ""), self.param("problem", ""))
         engine = self.param("planner", "auto")
-        self.engine = None if engine == "auto" else engine
-        self.timeout = float(self.param("planner_timeout", 60.0))
+        usecase = self.param("usecase", "")
+        self.replanner = Replanner(
+            self.param("domain", ""),
+            self.param("problem", ""),
+            UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"),
+            engine=None if engine == "auto" else engine,
+            timeout=float(self.param("planner_timeout", 60.0)),
+            warm=bool(self.param("warm_path", True)),
+        )
         self.listen("/pelea/replan_request", self.on_request)
-        self.get_logger().info(f"ready: planner {engine}")
+        self.get_logger().info(f"ready: planner {engine}, warm path {self.replanner.warm}")
 
     def on_request(self, request: ReplanRequest) -> None:
-        problem = self.task.problem_from(state_of(request.state))
         try:
-            outcome = solve(problem, engine=self.engine, timeout=self.timeout)
+            outcome = self.replanner.plan(state_of(request.state))
         except Exception as error:  # a planner crash is an outcome, not the end of the node
-            self.answer(request, "error", [], self.engine or "auto", 0.0, f"planner failed: {error}")
+            self.answer(request, "error", [], self.replanner.engine or "auto", 0.0, f"planner failed: {error}")
             return
         if outcome.steps is None:
             self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"planner says {outcome.status}")
@@ -36,7 +46,7 @@ class DecisionSupport(PeleaNode):
     def answer(self, request, status, steps, engine, seconds, message) -> None:
         # One plan per request, numbered after it, so a restarted node never reuses an id.
         plan = Plan(request.request_id, request.request_id, status, steps, engine, seconds, message)
-        self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps in {seconds:.3f} s")
+        self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
         self.send("/pelea/plan", plan)
 
 

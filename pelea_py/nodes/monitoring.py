@@ -70,8 +70,8 @@ class Monitoring(PeleaNode):
             self.replan("no action result arrived")
 
     def peers_ready(self) -> bool:
-        matched = self.subscribers_of("/pelea/replan_request") >= 1 and self.subscribers_of("/pelea/status") >= 1
-        return matched and (self.sensed_once or time.monotonic() - self.started > self.startup_wait)
+        """Requests and status are latched, so only the robot's first sensing is worth waiting for."""
+        return self.sensed_once or time.monotonic() - self.started > self.startup_wait
 
     def publish_status(self, outcome: str = "", message: str = "") -> None:
         plan_id = self.plan.plan_id if self.plan else 0
@@ -156,6 +156,9 @@ class Monitoring(PeleaNode):
         if result.status != "succeeded":
             detail = f"; sensed {' '.join(differences)}" if differences else ""
             self.replan(f"{step.text()} {result.status}: {result.message}{detail}")
+            return
+        if not differences:  # the world is as predicted: the rest of a valid plan is still valid
+            self.authorize(result.index + 1)
             return
         verdict = self.monitor.remaining_plan_holds([(s.name, s.args) for s in self.plan.steps[result.index + 1 :]])
         if verdict.keep_plan:

@@ -1,0 +1,183 @@
+"""The warm planning path: answers in milliseconds, always with a plan valid for the state.
+
+Through ``OneshotPlanner`` a replan costs a planner process start-up and a
+fresh translation each time (~0.2 s for Fast Downward, ~0.4 s for ENHSP). Two
+real-planner techniques avoid that, and neither is a planner of its own:
+
+* :class:`PlanLibrary` keeps plans the real planners produced, keyed by the
+  exact state they start from: every suffix of every plan, and recovery plans
+  computed ahead for each exogenous event the use case defines, from every
+  state the current plan passes through. A hit is simulated from the actual
+  state with unified-planning's simulator before it is used.
+* :class:`WarmFastDownward` translates the task once, in-process, with Fast
+  Downward's own translator, and per replan only writes the new initial state
+  into the translated task and runs Fast Downward's search binary on it.
+
+When neither can serve — a state the translated task cannot express, a
+numeric task, a search that finds nothing — the caller falls back to the plain
+``OneshotPlanner`` call.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import re
+import subprocess
+import tempfile
+import threading
+from importlib import resources
+from pathlib import Path
+
+from pelea_py.planning import PlanStep
+from pelea_py.state import GroundAtom, WorldState
+from pelea_py.world import Task
+
+StateKey = tuple[frozenset[GroundAtom], tuple[tuple[GroundAtom, float], ...]]
+
+
+def state_key(state: WorldState) -> StateKey:
+    return state.facts, tuple(sorted(state.values.items()))
+
+
+class PlanLibrary:
+    """Plans by the state they start from; a lookup returns only a plan that checks out."""
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+        self._plans: dict[StateKey, tuple[PlanStep, ...]] = {}
+        self._lock = threading.Lock()
+
+    def __len__(self) -> int:
+        return len(self._plans)
+
+    def add_with_suffixes(self, state: WorldState, steps: tuple[PlanStep, ...]) -> None:
+        """Store the plan for ``state`` and each remaining suffix for the states it passes through."""
+        self.add_entries(suffix_entries(self.task, state, steps))
+
+    def add_entries(self, entries: list[tuple[WorldState, tuple[PlanStep, ...]]]) -> None:
+        """Store plans computed elsewhere (they are checked again at lookup)."""
+        with self._lock:
+            for state, steps in entries:
+                self._plans.setdefault(state_key(state), steps)
+
+    def knows(self, state: WorldState) -> bool:
+        return state_key(state) in self._plans
+
+    def lookup(self, state: WorldState) -> tuple[PlanStep, ...] | None:
+        with self._lock:
+            candidate = self._plans.get(state_key(state))
+        if candidate is not None and self.task.reaches_goals(state, candidate):
+            return candidate
+        return None
+
+
+def suffix_entries(task: Task, state: WorldState, steps: tuple[PlanStep, ...]) -> list[tuple[WorldState, tuple[PlanStep, ...]]]:
+    """``(state, plan)`` and ``(state after k steps, the rest)`` for every k; empty if it is no plan."""
+    entries = []
+    for index in range(len(steps) + 1):
+        entries.append((state, tuple(steps[index:])))
+        if index < len(steps):
+            state = task.apply(state, *steps[index])
+            if state is None:
+                return []
+    return entries
+
+
+def _downward_binary() -> Path:
+    return Path(str(resources.files("up_fast_downward") / "downward" / "builds" / "release" / "bin" / "downward"))
+
+
+#: Fast Downward's "lama-first" configuration, the one UP's fast-downward engine runs.
+LAMA_FIRST = (
+    "let(hlm, eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"
+    "cost_type=one),let(hff, eval_modify_costs(ff(),cost_type=one),"
+    "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))"
+)
+
+_ATOM = re.compile(r"^(Negated)?Atom ([^(]+)\((.*)\)$")
+_STEP = re.compile(r"^\((.*)\)$")
+
+
+def _atom_of(value_name: str) -> tuple[bool, GroundAtom] | None:
+    match = _ATOM.match(value_name)
+    if match is None:
+        return None
+    args = tuple(a.strip() for a in match.group(3).split(",") if a.strip())
+    return match.group(1) is None, (match.group(2), *args)
+
+
+class WarmFastDownward:
+    """Fast Downward with the translation done once per session and only the search per replan."""
+
+    def __init__(self, domain: str | Path, problem: str | Path, initial: WorldState, search_timeout: float = 30.0) -> None:
+        from fast_downward.translate import normalize, options, pddl_parser
+        from fast_downward.translate.main import pddl_to_sas
+
+        self.search_timeout = search_timeout
+        with contextlib.redirect_stdout(io.StringIO()):
+            options.set_options([str(domain), str(problem)])
+            task = pddl_parser.open(domain_filename=str(domain), problem_filename=str(problem))
+            normalize.normalize(task)
+            self.sas = pddl_to_sas(task)
+        self.binary = _downward_binary()
+        self.values: list[dict[GroundAtom, int]] = []  # per variable: atom -> value meaning "it holds"
+        self.defaults: list[int] = []  # per variable: the value when none of its atoms holds
+        represented: set[GroundAtom] = set()
+        for names in self.sas.variables.value_names:
+            holds, default = {}, None
+            for value, name in enumerate(names):
+                parsed = _atom_of(name)
+                if parsed is None or not parsed[0]:
+                    default = value
+                else:
+                    holds[parsed[1]] = value
+            represented |= set(holds)
+            self.values.append(holds)
+            self.defaults.append(default)
+        self.represented = frozenset(represented)
+        # Atoms the translator folded away as constants: true initially and never changed.
+        self.fixed = frozenset(a for a in initial.facts if a not in self.represented)
+
+    def initial_values(self, state: WorldState) -> list[int] | None:
+        """The translated task's initial state for ``state``, or None if it cannot express it."""
+        outside = frozenset(a for a in state.facts if a not in self.represented)
+        if outside != self.fixed:
+            return None  # a fact the translation took as constant (or unreachable) changed
+        values = []
+        for holds, default in zip(self.values, self.defaults):
+            true = [v for atom, v in holds.items() if atom in state.facts]
+            if len(true) > 1 or (not true and default is None):
+                return None  # the state breaks an invariant the translator relied on
+            values.append(true[0] if true else default)
+        return values
+
+    def plan(self, state: WorldState) -> tuple[PlanStep, ...] | None:
+        values = self.initial_values(state)
+        if values is None:
+            return None
+        self.sas.init.values = values
+        text = io.StringIO()
+        self.sas.output(text)
+        with tempfile.TemporaryDirectory(prefix="pelea-fd-") as folder:
+            plan_file = Path(folder) / "plan"
+            try:
+                subprocess.run(
+                    [str(self.binary), "--search", LAMA_FIRST, "--internal-plan-file", str(plan_file)],
+                    input=text.getvalue(), capture_output=True, text=True, timeout=self.search_timeout, cwd=folder,
+                )
+            except subprocess.TimeoutExpired:
+                return None
+            if not plan_file.is_file():
+                return None
+            return _read_plan(plan_file.read_text())
+
+
+def _read_plan(text: str) -> tuple[PlanStep, ...]:
+    steps = []
+    for line in text.splitlines():
+        match = _STEP.match(line.strip())
+        if match:
+            name, *args = match.group(1).split()
+            steps.append((name, tuple(args)))
+    return tuple(steps)
