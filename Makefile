@@ -25,6 +25,9 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest
 
+bench: $(STAMP)
+	$(PY) -m bench
+
 soak: $(STAMP)
 	$(PY) -m pytest -m soak -o addopts=""
 

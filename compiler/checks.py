@@ -161,7 +161,7 @@ def _check_islands(model: UseCase) -> None:
                 f"restoration point '{island.restoration_point}' of island '{island.name}' must be a state "
                 "inside that island",
             )
-        if not any(a.source == island.restoration_point for a in model.actions):
+        if not model.actions_from(island.restoration_point):
             _fail(island.where, f"no action leaves restoration point '{island.restoration_point}'; add one")
 
 
@@ -174,8 +174,8 @@ def _check_reachability(model: UseCase) -> None:
     frontier = [model.start]
     while frontier:
         here = frontier.pop()
-        for action in model.actions:
-            if action.source == here and action.target and action.target not in reached:
+        for action in model.actions_from(here):
+            if action.target and action.target not in reached:
                 reached.add(action.target)
                 frontier.append(action.target)
     for state in model.states.values():
@@ -205,7 +205,7 @@ def _check_loops(model: UseCase) -> None:
 def _check_loop_state(model: UseCase, state: str, exit_name: str, where: SourceRef) -> None:
     if state not in model.states:
         _fail(where, f"loop state '{state}' names no state; define it")
-    leaving = [a for a in model.actions if a.source == state]
+    leaving = model.actions_from(state)
     exit_action = model.action(exit_name)
     if exit_action is None or exit_action.source != state or exit_action.target == state:
         _fail(where, f"the loop at state '{state}' has no exit: exit='{exit_name}' must be an action leaving it")

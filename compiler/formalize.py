@@ -229,9 +229,7 @@ class Formalizer:
     def island_additions(self, island: Island) -> list[Atom]:
         """Internal, non-persistent facts the island's actions add (sensed ones are re-sensed)."""
         atoms: list[Atom] = []
-        for action in self.model.actions:
-            if action.island != island.number:
-                continue
+        for action in self.model.actions_in(island.number):
             for fact in action.effects.add:
                 signature = self.model.predicates[fact.predicate]
                 if signature.kind is FactKind.INTERNAL and not signature.persistent:

@@ -9,6 +9,7 @@ point at it. Nothing here knows PDDL; :mod:`compiler.formalize` does.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from enum import Enum
 
 from compiler.errors import SourceRef
@@ -220,8 +221,33 @@ class UseCase:
         """Whether the paper's flags are needed: any island or exogenous event."""
         return bool(self.islands or self.events)
 
+    @cached_property
+    def _actions_by_name(self) -> dict[str, Action]:
+        return {a.name: a for a in reversed(self.actions)}
+
+    @cached_property
+    def _actions_by_source(self) -> dict[str, list[Action]]:
+        by_source: dict[str, list[Action]] = {}
+        for action in self.actions:
+            by_source.setdefault(action.source, []).append(action)
+        return by_source
+
+    @cached_property
+    def _actions_by_island(self) -> dict[int | None, list[Action]]:
+        by_island: dict[int | None, list[Action]] = {}
+        for action in self.actions:
+            by_island.setdefault(action.island, []).append(action)
+        return by_island
+
     def action(self, name: str) -> Action | None:
-        return next((a for a in self.actions if a.name == name), None)
+        """The first action of that name (indexes keep compiling linear in the model's size)."""
+        return self._actions_by_name.get(name)
+
+    def actions_from(self, state: str) -> list[Action]:
+        return self._actions_by_source.get(state, [])
+
+    def actions_in(self, island: int) -> list[Action]:
+        return self._actions_by_island.get(island, [])
 
     def is_subtype(self, child: str | None, ancestor: str | None) -> bool:
         """True when ``child`` is ``ancestor`` or below it (None is ``object``)."""

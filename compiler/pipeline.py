@@ -81,7 +81,7 @@ def _manifest(model: UseCase, target: str) -> str:
             {
                 "number": i.number,
                 "name": i.name,
-                "restoration_point_actions": [a.name for a in model.actions if a.source == i.restoration_point],
+                "restoration_point_actions": [a.name for a in model.actions_from(i.restoration_point)],
                 "restorer": restorer_name(i),
             }
             for i in model.islands

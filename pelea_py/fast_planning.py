@@ -61,6 +61,10 @@ class PlanLibrary:
             for state, steps in entries:
                 self._plans.setdefault(state_key(state), steps)
 
+    def clear(self) -> None:
+        with self._lock:
+            self._plans.clear()
+
     def knows(self, state: WorldState) -> bool:
         return state_key(state) in self._plans
 
@@ -136,6 +140,10 @@ class WarmFastDownward:
             self.values.append(holds)
             self.defaults.append(default)
         self.represented = frozenset(represented)
+        rendered = io.StringIO()
+        self.sas.output(rendered)
+        head, rest = rendered.getvalue().split("begin_state\n", 1)
+        self._text_before_init, self._text_after_init = head + "begin_state\n", "end_state\n" + rest.split("end_state\n", 1)[1]
         # Atoms the translator folded away as constants: true initially and never changed.
         self.fixed = frozenset(a for a in initial.facts if a not in self.represented)
 
@@ -156,15 +164,13 @@ class WarmFastDownward:
         values = self.initial_values(state)
         if values is None:
             return None
-        self.sas.init.values = values
-        text = io.StringIO()
-        self.sas.output(text)
+        text = self._text_before_init + "".join(f"{v}\n" for v in values) + self._text_after_init
         with tempfile.TemporaryDirectory(prefix="pelea-fd-") as folder:
             plan_file = Path(folder) / "plan"
             try:
                 subprocess.run(
                     [str(self.binary), "--search", LAMA_FIRST, "--internal-plan-file", str(plan_file)],
-                    input=text.getvalue(), capture_output=True, text=True, timeout=self.search_timeout, cwd=folder,
+                    input=text, capture_output=True, text=True, timeout=self.search_timeout, cwd=folder,
                 )
             except subprocess.TimeoutExpired:
                 return None

@@ -53,6 +53,7 @@ class Replanner:
         self.library = PlanLibrary(self.task)
         self.warm_fd = self._warm_fast_downward() if warm else None
         self._pending = 0
+        self._unstored: list[tuple[WorldState, tuple[PlanStep, ...]]] = []
         self._pending_lock = threading.Lock()
         self._helper = None
         if warm and anticipate and info.events:
@@ -84,11 +85,18 @@ class Replanner:
         return outcome
 
     def remember(self, state: WorldState, steps: tuple[PlanStep, ...]) -> None:
-        self.library.add_with_suffixes(state, steps)
-        if self._helper is not None:
-            with self._pending_lock:
-                self._pending += 1
-            self._jobs.put((state, steps))
+        """Note a new plan; it is stored by :meth:`flush`, once the answer is out."""
+        self._unstored.append((state, steps))
+
+    def flush(self) -> None:
+        """Store the plans given since the last call, and have the recoveries along them planned ahead."""
+        while self._unstored:
+            state, steps = self._unstored.pop(0)
+            self.library.add_with_suffixes(state, steps)
+            if self._helper is not None:
+                with self._pending_lock:
+                    self._pending += 1
+                self._jobs.put((state, steps))
 
     # -- planning ahead, in a helper process -----------------------------------------------
     def _start_helper(self) -> None:
@@ -115,6 +123,7 @@ class Replanner:
 
     def wait_until_anticipated(self, timeout: float = 300.0) -> bool:
         """For benchmarks and tests: block until planning ahead has caught up."""
+        self.flush()
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             with self._pending_lock:

@@ -62,21 +62,20 @@ class SimRobot(PeleaNode):
 
     def on_command(self, command: RobotCommand) -> None:
         self.queue.append(command)
+        self.work()  # an instantaneous command completes now, not at the next tick
 
     def work(self) -> None:
-        if not self.queue:
-            return
-        now = time.monotonic()
-        head = self.queue[0]
-        if self.busy_until is None:
-            extra = self.delay_once.pop(head.step.name, 0.0)
-            self.busy_until = now + self.duration * max(1, len(head.commands)) + extra
-            return
-        if now < self.busy_until:
-            return
-        self.queue.popleft()
-        self.busy_until = None
-        self.complete(head)
+        while self.queue:
+            now = time.monotonic()
+            head = self.queue[0]
+            if self.busy_until is None:
+                extra = self.delay_once.pop(head.step.name, 0.0)
+                self.busy_until = now + self.duration * max(1, len(head.commands)) + extra
+            if now < self.busy_until:
+                return
+            self.queue.popleft()
+            self.busy_until = None
+            self.complete(head)
 
     def complete(self, command: RobotCommand) -> None:
         step = command.step

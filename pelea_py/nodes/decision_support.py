@@ -42,6 +42,7 @@ class DecisionSupport(PeleaNode):
             return
         steps = [Step(name, list(args)) for name, args in outcome.steps]
         self.answer(request, "solved", steps, outcome.engine, outcome.seconds, request.reason)
+        self.replanner.flush()  # after the answer is out: storing plans costs the robot nothing then
 
     def answer(self, request, status, steps, engine, seconds, message) -> None:
         # One plan per request, numbered after it, so a restarted node never reuses an id.

@@ -1,0 +1,71 @@
+"""``make bench``: every benchmark in one process and one run; JSON and a Markdown table out."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+from bench import architecture, compile_growth, replan
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def machine() -> dict:
+    cpu = "unknown"
+    try:
+        cpu = next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                   if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "system": platform.platform()}
+
+
+def main() -> int:
+    quick = "--quick" in sys.argv
+    results = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S")}
+    results["replan"] = replan.run(repetitions=5 if quick else 20)
+    results["compile"] = compile_growth.run(repetitions=1 if quick else 3)
+    results["architecture"] = architecture.run(repetitions=10 if quick else 30)
+    out = ROOT / "bench" / "results"
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"bench-{time.strftime('%Y%m%d-%H%M%S')}.json"
+    path.write_text(json.dumps(results, indent=2))
+    (ROOT / "docs" / "performance.md").write_text(report(results))
+    print(f"results: {path}; table: docs/performance.md")
+    return 0
+
+
+def report(results: dict) -> str:
+    m = results["machine"]
+    lines = ["# Performance", "",
+             f"Measured by `make bench` on {results['date']}: {m['cpu']}, {m['cores']} cores, Python {m['python']}.",
+             "All figures of one table come from the same run. Raw numbers: `bench/results/`.", "",
+             "## Replan latency (state in → plan out)", "",
+             "| case | warm path p50 / p90 (ms) | served by | OneshotPlanner p50 / p90 (ms) | engine | speed-up (p50) |",
+             "|---|---|---|---|---|---|"]
+    for r in results["replan"]:
+        f, o = r["fast_path"], r["oneshot"]
+        lines.append(f"| {r['case']} | {f['median_ms']:.2f} / {f['p90_ms']:.2f} | {f['served_by']} | "
+                     f"{o['median_ms']:.1f} / {o['p90_ms']:.1f} | {o['engine']} | {r['speedup_median']}× |")
+    a = results["architecture"]
+    reaction, overhead = a["reaction"], a["overhead"]
+    lines += ["", "## Across the node processes", "",
+              "| measure | p50 | p90 | n |", "|---|---|---|---|",
+              f"| event on `/robot/events` → corrective action on `/robot/command` | {reaction['median_ms']} ms | "
+              f"{reaction['p90_ms']} ms | {reaction['n']} |",
+              f"| architecture overhead per action (robot time zero) | {overhead['median_ms_per_action']} ms | "
+              f"{overhead['p90_ms_per_action']} ms | {overhead['actions']} |",
+              "", f"Recovery plans served by: {reaction['plans_served_by']}.",
+              "", "## Compile time against model size", "",
+              "| states | compile (s) | µs per state |", "|---|---|---|"]
+    for c in results["compile"]:
+        lines.append(f"| {c['states']} | {c['median_s']:.4f} | {c['us_per_state']} |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,122 @@
+"""Replan latency, state in -> plan out: the warm path against the plain OneshotPlanner call.
+
+Both are measured in the same run, on the same states. Rehabilitation states are
+the paper's case (the patient leaves in island 1 or island 2): the warm path
+serves them from recovery plans computed ahead. Blocks-game and IPC states are
+mid-plan states perturbed by one random applicable action nobody planned (an
+exogenous change the library cannot know): the warm path serves them with the
+translated-once Fast Downward, its library cleared before each repetition.
+"""
+
+from __future__ import annotations
+
+import random
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from compiler import compile_file
+from compiler.output import write_outputs
+from pelea_py.planning import solve
+from pelea_py.replanner import Replanner
+from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
+
+ROOT = Path(__file__).resolve().parents[1]
+IPC = ROOT / "tests" / "fixtures" / "ipc"
+LOGISTICS = ["4-0", "6-2", "8-0", "10-0", "12-0"]
+BLOCKS = ["4-0", "6-0", "8-0", "10-0", "12-0"]
+
+
+def summary(samples: list[float]) -> dict:
+    ordered = sorted(samples)
+    return {
+        "n": len(samples),
+        "median_ms": round(statistics.median(ordered) * 1000, 3),
+        "p90_ms": round(ordered[min(len(ordered) - 1, int(0.9 * len(ordered)))] * 1000, 3),
+    }
+
+
+def _time(function, repetitions: int, before=None) -> tuple[list[float], object]:
+    samples, result = [], None
+    for _ in range(repetitions):
+        if before:
+            before()
+        started = time.perf_counter()
+        result = function()
+        samples.append(time.perf_counter() - started)
+    return samples, result
+
+
+def _compiled(name: str, target: str, folder: Path) -> Path:
+    out = folder / f"{name}-{target}"
+    write_outputs(out, compile_file(ROOT / "scenarios" / name / "model.xml", target=target).files)
+    return out
+
+
+def _after(replanner: Replanner, steps, count: int):
+    state = replanner.task.initial_state()
+    for name, args in steps[:count]:
+        state = replanner.task.apply(state, name, args)
+    return state
+
+
+def _perturbed(replanner: Replanner, steps, seed: int):
+    """Half-way through the plan, one applicable action happens that the plan did not ask for."""
+    half = len(steps) // 2
+    state = _after(replanner, steps, half)
+    simulator = replanner.task._simulator
+    up_state = replanner.task._up_state(state)
+    options = [(a.name, tuple(str(p) for p in params)) for a, params in simulator.get_applicable_actions(up_state)]
+    options = [o for o in options if half >= len(steps) or o != steps[half]]
+    name, args = random.Random(seed).choice(sorted(options))
+    return replanner.task.apply(state, name, args)
+
+
+def _case(label: str, replanner: Replanner, state, repetitions: int, clear_library: bool) -> dict:
+    before = replanner.library.clear if clear_library else None
+    fast_samples, fast = _time(lambda: replanner.plan(state), repetitions, before)
+    replanner.flush()
+    plain_samples, plain = _time(lambda: solve(replanner.task.problem_from(state)), repetitions)
+    fast_summary, plain_summary = summary(fast_samples), summary(plain_samples)
+    return {
+        "case": label,
+        "fast_path": {**fast_summary, "served_by": fast.engine, "plan_length": len(fast.steps or ())},
+        "oneshot": {**plain_summary, "engine": plain.engine, "plan_length": len(plain.steps or ())},
+        "speedup_median": round(plain_summary["median_ms"] / fast_summary["median_ms"], 1),
+    }
+
+
+def run(repetitions: int = 20, echo=print) -> list[dict]:
+    results = []
+    with tempfile.TemporaryDirectory(prefix="pelea-bench-") as tmp:
+        folder = Path(tmp)
+        for target in ("numeric", "classical"):
+            out = _compiled("rehabilitation", target, folder)
+            info = UseCaseInfo.load(out / "usecase.yaml")
+            replanner = Replanner(out / "domain.pddl", out / "problem.pddl", info)
+            nominal = replanner.plan(replanner.task.initial_state())
+            replanner.wait_until_anticipated()
+            for island, executed in ((1, 3), (2, 9)):
+                state = interrupt_nominal_flow(info.apply_event(_after(replanner, nominal.steps, executed), "patient-left", ["p1"]))
+                results.append(_case(f"rehabilitation {target}, patient left in island {island}", replanner, state, repetitions, False))
+                echo(_line(results[-1]))
+            replanner.close()
+        out = _compiled("blocks-game", "classical", folder)
+        pairs = [("blocks-game (perturbed)", out / "domain.pddl", out / "problem.pddl")]
+        pairs += [(f"IPC logistics {p} (perturbed)", IPC / "logistics00" / "domain.pddl", IPC / "logistics00" / f"probLOGISTICS-{p}.pddl") for p in LOGISTICS]
+        pairs += [(f"IPC blocks {p} (perturbed)", IPC / "blocks" / "domain.pddl", IPC / "blocks" / f"probBLOCKS-{p}.pddl") for p in BLOCKS]
+        for seed, (label, domain, problem) in enumerate(pairs):
+            replanner = Replanner(domain, problem, UseCaseInfo.plain(label))
+            nominal = replanner.plan(replanner.task.initial_state())
+            replanner.flush()
+            state = _perturbed(replanner, nominal.steps, seed)
+            results.append(_case(label, replanner, state, repetitions, True))
+            echo(_line(results[-1]))
+    return results
+
+
+def _line(result: dict) -> str:
+    fast, plain = result["fast_path"], result["oneshot"]
+    return (f"{result['case']:52} fast {fast['median_ms']:8.2f} ms (p90 {fast['p90_ms']:8.2f}, {fast['served_by']}) "
+            f"| oneshot {plain['median_ms']:8.2f} ms | x{result['speedup_median']}")
