@@ -40,6 +40,7 @@ class _Probe:
         self.plans: list[str] = []
         self.finished: float | None = None
         self.on_dispatch = None
+        self.session = ""
         self.events = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         for topic, handler in (("/pelea/action_dispatch", self._dispatch), ("/robot/command", self._command),
                                ("/pelea/plan", self._plan), ("/pelea/status", self._status)):
@@ -65,7 +66,7 @@ class _Probe:
 
     def inject(self) -> float:
         started = time.perf_counter()
-        self.events.publish(self.String(data=encode(RobotEvent("patient-left", ["p1"]), "bench", 1)))
+        self.events.publish(self.String(data=encode(RobotEvent("patient-left", ["p1"]), self.session, 1)))
         return started
 
     def spin_until(self, condition, timeout: float) -> bool:
@@ -82,7 +83,7 @@ def _session(folder: Path, name: str, settings: dict, domain_id: int):
     config.settings = settings
     launcher = Launcher(config, domain_id)
     launcher.start()
-    return launcher
+    return launcher, config.session
 
 
 def run(repetitions: int = 30, domain_id: int = 77, echo=print) -> dict:
@@ -109,7 +110,7 @@ def run(repetitions: int = 30, domain_id: int = 77, echo=print) -> dict:
 
 
 def _overhead(folder: Path, probe: _Probe, domain_id: int, echo) -> dict:
-    launcher = _session(folder, "nominal", {"sim_robot": {"command_duration": 0.0}}, domain_id)
+    launcher, probe.session = _session(folder, "nominal", {"sim_robot": {"command_duration": 0.0}}, domain_id)
     try:
         probe.spin_until(lambda: probe.finished is not None, 180)
     finally:
@@ -126,7 +127,7 @@ def _overhead(folder: Path, probe: _Probe, domain_id: int, echo) -> dict:
 def _reaction(folder: Path, probe: _Probe, domain_id: int, repetitions: int, echo) -> dict:
     # The first action is slow so that decision support can plan the recoveries ahead.
     settings = {"sim_robot": {"command_duration": 0.0, "delay_once": "detect-patient=45"}}
-    launcher = _session(folder, "reaction", settings, domain_id)
+    launcher, probe.session = _session(folder, "reaction", settings, domain_id)
     samples: list[float] = []
     injected: list[float] = []
 

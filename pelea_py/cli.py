@@ -127,7 +127,7 @@ def _inject(args: argparse.Namespace) -> int:
         publisher = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         if not _wait_for_robot(rclpy, node, publisher, "/robot/events", timeout=10.0):
             return _fail("pelea inject: the simulated robot is not listening on /robot/events; nothing published")
-        publisher.publish(String(data=encode(RobotEvent(args.event, list(args.args)), "cli", 1)))
+        publisher.publish(String(data=encode(RobotEvent(args.event, list(args.args)), run["session"], 1)))
         publisher.wait_for_all_acked(rclpy.duration.Duration(seconds=2))
         print(f"published {args.event} {' '.join(args.args)} to /robot/events")
         return 0

@@ -57,8 +57,13 @@ class RunConfig:
     low_to_high: Path | None = None
     settings: dict[str, dict] = field(default_factory=dict)
 
+    @property
+    def session(self) -> str:
+        """The run's session id: every node takes only messages that carry it."""
+        return self.run_dir.name
+
     def parameters(self) -> dict:
-        common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.run_dir.name}
+        common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.session}
         if self.usecase:
             common["usecase"] = str(self.usecase)
         per_node = {name: dict(values) for name, values in self.settings.items()}
@@ -180,6 +185,7 @@ class Launcher:
         info = {
             "pid": os.getpid(),
             "domain_id": self.domain_id,
+            "session": self.config.session,
             "run_dir": str(self.config.run_dir),
             "usecase": str(self.config.usecase) if self.config.usecase else None,
             "objects": objects,

@@ -22,8 +22,9 @@ from pelea_py.ros import qos_for
 
 
 class Observer(Node):
-    def __init__(self, trace_path: Path, echo: Callable[[str], None] = print) -> None:
+    def __init__(self, trace_path: Path, session: str, echo: Callable[[str], None] = print) -> None:
         super().__init__("pelea_observer")
+        self.session = session
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
         self.echo = echo
         self.started = time.monotonic()
@@ -94,7 +95,7 @@ class Observer(Node):
                 self.publish_event(event)
 
     def publish_event(self, event: RobotEvent) -> None:
-        self.event_publisher.publish(String(data=encode(event, "observer", 1)))
+        self.event_publisher.publish(String(data=encode(event, self.session, 1)))
 
     def show_result(self, result: dict) -> None:
         mark = "ok" if result["status"] == "succeeded" else result["status"].upper()

@@ -55,7 +55,11 @@ def ros_environment(domain_id: int, base: dict[str, str] | None = None) -> dict[
 
 
 class PeleaNode(Node):
-    """A node whose topics carry pelea payloads; bad input is logged and dropped."""
+    """A node whose topics carry pelea payloads; bad input is logged and dropped.
+
+    Only messages of this run's session are taken: a stray or forged message,
+    even a well-formed one, cannot steer the session.
+    """
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
@@ -82,9 +86,11 @@ class PeleaNode(Node):
         def receive(message: String) -> None:
             try:
                 envelope = decode(message.data, expected)
+                if envelope.session != self.session:
+                    raise MessageError(f"session '{envelope.session}' is not this run's '{self.session}'")
             except MessageError as error:
                 self.dropped += 1
-                self.get_logger().warning(f"dropped a malformed message on {topic}: {error}")
+                self.get_logger().warning(f"dropped a message on {topic}: {error}")
                 return
             try:
                 handler(envelope.body)

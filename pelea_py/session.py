@@ -49,7 +49,7 @@ def run_session(
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
     objects = [o.name for o in load_task(config.domain, config.problem).problem.all_objects]
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    observer = Observer(config.run_dir / "trace.jsonl", echo)
+    observer = Observer(config.run_dir / "trace.jsonl", config.session, echo)
     for injection in injections:
         observer.inject_when(injection.after_action, injection.event)
     executor = SingleThreadedExecutor()

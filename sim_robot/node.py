@@ -86,13 +86,20 @@ class SimRobot(PeleaNode):
         elif self.random.random() < self.failure_probability:
             status, message = "failed", "random failure"
         else:
-            successor = self.task.apply(self.world, step.name, step.args)
-            if successor is None:
-                status, message = "failed", f"{step.text()} cannot be done: its preconditions do not hold"
-            else:
-                self.world = successor
+            status, message = self.perform(step, message)
         self.send("/robot/feedback", RobotFeedback(command.dispatch_id, step, status, message, self.readings()))
         self.publish_sensors()
+
+    def perform(self, step, report: str) -> tuple[str, str]:
+        """Apply the action to the true world, if the world allows it."""
+        try:
+            successor = self.task.apply(self.world, step.name, step.args)
+        except Exception as error:  # an action or object this world does not have
+            return "failed", f"{step.text()} cannot be done: {error}"
+        if successor is None:
+            return "failed", f"{step.text()} cannot be done: its preconditions do not hold"
+        self.world = successor
+        return "succeeded", report
 
     def on_event(self, event: RobotEvent) -> None:
         try:

@@ -17,6 +17,8 @@ import sys
 import time
 from pathlib import Path
 
+from pelea_py.messages import TOPICS, MessageError, decode
+
 _domains = itertools.count()
 
 
@@ -68,7 +70,12 @@ class Session:
         return [json.loads(line) for line in lines if line.strip()]
 
     def bodies(self, topic: str) -> list[dict]:
-        return [r["message"]["body"] for r in self.records() if r["topic"] == topic and "message" in r]
+        """The payloads this run's nodes exchanged on ``topic`` (strangers' and malformed ones left out)."""
+        path = self.trace_path()
+        session = path.parent.name if path else None
+        return [r["message"]["body"] for r in self.records()
+                if r["topic"] == topic and "message" in r and r["message"].get("session") == session
+                and _well_formed(topic, r["message"])]
 
     def dispatched(self) -> list[str]:
         return [d["step"]["name"] for d in self.bodies("/pelea/action_dispatch")]
@@ -128,6 +135,14 @@ class Session:
             if alive(pid):
                 _signal(pid, signal.SIGKILL)
         self._output.close()
+
+
+def _well_formed(topic: str, envelope: dict) -> bool:
+    try:
+        decode(json.dumps(envelope), TOPICS[topic])
+    except MessageError:
+        return False
+    return True
 
 
 def _signal(group: int, sig: int) -> None:
