@@ -60,8 +60,7 @@ class Replanner:
             self._start_helper()
 
     def _warm_fast_downward(self) -> WarmFastDownward | None:
-        wanted = self.engine or engine_for(self.task.problem)
-        if wanted != CLASSICAL_ENGINE:
+        if self.engine_chain()[0] != CLASSICAL_ENGINE:
             return None
         try:
             return WarmFastDownward(self.domain, self.problem, self.task.initial_state())
@@ -79,10 +78,35 @@ class Replanner:
                 if steps is not None and self.task.reaches_goals(state, steps):
                     self.remember(state, steps)
                     return PlanOutcome(steps, WARM_ENGINE, time.perf_counter() - started, "solved")
-        outcome = solve(self.task.problem_from(state), engine=self.engine, timeout=self.timeout)
+        outcome = self.plan_with_engines(state)
         if outcome.steps is not None and self.warm:
             self.remember(state, outcome.steps)
         return outcome
+
+    def plan_with_engines(self, state: WorldState) -> PlanOutcome:
+        """The plain call, engine after engine: a planner that crashes, times out or returns an
+        invalid plan does not end the session while another engine can still answer."""
+        problem = self.task.problem_from(state)
+        failures: list[str] = []
+        started = time.perf_counter()
+        for engine in self.engine_chain():
+            try:
+                outcome = solve(problem, engine=engine, timeout=self.timeout)
+            except Exception as error:
+                failures.append(f"{engine} failed: {' '.join(str(error).split())[:200]}")
+                continue
+            if outcome.steps is not None or outcome.status == "unsolvable_proven":
+                note = "; ".join(failures)
+                status = f"{outcome.status} (after {note})" if note else outcome.status
+                return PlanOutcome(outcome.steps, outcome.engine, time.perf_counter() - started, status)
+            failures.append(f"{engine}: {outcome.status}")
+        return PlanOutcome(None, "none", time.perf_counter() - started, "; ".join(failures) or "no engine")
+
+    def engine_chain(self) -> list[str]:
+        """The engines to try, in order: those asked for, then the default for the problem's kind."""
+        asked = [e.strip() for e in (self.engine or "").split(",") if e.strip()]
+        default = engine_for(self.task.problem)
+        return asked + ([default] if default not in asked else [])
 
     def remember(self, state: WorldState, steps: tuple[PlanStep, ...]) -> None:
         """Note a new plan; it is stored by :meth:`flush`, once the answer is out."""
@@ -105,7 +129,8 @@ class Replanner:
         self._results = context.Queue()
         self._helper = context.Process(
             target=_plan_ahead,
-            args=(str(self.domain), str(self.problem), self.info, self.engine, self.timeout, self._jobs, self._results),
+            args=(str(self.domain), str(self.problem), self.info, self.engine_chain(), self.timeout, self._jobs,
+                  self._results),
             name="pelea-plan-ahead",
             daemon=True,
         )
@@ -150,7 +175,7 @@ def event_bindings(task: Task, info: UseCaseInfo) -> list[tuple[str, list[str]]]
     return bindings
 
 
-def _plan_ahead(domain, problem, info: UseCaseInfo, engine, timeout, jobs, results) -> None:
+def _plan_ahead(domain, problem, info: UseCaseInfo, engines: list[str], timeout, jobs, results) -> None:
     """Helper process: for each plan, the recovery from every event at every state along it."""
     from pelea_py.launcher import die_with_parent
 
@@ -167,11 +192,19 @@ def _plan_ahead(domain, problem, info: UseCaseInfo, engine, timeout, jobs, resul
                     if state_key(interrupted) in planned:
                         continue
                     planned.add(state_key(interrupted))
-                    try:
-                        outcome = solve(task.problem_from(interrupted), engine=engine, timeout=timeout)
-                    except Exception:
-                        continue  # planning ahead is an optimisation: a failure here changes nothing
-                    if outcome.steps is not None:
-                        results.put(suffix_entries(task, interrupted, outcome.steps))
+                    steps = _first_plan(task.problem_from(interrupted), engines, timeout)
+                    if steps is not None:
+                        results.put(suffix_entries(task, interrupted, steps))
         finally:
             results.put(_DONE)
+
+
+def _first_plan(problem, engines: list[str], timeout) -> tuple[PlanStep, ...] | None:
+    for engine in engines:
+        try:
+            outcome = solve(problem, engine=engine, timeout=timeout)
+        except Exception:
+            continue  # planning ahead is an optimisation: a failure here changes nothing
+        if outcome.steps is not None:
+            return outcome.steps
+    return None

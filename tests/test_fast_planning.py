@@ -117,3 +117,21 @@ def test_without_the_warm_path_every_plan_comes_from_the_planner(compiled_dir):
     assert replanner.plan(state).engine == CLASSICAL_ENGINE
     replanner.flush()
     assert replanner.plan(state).engine == CLASSICAL_ENGINE
+
+
+def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_dir):
+    out = compiled_dir("blocksworld", "classical")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", UseCaseInfo.plain("blocks"),
+                          engine="no-such-planner", warm=False)
+    assert replanner.engine_chain() == ["no-such-planner", CLASSICAL_ENGINE]
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert outcome.engine == CLASSICAL_ENGINE
+    assert "no-such-planner failed" in outcome.status
+    assert _valid_for(replanner, replanner.task.initial_state(), outcome.steps)
+
+
+def test_an_unsolvable_problem_is_a_definite_no_plan(tmp_path):
+    replanner = Replanner(IPC / "gripper" / "domain.pddl", IPC.parent / "unreachable-gripper.pddl",
+                          UseCaseInfo.plain("gripper"), warm=False)
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert outcome.steps is None and "unsolvable" in outcome.status

@@ -38,7 +38,7 @@ class DecisionSupport(PeleaNode):
             self.answer(request, "error", [], self.replanner.engine or "auto", 0.0, f"planner failed: {error}")
             return
         if outcome.steps is None:
-            self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"planner says {outcome.status}")
+            self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"no plan: {outcome.status}")
             return
         steps = [Step(name, list(args)) for name, args in outcome.steps]
         self.answer(request, "solved", steps, outcome.engine, outcome.seconds, request.reason)
