@@ -3,8 +3,8 @@
 Both are measured in the same run, on the same states. Rehabilitation states are
 the paper's case (the patient leaves in island 1 or island 2): the warm path
 serves them from recovery plans computed ahead. Blocks-game and IPC states are
-mid-plan states perturbed by one random applicable action nobody planned (an
-exogenous change the library cannot know): the warm path serves them with the
+mid-plan states perturbed by a later plan step done out of turn (an exogenous
+change the library cannot know): the warm path serves them with the
 translated-once Fast Downward, its library cleared before each repetition.
 """
 
@@ -62,15 +62,28 @@ def _after(replanner: Replanner, steps, count: int):
 
 
 def _perturbed(replanner: Replanner, steps, seed: int):
-    """Half-way through the plan, one applicable action happens that the plan did not ask for."""
+    """Half-way through the plan, a later step happens out of turn (someone else did it): a state
+    the plan never passes through. Without such a step, the half-way state itself."""
     half = len(steps) // 2
     state = _after(replanner, steps, half)
-    simulator = replanner.task._simulator
-    up_state = replanner.task._up_state(state)
-    options = [(a.name, tuple(str(p) for p in params)) for a, params in simulator.get_applicable_actions(up_state)]
-    options = [o for o in options if half >= len(steps) or o != steps[half]]
-    name, args = random.Random(seed).choice(sorted(options))
-    return replanner.task.apply(state, name, args)
+    ahead = [step for step in steps[half + 1 :] if step != steps[half] and replanner.task.applicable(state, *step)]
+    if not ahead:
+        return state
+    return replanner.task.apply(state, *random.Random(seed).choice(ahead))
+
+
+def _block_fell(replanner: Replanner, steps):
+    """The paper's section-6 example: a held block falls on the table (sensed; no restorer helps)."""
+    state = replanner.task.initial_state()
+    for name, args in steps[: len(steps) // 2]:
+        state = replanner.task.apply(state, name, args)
+    for index in range(len(steps) // 2, len(steps)):
+        held = next((f for f in state.facts if f[0] == "holding-by"), None)
+        if held:
+            block, player = held[1], held[2]
+            return state.with_changes(add=[("on-table", block), ("clear", block), ("arm-empty", player)], delete=[held])
+        state = replanner.task.apply(state, *steps[index])
+    raise AssertionError("nobody holds a block in this plan")
 
 
 def _case(label: str, replanner: Replanner, state, repetitions: int, clear_library: bool) -> dict:
@@ -103,14 +116,15 @@ def run(repetitions: int = 20, echo=print) -> list[dict]:
                 echo(_line(results[-1]))
             replanner.close()
         out = _compiled("blocks-game", "classical", folder)
-        pairs = [("blocks-game (perturbed)", out / "domain.pddl", out / "problem.pddl")]
+        pairs = [("blocks-game (a held block fell)", out / "domain.pddl", out / "problem.pddl")]
         pairs += [(f"IPC logistics {p} (perturbed)", IPC / "logistics00" / "domain.pddl", IPC / "logistics00" / f"probLOGISTICS-{p}.pddl") for p in LOGISTICS]
         pairs += [(f"IPC blocks {p} (perturbed)", IPC / "blocks" / "domain.pddl", IPC / "blocks" / f"probBLOCKS-{p}.pddl") for p in BLOCKS]
         for seed, (label, domain, problem) in enumerate(pairs):
             replanner = Replanner(domain, problem, UseCaseInfo.plain(label))
             nominal = replanner.plan(replanner.task.initial_state())
             replanner.flush()
-            state = _perturbed(replanner, nominal.steps, seed)
+            fell = label.startswith("blocks-game")
+            state = _block_fell(replanner, nominal.steps) if fell else _perturbed(replanner, nominal.steps, seed)
             results.append(_case(label, replanner, state, repetitions, True))
             echo(_line(results[-1]))
     return results

@@ -50,7 +50,7 @@ def test_nominal_session_performs_every_plan_action_once_in_order(run):
     [("go-to-training-area", 1, "greet-patient"), ("correct-pose", 2, "execute-pose")],
 )
 def test_patient_left_injected_from_the_cli_is_recovered(run, slow_action, island, restoration_action):
-    session = run("rehabilitation", "--timeout", "120", "--set", f"sim_robot.delay_once={slow_action}=5")
+    session = run("rehabilitation", "--timeout", "120", "--set", f"sim_robot.delay_once={slow_action}=8")
     session.wait_for_dispatch(slow_action)
     injected = session.cli("inject", "patient-left", "p1")
     assert injected.returncode == 0, injected.stderr
@@ -140,7 +140,7 @@ def test_ctrl_c_stops_every_node_within_two_seconds(run):
 
 
 def test_inject_rejects_bad_events_and_status_and_echo_show_the_session(run):
-    session = run("rehabilitation", "--timeout", "120", "--set", "sim_robot.delay_once=greet-patient=6")
+    session = run("rehabilitation", "--timeout", "120", "--set", "sim_robot.delay_once=greet-patient=15")
     session.wait_for_dispatch("greet-patient")
     unknown = session.cli("inject", "patient-fell", "p1")
     assert unknown.returncode == 2
