@@ -144,7 +144,7 @@ def _reaction(folder: Path, probe: _Probe, domain_id: int, repetitions: int, ech
 
     probe.on_dispatch = on_dispatch
     try:
-        probe.spin_until(reacted, 300)
+        probe.spin_until(lambda: reacted() or probe.finished is not None, 300)
     finally:
         launcher.stop()
     ordered = sorted(samples)

@@ -43,6 +43,7 @@ class Monitoring(PeleaNode):
         self.phase = "starting"
         self.request_id = 0
         self.replans = 0
+        self.stalled = 0  # replans since the last action that went as planned
         self.plan: Plan | None = None
         self.next_index = 0
         self.awaiting: tuple[str, float] | None = None
@@ -86,8 +87,9 @@ class Monitoring(PeleaNode):
 
     def replan(self, reason: str) -> None:
         self.replans += 1
-        if self.replans > self.max_replans:
-            self.finish("gave-up", f"{self.max_replans} replans without reaching the goals; last: {reason}")
+        self.stalled += 1
+        if self.stalled > self.max_replans:
+            self.finish("gave-up", f"{self.max_replans} replans in a row without progress; last: {reason}")
             return
         self.get_logger().info(f"replanning: {reason}")
         self.request_plan(reason)
@@ -158,6 +160,7 @@ class Monitoring(PeleaNode):
             self.replan(f"{step.text()} {result.status}: {result.message}{detail}")
             return
         if not differences:  # the world is as predicted: the rest of a valid plan is still valid
+            self.stalled = 0
             self.authorize(result.index + 1)
             return
         verdict = self.monitor.remaining_plan_holds([(s.name, s.args) for s in self.plan.steps[result.index + 1 :]])
