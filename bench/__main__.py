@@ -25,6 +25,9 @@ def machine() -> dict:
 
 
 def main() -> int:
+    if len(sys.argv) == 3 and sys.argv[1] == "--report":  # re-render the table of an earlier run
+        (ROOT / "docs" / "performance.md").write_text(report(json.loads(Path(sys.argv[2]).read_text())))
+        return 0
     quick = "--quick" in sys.argv
     results = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S")}
     results["replan"] = replan.run(repetitions=5 if quick else 20)
@@ -64,7 +67,23 @@ def report(results: dict) -> str:
               "| states | compile (s) | µs per state |", "|---|---|---|"]
     for c in results["compile"]:
         lines.append(f"| {c['states']} | {c['median_s']:.4f} | {c['us_per_state']} |")
+    lines += ["", "## Targets (issue 4), judged on this run", "", "| target | measured | met |", "|---|---|---|"]
+    for label, measured, met in targets(results):
+        lines.append(f"| {label} | {measured} | {'yes' if met else '**no**'} |")
     return "\n".join(lines) + "\n"
+
+
+def targets(results: dict) -> list[tuple[str, str, bool]]:
+    rehab = [r["fast_path"]["median_ms"] for r in results["replan"] if r["case"].startswith("rehabilitation")]
+    slowest = min(r["speedup_median"] for r in results["replan"])
+    reaction = results["architecture"]["reaction"]["median_ms"] or float("inf")
+    largest = results["compile"][-1]
+    return [
+        ("replan p50 ≤ 10 ms, rehabilitation, both islands", f"max {max(rehab):.2f} ms", max(rehab) <= 10),
+        ("≥ 5× faster than OneshotPlanner on every problem", f"min {slowest}×", slowest >= 5),
+        ("event → corrective command p50 ≤ 30 ms", f"{reaction:.1f} ms", reaction <= 30),
+        (f"compile {largest['states']} states < 5 s", f"{largest['median_s']:.2f} s", largest["median_s"] < 5),
+    ]
 
 
 if __name__ == "__main__":
