@@ -72,6 +72,8 @@ class RunConfig:
         if self.low_to_high:
             per_node.setdefault("low_to_high", {})["catalogue"] = str(self.low_to_high)
             per_node.setdefault("sim_robot", {})["catalogue"] = str(self.low_to_high)
+        monitoring = per_node.setdefault("monitoring", {})
+        monitoring.setdefault("wait_for_nodes", ",".join([*(n for n in NODES if n != "monitoring"), "pelea_observer"]))
         document = {"/**": {"ros__parameters": common}}
         for name, values in per_node.items():
             document[f"/{name}"] = {"ros__parameters": values}

@@ -39,7 +39,10 @@ class Monitoring(PeleaNode):
         self.monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
         self.max_replans = int(self.param("max_replans", 20))
         self.result_deadline = float(self.param("action_timeout", 10.0)) * 2 + 5.0
-        self.startup_wait = float(self.param("startup_wait", 3.0))
+        self.startup_wait = float(self.param("startup_wait", 20.0))
+        nodes = self.param("wait_for_nodes", "decision_support,execution,high_to_low,low_to_high,sim_robot")
+        self.wait_for_nodes = {n.strip() for n in nodes.split(",") if n.strip()}
+        self.wiring_done: float | None = None
         self.phase = "starting"
         self.request_id = 0
         self.replans = 0
@@ -71,8 +74,18 @@ class Monitoring(PeleaNode):
             self.replan("no action result arrived")
 
     def peers_ready(self) -> bool:
-        """Requests and status are latched, so only the robot's first sensing is worth waiting for."""
-        return self.sensed_once or time.monotonic() - self.started > self.startup_wait
+        """Every node of the run discovered (and a moment for their endpoints to match), the robot sensed once.
+
+        Plans and requests are latched, but dispatches and commands are not: a session that
+        started before the run's trace matched every node would leave them out of it.
+        """
+        now = time.monotonic()
+        if self.wiring_done is None:
+            missing = self.wait_for_nodes - set(self.get_node_names())
+            if missing and now - self.started < self.startup_wait:
+                return False
+            self.wiring_done = now
+        return now - self.wiring_done >= 1.0 and (self.sensed_once or now - self.started > self.startup_wait)
 
     def publish_status(self, outcome: str = "", message: str = "") -> None:
         plan_id = self.plan.plan_id if self.plan else 0
