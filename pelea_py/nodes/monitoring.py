@@ -136,10 +136,10 @@ class Monitoring(PeleaNode):
         step = self.plan.steps[index]
         self.phase = "executing"
         self.awaiting = (dispatch_id(self.plan.plan_id, index), time.monotonic() + self.result_deadline)
+        self.publish_status(message=f"next: {step.text()}")  # first: the robot should not wait for introspection
         predicted = self.monitor.predicted_after(step.name, step.args)
         if predicted is not None:
             self.send("/pelea/expected_state", ExpectedState(self.plan.plan_id, index, [list(f) for f in sorted(predicted.facts)]))
-        self.publish_status(message=f"next: {step.text()}")
 
     def on_result(self, result: ActionResult) -> None:
         if result.dispatch_id in self.handled or self.phase == "finished":
