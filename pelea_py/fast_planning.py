@@ -65,9 +65,6 @@ class PlanLibrary:
         with self._lock:
             self._plans.clear()
 
-    def knows(self, state: WorldState) -> bool:
-        return state_key(state) in self._plans
-
     def lookup(self, state: WorldState) -> tuple[PlanStep, ...] | None:
         with self._lock:
             candidate = self._plans.get(state_key(state))

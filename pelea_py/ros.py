@@ -100,9 +100,6 @@ class PeleaNode(Node):
 
         self.create_subscription(String, topic, receive, qos_for(topic))
 
-    def subscribers_of(self, topic: str) -> int:
-        return self.publisher(topic).get_subscription_count()
-
 
 def spin(node: Node, period: float = 0.05) -> None:
     """Spin until shutdown, waking up regularly so SIGINT/SIGTERM are always seen."""

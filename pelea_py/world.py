@@ -63,9 +63,6 @@ class Task:
         fluent = self._fluents.get(atom)
         return fluent is not None and fluent.fluent().type.is_bool_type()
 
-    def knows(self, atom: GroundAtom) -> bool:
-        return atom in self._fluents
-
     def initial_state(self) -> WorldState:
         return self._from_up(self.problem.initial_values)
 
