@@ -110,6 +110,10 @@ def spin(node: Node, period: float = 0.05) -> None:
             executor.spin_once(timeout_sec=period)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise
+        # SIGTERM shut the context down while spin_once was waiting: a normal stop, not an error
     finally:
         executor.remove_node(node)
         node.destroy_node()
