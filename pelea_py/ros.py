@@ -8,6 +8,7 @@ stay on this machine.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import traceback
@@ -115,8 +116,9 @@ def spin(node: Node, period: float = 0.05) -> None:
             raise
         # SIGTERM shut the context down while spin_once was waiting: a normal stop, not an error
     finally:
-        executor.remove_node(node)
-        node.destroy_node()
+        with contextlib.suppress(Exception):  # the context may already be gone: nothing left to free
+            executor.remove_node(node)
+            node.destroy_node()
         rclpy.try_shutdown()
 
 
