@@ -74,6 +74,7 @@ class RunConfig:
             per_node.setdefault("sim_robot", {})["catalogue"] = str(self.low_to_high)
         monitoring = per_node.setdefault("monitoring", {})
         monitoring.setdefault("wait_for_nodes", ",".join([*(n for n in NODES if n != "monitoring"), "pelea_observer"]))
+        monitoring.setdefault("start_file", str(self.run_dir / "trace-ready"))
         document = {"/**": {"ros__parameters": common}}
         for name, values in per_node.items():
             document[f"/{name}"] = {"ros__parameters": values}

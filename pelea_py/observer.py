@@ -32,8 +32,13 @@ class Observer(Node):
         self.injections: list[tuple[str, RobotEvent]] = []
         self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.last_phase_message = ""
-        for topic in TOPICS:
-            self.create_subscription(String, topic, self._receiver(topic), qos_for(topic))
+        self.subscriptions_by_topic = {
+            topic: self.create_subscription(String, topic, self._receiver(topic), qos_for(topic)) for topic in TOPICS
+        }
+
+    def matched_everything(self) -> bool:
+        """Whether every topic a node publishes on is matched, so the trace will miss nothing."""
+        return all(s.get_publisher_count() >= 1 for t, s in self.subscriptions_by_topic.items() if t != "/robot/events")
 
     def inject_when(self, action: str, event: RobotEvent) -> None:
         """Publish ``event`` right after the first dispatch of ``action``."""

@@ -73,6 +73,8 @@ class PeleaNode(Node):
         return self.declare_parameter(name, default).value
 
     def publisher(self, topic: str):
+        """The topic's publisher; nodes create theirs at start-up so that discovery is done before
+        the first message (a writer created on first use loses its first messages to late readers)."""
         if topic not in self._publishers_by_topic:
             self._publishers_by_topic[topic] = self.create_publisher(String, topic, qos_for(topic))
         return self._publishers_by_topic[topic]

@@ -77,9 +77,13 @@ def run_session(
 
 def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted: list[int], echo) -> int:
     deadline = time.monotonic() + timeout
+    ready = launcher.config.run_dir / "trace-ready"
     while True:
         executor.spin_once(timeout_sec=0.05)
+        if not ready.exists() and observer.matched_everything():
+            ready.touch()  # monitoring starts the session only now: the trace sees every message
         if observer.outcome is not None:
+            _drain(executor, 0.3)  # messages still on their way when the outcome arrived
             return EXIT_GOAL if observer.outcome["outcome"] == "goal-reached" else EXIT_FAILED
         if interrupted:
             echo("interrupted: stopping every node")
@@ -92,3 +96,9 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
         if time.monotonic() > deadline:
             echo(f"FAILED: no outcome within {timeout:g} s")
             return EXIT_TIMEOUT
+
+
+def _drain(executor, seconds: float) -> None:
+    until = time.monotonic() + seconds
+    while time.monotonic() < until:
+        executor.spin_once(timeout_sec=0.02)

@@ -49,6 +49,8 @@ class SimRobot(PeleaNode):
         self.queue: deque[RobotCommand] = deque()
         self.busy_until: float | None = None
         self.listen("/robot/command", self.on_command)
+        self.publisher("/robot/sensors")
+        self.publisher("/robot/feedback")
         self.listen("/robot/events", self.on_event)
         self.create_timer(0.01, self.work)
         self.create_timer(float(self.param("sensor_period", 0.5)), self.publish_sensors)

@@ -29,6 +29,7 @@ class DecisionSupport(PeleaNode):
             warm=bool(self.param("warm_path", True)),
         )
         self.listen("/pelea/replan_request", self.on_request)
+        self.publisher("/pelea/plan")
         self.get_logger().info(f"ready: planner {engine}, warm path {self.replanner.warm}")
 
     def on_request(self, request: ReplanRequest) -> None:

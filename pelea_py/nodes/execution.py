@@ -24,6 +24,8 @@ class Execution(PeleaNode):
         self.dispatched: set[str] = set()
         self.in_flight: tuple[ActionDispatch, float] | None = None
         self.listen("/pelea/plan", self.on_plan)
+        self.publisher("/pelea/action_dispatch")
+        self.publisher("/pelea/action_result")
         self.listen("/pelea/status", self.on_status)
         self.listen("/pelea/action_result", self.on_result)
         self.create_timer(0.02, self.check_timeout)

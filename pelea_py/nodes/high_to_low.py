@@ -12,6 +12,8 @@ class HighToLowNode(PeleaNode):
         super().__init__("high_to_low")
         self.catalogue = HighToLow(self.param("catalogue", ""))
         self.listen("/pelea/action_dispatch", self.on_dispatch)
+        self.publisher("/robot/command")
+        self.publisher("/pelea/action_result")
 
     def on_dispatch(self, dispatch: ActionDispatch) -> None:
         try:

@@ -17,6 +17,8 @@ class LowToHighNode(PeleaNode):
         super().__init__("low_to_high")
         self.catalogue = LowToHigh(self.param("catalogue", ""))
         self.listen("/robot/sensors", self.on_sensors)
+        self.publisher("/pelea/state")
+        self.publisher("/pelea/action_result")
         self.listen("/robot/feedback", self.on_feedback)
 
     def snapshot(self, readings: list[Reading]) -> StateSnapshot:

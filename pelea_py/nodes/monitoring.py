@@ -9,6 +9,7 @@ reason that the trace records.
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 from pelea_py.messages import (
     ActionResult,
@@ -43,6 +44,7 @@ class Monitoring(PeleaNode):
         nodes = self.param("wait_for_nodes", "decision_support,execution,high_to_low,low_to_high,sim_robot")
         self.wait_for_nodes = {n.strip() for n in nodes.split(",") if n.strip()}
         self.wiring_done: float | None = None
+        self.start_file = self.param("start_file", "")  # the launcher's word that the trace is wired
         self.phase = "starting"
         self.request_id = 0
         self.replans = 0
@@ -59,6 +61,7 @@ class Monitoring(PeleaNode):
         self.listen("/pelea/state", self.on_state)
         self.publisher("/pelea/replan_request")
         self.publisher("/pelea/status")
+        self.publisher("/pelea/expected_state")
         self.create_timer(0.05, self.tick)
 
     # -- session lifecycle -------------------------------------------------------------
@@ -82,7 +85,8 @@ class Monitoring(PeleaNode):
         now = time.monotonic()
         if self.wiring_done is None:
             missing = self.wait_for_nodes - set(self.get_node_names())
-            if missing and now - self.started < self.startup_wait:
+            waiting_for_trace = self.start_file and not Path(self.start_file).exists()
+            if (missing or waiting_for_trace) and now - self.started < self.startup_wait:
                 return False
             self.wiring_done = now
         return now - self.wiring_done >= 1.0 and (self.sensed_once or now - self.started > self.startup_wait)
