@@ -82,7 +82,7 @@ def _run(args: argparse.Namespace) -> int:
         return _fail(str(error))
     config.settings = settings
     injections = [Injection(action, RobotEvent(event.split()[0], event.split()[1:])) for action, event in args.inject_after or []]
-    return run_session(config, root, timeout=args.timeout, injections=injections)
+    return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
 
 
 def _current_run(args: argparse.Namespace) -> dict | None:
@@ -212,6 +212,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--problem", help="a PDDL problem file (with --domain)")
     run.add_argument("--target", choices=TARGETS, default="numeric", help="compile a scenario for this target")
     run.add_argument("--timeout", type=float, default=300.0, help="give up after this many seconds")
+    run.add_argument("--max-restarts", type=int, default=3, metavar="N",
+                     help="restart a node that dies mid-session up to N times (default 3; 0: a death ends the run)")
     run.add_argument("--inject-after", nargs=2, action="append", metavar=("ACTION", "EVENT"),
                      help='inject EVENT (e.g. "patient-left p1") when ACTION is first dispatched')
     run.add_argument("--set", action="append", metavar="NODE.PARAM=VALUE", help="override a node parameter")

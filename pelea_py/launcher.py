@@ -1,9 +1,10 @@
 """Starting the six nodes as separate processes, and stopping every one of them.
 
 There is no ``ros2 launch`` on PyPI, so this is ours: it prepares a run folder
-(compiled PDDL, parameters file, logs), starts each node with the localhost-only
-environment, and on exit stops every child it started — SIGTERM, a short
-wait, then SIGKILL — so no process is ever left behind.
+(compiled PDDL, parameters file, logs, the nodes' memory), starts each node with
+the localhost-only environment, restarts a node that dies mid-session (it comes
+back from its memory and the latched topics), and on exit stops every child it
+started — SIGTERM, a short wait, then SIGKILL — so no process is ever left behind.
 """
 
 from __future__ import annotations
@@ -58,12 +59,18 @@ class RunConfig:
     settings: dict[str, dict] = field(default_factory=dict)
 
     @property
+    def memory_dir(self) -> Path:
+        """Where the stateful nodes keep what a restart must find (see :mod:`pelea_py.memory`)."""
+        return self.run_dir / "memory"
+
+    @property
     def session(self) -> str:
         """The run's session id: every node takes only messages that carry it."""
         return self.run_dir.name
 
     def parameters(self) -> dict:
-        common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.session}
+        common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.session,
+                  "memory_dir": str(self.memory_dir)}
         if self.usecase:
             common["usecase"] = str(self.usecase)
         per_node = {name: dict(values) for name, values in self.settings.items()}
@@ -134,11 +141,18 @@ def choose_domain_id() -> int:
     return int(given) if given and given.isdigit() else 1 + os.getpid() % 100
 
 
+#: Exit code of a node that could not start (bad parameters, unreadable files): restarting
+#: it would fail the same way.
+CANNOT_START = 2
+
+
 class Launcher:
     """Owns the node processes of one run."""
 
-    def __init__(self, config: RunConfig, domain_id: int) -> None:
+    def __init__(self, config: RunConfig, domain_id: int, max_restarts: int = 3) -> None:
         self.config = config
+        self.max_restarts = max_restarts
+        self.restarts: dict[str, int] = {}
         self.domain_id = domain_id
         self.env = ros_environment(domain_id)
         self.params_file = config.run_dir / "params.yaml"
@@ -162,6 +176,15 @@ class Launcher:
     def dead_nodes(self) -> dict[str, int]:
         return {n: p.returncode for n, p in self.processes.items() if p.poll() is not None}
 
+    def may_restart(self, name: str, code: int) -> bool:
+        return code != CANNOT_START and self.restarts.get(name, 0) < self.max_restarts
+
+    def restart_node(self, name: str) -> int:
+        """Start a dead node again; returns how many times it has been restarted."""
+        self.restarts[name] = self.restarts.get(name, 0) + 1
+        self.start_node(name)
+        return self.restarts[name]
+
     def log_tail(self, name: str, lines: int = 5) -> str:
         text = (self.config.run_dir / "logs" / f"{name}.log").read_text(errors="replace").strip().splitlines()
         return "\n".join(text[-lines:])
@@ -184,18 +207,25 @@ class Launcher:
 
     def write_current_run(self, runs_root: Path, objects: list[str]) -> Path:
         """What ``pelea inject`` and ``pelea status`` need to find this run."""
-        path = runs_root / "current-run.json"
-        info = {
+        self.current_run = runs_root / "current-run.json"
+        self._current_info = {
             "pid": os.getpid(),
             "domain_id": self.domain_id,
             "session": self.config.session,
             "run_dir": str(self.config.run_dir),
             "usecase": str(self.config.usecase) if self.config.usecase else None,
             "objects": objects,
-            "nodes": {name: process.pid for name, process in self.processes.items()},
         }
-        path.write_text(json.dumps(info, indent=2))
-        return path
+        return self.update_current_run()
+
+    def update_current_run(self) -> Path:
+        """Rewrite ``current-run.json`` with the nodes' present pids (after a restart)."""
+        info = {**self._current_info, "nodes": {name: process.pid for name, process in self.processes.items()},
+                "restarts": dict(self.restarts)}
+        staging = self.current_run.with_suffix(".tmp")
+        staging.write_text(json.dumps(info, indent=2))
+        os.replace(staging, self.current_run)
+        return self.current_run
 
 
 def die_with_parent() -> None:

@@ -220,6 +220,11 @@ def decode(text: str, expected: type) -> Envelope:
     return Envelope(session, seq, _build(expected, envelope.get("body"), "body"))
 
 
+def from_dict(kind: type, value: Any, where: str = "body") -> Any:
+    """A payload read back from JSON (a node's memory), checked like a message body."""
+    return _build(kind, value, where)
+
+
 def _build(kind: Any, value: Any, where: str) -> Any:
     origin = typing.get_origin(kind)
     if origin in (typing.Union, types.UnionType):

@@ -32,6 +32,7 @@ class Observer(Node):
         self.injections: list[tuple[str, RobotEvent]] = []
         self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.last_phase_message = ""
+        self.shown: set[tuple] = set()
         self.subscriptions_by_topic = {
             topic: self.create_subscription(String, topic, self._receiver(topic), qos_for(topic)) for topic in TOPICS
         }
@@ -55,8 +56,7 @@ class Observer(Node):
                 record["message"] = envelope
             else:
                 record["malformed"] = message.data[:500]
-            self.trace.write(json.dumps(record) + "\n")
-            self.trace.flush()
+            self._write(record)
             body = envelope.get("body") if isinstance(envelope, dict) else None
             if isinstance(body, dict):
                 try:
@@ -66,10 +66,23 @@ class Observer(Node):
 
         return receive
 
+    def note_restart(self, node: str, code: int, count: int, pid: int) -> None:
+        """The launcher restarted a dead node: in the trace and on the timeline."""
+        cause = f"killed by signal {-code}" if code < 0 else f"exited with code {code}"
+        restart = {"node": node, "code": code, "count": count, "pid": pid}
+        self._write({"t": round(time.time(), 6), "topic": "launcher", "restart": restart})
+        self.say(f"NODE {node} {cause}: restarted ({count})")
+
+    def _write(self, record: dict) -> None:
+        self.trace.write(json.dumps(record) + "\n")
+        self.trace.flush()
+
     def say(self, text: str) -> None:
         self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
 
     def show(self, topic: str, body: dict) -> None:
+        if self.seen_before(topic, body):
+            return  # sent again after a restart: in the trace, not twice on the timeline
         handler = {
             "/pelea/plan": self.show_plan,
             "/pelea/action_dispatch": self.show_dispatch,
@@ -79,6 +92,20 @@ class Observer(Node):
         }.get(topic)
         if handler:
             handler(body)
+
+    def seen_before(self, topic: str, body: dict) -> bool:
+        identity = {
+            "/pelea/plan": lambda: body["plan_id"],
+            "/pelea/action_dispatch": lambda: body["dispatch_id"],
+            "/pelea/action_result": lambda: (body["dispatch_id"], body["status"]),
+        }.get(topic)
+        if identity is None:
+            return False
+        key = (topic, identity())
+        if key in self.shown:
+            return True
+        self.shown.add(key)
+        return False
 
     @staticmethod
     def step_text(step: dict) -> str:

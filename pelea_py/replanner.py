@@ -19,7 +19,12 @@ import threading
 import time
 from pathlib import Path
 
-from pelea_py.fast_planning import PlanLibrary, WarmFastDownward, state_key, suffix_entries
+from pelea_py.fast_planning import (
+    PlanLibrary,
+    WarmFastDownward,
+    state_key,
+    suffix_entries,
+)
 from pelea_py.pddl_input import load_task
 from pelea_py.planning import CLASSICAL_ENGINE, PlanOutcome, PlanStep, engine_for, solve
 from pelea_py.state import WorldState

@@ -31,17 +31,32 @@ RELIABLE_QUEUE = QoSProfile(
 )
 #: The plan, the status and the pending replan request are state, not events: a late or
 #: restarted node gets the latest one (a request sent before decision support is up is not lost).
+#: The action in flight (dispatch, command) is latched too: a restarted highToLow or robot
+#: receives it again and, the dispatch id being the same, does it at most once.
 LATCHED = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
     history=HistoryPolicy.KEEP_LAST,
     depth=1,
 )
-LATCHED_TOPICS = frozenset({"/pelea/plan", "/pelea/status", "/pelea/replan_request"})
+LATCHED_TOPICS = frozenset(
+    {"/pelea/plan", "/pelea/status", "/pelea/replan_request", "/pelea/action_dispatch", "/robot/command"}
+)
+#: Outcomes a restarted reader must not miss: the last few stay with their writer and reach it
+#: on restart (readers ignore a dispatch id they have already taken).
+REDELIVERED = QoSProfile(
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    history=HistoryPolicy.KEEP_LAST,
+    depth=10,
+)
+REDELIVERED_TOPICS = frozenset({"/pelea/action_result", "/robot/feedback"})
 
 
 def qos_for(topic: str) -> QoSProfile:
-    return LATCHED if topic in LATCHED_TOPICS else RELIABLE_QUEUE
+    if topic in LATCHED_TOPICS:
+        return LATCHED
+    return REDELIVERED if topic in REDELIVERED_TOPICS else RELIABLE_QUEUE
 
 
 def ros_environment(domain_id: int, base: dict[str, str] | None = None) -> dict[str, str]:

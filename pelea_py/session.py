@@ -35,6 +35,7 @@ def run_session(
     runs_root: Path,
     timeout: float = 300.0,
     injections: list[Injection] = (),
+    max_restarts: int = 3,
     echo: Callable[[str], None] = print,
 ) -> int:
     domain_id = choose_domain_id()
@@ -54,7 +55,7 @@ def run_session(
         observer.inject_when(injection.after_action, injection.event)
     executor = SingleThreadedExecutor()
     executor.add_node(observer)
-    launcher = Launcher(config, domain_id)
+    launcher = Launcher(config, domain_id, max_restarts)
     current = None
     echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}, localhost only)")
     try:
@@ -88,11 +89,13 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
         if interrupted:
             echo("interrupted: stopping every node")
             return EXIT_INTERRUPTED
-        dead = launcher.dead_nodes()
-        if dead:
-            name, code = next(iter(dead.items()))
-            echo(f"FAILED: node {name} exited with code {code}:\n{launcher.log_tail(name)}")
-            return EXIT_NODE_DIED
+        for name, code in launcher.dead_nodes().items():
+            if not launcher.may_restart(name, code):
+                echo(f"FAILED: node {name} exited with code {code}:\n{launcher.log_tail(name)}")
+                return EXIT_NODE_DIED
+            count = launcher.restart_node(name)
+            launcher.update_current_run()
+            observer.note_restart(name, code, count, launcher.processes[name].pid)
         if time.monotonic() > deadline:
             echo(f"FAILED: no outcome within {timeout:g} s")
             return EXIT_TIMEOUT

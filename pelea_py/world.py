@@ -13,13 +13,13 @@ from collections.abc import Iterable
 from fractions import Fraction
 from pathlib import Path
 
-from unified_planning.environment import Environment
-from unified_planning.shortcuts import get_environment
 from unified_planning.engines.compilers.grounder import GrounderHelper
 from unified_planning.engines.sequential_simulator import UPSequentialSimulator
+from unified_planning.environment import Environment
 from unified_planning.io import PDDLReader
 from unified_planning.model import Problem, UPState
 from unified_planning.plans import ActionInstance
+from unified_planning.shortcuts import get_environment
 
 from pelea_py.state import GroundAtom, WorldState
 

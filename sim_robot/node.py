@@ -5,6 +5,13 @@ simulator), performs each command batch after a configurable duration, can fail
 it (seeded), applies exogenous events from ``/robot/events``, and publishes only
 what its sensors see: the predicates the model marks sensed (every predicate
 for a plain PDDL pair).
+
+Like a real robot it performs a command at most once: a command whose dispatch
+id it has already completed is answered with that outcome again, one it is
+still working on is ignored. The true world, the completed commands and the
+scripted failures are kept in its node memory, so a killed robot comes back in
+the world it left and receives the command in flight again (the command topic
+is latched).
 """
 
 from __future__ import annotations
@@ -12,9 +19,21 @@ from __future__ import annotations
 import random
 import time
 from collections import deque
+from dataclasses import asdict
 
 from pelea_py.catalogue import LowToHigh
-from pelea_py.messages import RobotCommand, RobotEvent, RobotFeedback, SensorReadings
+from pelea_py.memory import NodeMemory
+from pelea_py.messages import (
+    RobotCommand,
+    RobotEvent,
+    RobotFeedback,
+    SensorReadings,
+    StateSnapshot,
+    Step,
+    from_dict,
+    snapshot_of,
+    state_of,
+)
 from pelea_py.pddl_input import load_task
 from pelea_py.ros import PeleaNode, run_node
 from pelea_py.usecase import UnknownEventError, UseCaseInfo
@@ -46,6 +65,10 @@ class SimRobot(PeleaNode):
         self.delay_once = _delays(self.param("delay_once", ""))
         self.random = random.Random(int(self.param("seed", 0)))
         self.world = self.task.initial_state()
+        self.completed: dict[str, tuple[str, str]] = {}  # dispatch id -> (status, message)
+        self.performed: list[tuple[str, Step]] = []  # (dispatch id, action): what the robot really did
+        self.memory = NodeMemory(self.param("memory_dir", ""), "sim_robot")
+        self.recall()
         self.queue: deque[RobotCommand] = deque()
         self.busy_until: float | None = None
         self.listen("/robot/command", self.on_command)
@@ -62,7 +85,33 @@ class SimRobot(PeleaNode):
     def publish_sensors(self) -> None:
         self.send("/robot/sensors", SensorReadings(self.readings()))
 
+    def recall(self) -> None:
+        memory = self.memory.recall()
+        if memory is None:
+            return
+        self.world = state_of(from_dict(StateSnapshot, memory["world"]))
+        self.completed = {ident: (status, message) for ident, (status, message) in memory["completed"].items()}
+        self.performed = [(item["dispatch_id"], from_dict(Step, item["step"])) for item in memory["performed"]]
+        self.fail_once = set(memory["fail_once"])
+        self.delay_once = dict(memory["delay_once"])
+        self.get_logger().info(f"restarted: {len(self.performed)} action(s) already performed")
+
+    def keep(self) -> None:
+        self.memory.keep({
+            "world": asdict(snapshot_of(self.world)),
+            "completed": {ident: list(outcome) for ident, outcome in self.completed.items()},
+            "performed": [{"dispatch_id": ident, "step": asdict(step)} for ident, step in self.performed],
+            "fail_once": sorted(self.fail_once),
+            "delay_once": self.delay_once,
+        })
+
     def on_command(self, command: RobotCommand) -> None:
+        if command.dispatch_id in self.completed:  # sent again (a restart upstream): answer, do not redo
+            status, message = self.completed[command.dispatch_id]
+            self.send("/robot/feedback", RobotFeedback(command.dispatch_id, command.step, status, message, self.readings()))
+            return
+        if any(queued.dispatch_id == command.dispatch_id for queued in self.queue):
+            return
         self.queue.append(command)
         self.work()  # an instantaneous command completes now, not at the next tick
 
@@ -88,11 +137,13 @@ class SimRobot(PeleaNode):
         elif self.random.random() < self.failure_probability:
             status, message = "failed", "random failure"
         else:
-            status, message = self.perform(step, message)
+            status, message = self.perform(command.dispatch_id, step, message)
+        self.completed[command.dispatch_id] = (status, message)
+        self.keep()  # before the feedback: once announced, a restart must not do it again
         self.send("/robot/feedback", RobotFeedback(command.dispatch_id, step, status, message, self.readings()))
         self.publish_sensors()
 
-    def perform(self, step, report: str) -> tuple[str, str]:
+    def perform(self, dispatch_id: str, step: Step, report: str) -> tuple[str, str]:
         """Apply the action to the true world, if the world allows it."""
         try:
             successor = self.task.apply(self.world, step.name, step.args)
@@ -101,6 +152,7 @@ class SimRobot(PeleaNode):
         if successor is None:
             return "failed", f"{step.text()} cannot be done: its preconditions do not hold"
         self.world = successor
+        self.performed.append((dispatch_id, step))
         return "succeeded", report
 
     def on_event(self, event: RobotEvent) -> None:
@@ -115,6 +167,7 @@ class SimRobot(PeleaNode):
         except UnknownEventError as error:
             self.get_logger().warning(f"rejected event: {error}")
             return
+        self.keep()
         self.get_logger().info(f"exogenous event {event.name} {' '.join(event.args)}")
         self.publish_sensors()
 

@@ -7,6 +7,7 @@ or the UP engine) and the time it took.
 
 from __future__ import annotations
 
+from pelea_py.memory import NodeMemory
 from pelea_py.messages import Plan, ReplanRequest, Step, state_of
 from pelea_py.replanner import Replanner
 from pelea_py.ros import PeleaNode, run_node
@@ -28,11 +29,15 @@ class DecisionSupport(PeleaNode):
             timeout=float(self.param("planner_timeout", 60.0)),
             warm=bool(self.param("warm_path", True)),
         )
+        self.memory = NodeMemory(self.param("memory_dir", ""), "decision_support")
+        self.answered = int((self.memory.recall() or {}).get("answered", 0))
         self.listen("/pelea/replan_request", self.on_request)
         self.publisher("/pelea/plan")
         self.get_logger().info(f"ready: planner {engine}, warm path {self.replanner.warm}")
 
     def on_request(self, request: ReplanRequest) -> None:
+        if request.request_id <= self.answered:
+            return  # the latched request, seen again after a restart: its plan is out already
         try:
             outcome = self.replanner.plan(state_of(request.state))
         except Exception as error:  # a planner crash is an outcome, not the end of the node
@@ -50,6 +55,8 @@ class DecisionSupport(PeleaNode):
         plan = Plan(request.request_id, request.request_id, status, steps, engine, seconds, message)
         self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
         self.send("/pelea/plan", plan)
+        self.answered = request.request_id
+        self.memory.keep({"answered": self.answered})
 
 
 def main() -> None:

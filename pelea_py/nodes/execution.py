@@ -1,4 +1,9 @@
-"""EXECUTION: sends the action monitoring authorizes, one at a time, and enforces its time-out."""
+"""EXECUTION: sends the action monitoring authorizes, one at a time, and enforces its time-out.
+
+It keeps no memory of its own: restarted, it receives the latched plan and
+status and sends the authorized action again under the same dispatch id, which
+the robot performs at most once.
+"""
 
 from __future__ import annotations
 
@@ -31,7 +36,9 @@ class Execution(PeleaNode):
         self.create_timer(0.02, self.check_timeout)
 
     def on_plan(self, plan: Plan) -> None:
-        self.plans[plan.plan_id] = plan
+        # A plan id names one plan for good: a restarted decision support may answer an
+        # already answered request again, and that second answer must not change the steps.
+        self.plans.setdefault(plan.plan_id, plan)
         self.dispatch_if_authorized()
 
     def on_status(self, status: Status) -> None:

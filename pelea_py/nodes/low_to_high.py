@@ -3,7 +3,13 @@
 from __future__ import annotations
 
 from pelea_py.catalogue import LowToHigh
-from pelea_py.messages import ActionResult, Reading, RobotFeedback, SensorReadings, StateSnapshot
+from pelea_py.messages import (
+    ActionResult,
+    Reading,
+    RobotFeedback,
+    SensorReadings,
+    StateSnapshot,
+)
 from pelea_py.ros import PeleaNode, run_node
 
 

@@ -4,13 +4,21 @@ Monitoring is the session's authority: it authorizes each action (execution
 dispatches step ``next_index`` of the plan named in ``/pelea/status``), so no
 action is dispatched while it is deciding to replan, and every replan has a
 reason that the trace records.
+
+Being the authority, it keeps its session (belief, plan, step, handled results)
+in its node memory before each announcement. Killed and restarted, it takes
+the session up where the memory left it: it announces its status again, sends
+its pending request again, and receives the results it missed from their
+writers (results are re-delivered to a new reader; a handled one is ignored).
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import asdict
 from pathlib import Path
 
+from pelea_py.memory import NodeMemory
 from pelea_py.messages import (
     ActionResult,
     ExpectedState,
@@ -18,7 +26,9 @@ from pelea_py.messages import (
     ReplanRequest,
     StateSnapshot,
     Status,
+    from_dict,
     snapshot_of,
+    state_of,
 )
 from pelea_py.monitor import Monitor
 from pelea_py.nodes.execution import dispatch_id
@@ -46,6 +56,7 @@ class Monitoring(PeleaNode):
         self.wiring_done: float | None = None
         self.start_file = self.param("start_file", "")  # the launcher's word that the trace is wired
         self.phase = "starting"
+        self.status: Status | None = None
         self.request_id = 0
         self.replans = 0
         self.stalled = 0  # replans since the last action that went as planned
@@ -56,13 +67,53 @@ class Monitoring(PeleaNode):
         self.handled: set[str] = set()
         self.started = time.monotonic()
         self.sensed_once = False
-        self.listen("/pelea/plan", self.on_plan)
-        self.listen("/pelea/action_result", self.on_result)
-        self.listen("/pelea/state", self.on_state)
+        self.memory = NodeMemory(self.param("memory_dir", ""), "monitoring")
         self.publisher("/pelea/replan_request")
         self.publisher("/pelea/status")
         self.publisher("/pelea/expected_state")
+        memory = self.memory.recall()
+        if memory is not None:
+            self.resume(memory)
+        self.listen("/pelea/plan", self.on_plan)
+        self.listen("/pelea/action_result", self.on_result)
+        self.listen("/pelea/state", self.on_state)
         self.create_timer(0.05, self.tick)
+
+    # -- memory ----------------------------------------------------------------------------
+    def keep(self) -> None:
+        self.memory.keep({
+            "phase": self.phase,
+            "status": asdict(self.status) if self.status else None,
+            "request_id": self.request_id,
+            "replans": self.replans,
+            "stalled": self.stalled,
+            "plan": asdict(self.plan) if self.plan else None,
+            "next_index": self.next_index,
+            "awaiting": self.awaiting[0] if self.awaiting else None,
+            "pending_events": [list(e) for e in self.pending_events],
+            "handled": sorted(self.handled),
+            "belief": asdict(snapshot_of(self.monitor.belief)),
+        })
+
+    def resume(self, memory: dict) -> None:
+        """Take the session up where the previous run of this node left it."""
+        self.phase = memory["phase"]
+        self.request_id, self.replans, self.stalled = memory["request_id"], memory["replans"], memory["stalled"]
+        self.plan = from_dict(Plan, memory["plan"]) if memory["plan"] else None
+        self.next_index = memory["next_index"]
+        if memory["awaiting"]:
+            self.awaiting = (memory["awaiting"], time.monotonic() + self.result_deadline)
+        self.pending_events = [tuple(e) for e in memory["pending_events"]]
+        self.handled = set(memory["handled"])
+        self.monitor.belief = state_of(from_dict(StateSnapshot, memory["belief"]))
+        self.sensed_once = True
+        self.get_logger().info(f"restarted: resuming the session in phase {self.phase}, plan step {self.next_index}")
+        if memory["status"]:
+            self.status = from_dict(Status, memory["status"])
+            self.send("/pelea/status", self.status)
+        if self.phase == "planning":
+            self.send("/pelea/replan_request", ReplanRequest(self.request_id, "resumed after a restart",
+                                                             snapshot_of(self.monitor.belief)))
 
     # -- session lifecycle -------------------------------------------------------------
     def tick(self) -> None:
@@ -93,7 +144,9 @@ class Monitoring(PeleaNode):
 
     def publish_status(self, outcome: str = "", message: str = "") -> None:
         plan_id = self.plan.plan_id if self.plan else 0
-        self.send("/pelea/status", Status(self.phase, plan_id, self.next_index, self.replans, outcome, message))
+        self.status = Status(self.phase, plan_id, self.next_index, self.replans, outcome, message)
+        self.keep()  # before the announcement: a restart must resume from what others were told
+        self.send("/pelea/status", self.status)
 
     def request_plan(self, reason: str) -> None:
         self.request_id += 1
@@ -146,9 +199,12 @@ class Monitoring(PeleaNode):
             self.send("/pelea/expected_state", ExpectedState(self.plan.plan_id, index, [list(f) for f in sorted(predicted.facts)]))
 
     def on_result(self, result: ActionResult) -> None:
-        if result.dispatch_id in self.handled or self.phase == "finished":
+        # A result may come twice (re-delivered after a restart, re-sent by the robot); a time-out
+        # and the robot's late answer for the same dispatch are two different results.
+        key = f"{result.dispatch_id}/{result.status}"
+        if key in self.handled or self.phase == "finished":
             return
-        self.handled.add(result.dispatch_id)
+        self.handled.add(key)
         sensed = _facts(result.sensed)
         if sensed is not None:
             self.pending_events += self.monitor.new_events(sensed)
@@ -163,6 +219,8 @@ class Monitoring(PeleaNode):
                 self.react_to_events(differences)
             elif self.phase == "planning" and result.status == "succeeded":
                 self.request_plan(f"late result of {result.step.text()} changed the state")
+            else:
+                self.keep()
             return
         self.awaiting = None
         self.judge(result, differences)
