@@ -26,6 +26,8 @@ import re
 import subprocess
 import tempfile
 import threading
+import time
+from collections import deque
 from importlib import resources
 from pathlib import Path
 
@@ -41,11 +43,20 @@ def state_key(state: WorldState) -> StateKey:
 
 
 class PlanLibrary:
-    """Plans by the state they start from; a lookup returns only a plan that checks out."""
+    """Plans by the state they start from; a lookup returns only a plan that checks out.
+
+    "Checks out" means simulated with unified-planning from exactly the state it is
+    keyed by (the key is the whole state). Plans this process stored were simulated
+    as they were stored; those computed ahead elsewhere are simulated here while
+    decision support is idle (:meth:`check_ahead`), or at lookup if that has not
+    happened yet — so a hit costs a dictionary lookup when the patient walks away.
+    """
 
     def __init__(self, task: Task) -> None:
         self.task = task
         self._plans: dict[StateKey, tuple[PlanStep, ...]] = {}
+        self._checked: dict[StateKey, tuple[PlanStep, ...]] = {}  # the exact plan simulated from the key
+        self._to_check: deque[StateKey] = deque()
         self._lock = threading.Lock()
 
     def __len__(self) -> int:
@@ -53,24 +64,63 @@ class PlanLibrary:
 
     def add_with_suffixes(self, state: WorldState, steps: tuple[PlanStep, ...]) -> None:
         """Store the plan for ``state`` and each remaining suffix for the states it passes through."""
-        self.add_entries(suffix_entries(self.task, state, steps))
+        entries = suffix_entries(self.task, state, steps)  # simulates every entry from its own state
+        with self._lock:
+            for entry_state, entry_steps in entries:
+                key = state_key(entry_state)
+                if self._plans.setdefault(key, entry_steps) == entry_steps:
+                    self._checked[key] = entry_steps
 
     def add_entries(self, entries: list[tuple[WorldState, tuple[PlanStep, ...]]]) -> None:
-        """Store plans computed elsewhere (they are checked again at lookup)."""
+        """Store plans computed elsewhere; the first one (where a recovery starts) is checked ahead."""
         with self._lock:
             for state, steps in entries:
                 self._plans.setdefault(state_key(state), steps)
+            if entries:
+                self._to_check.append(state_key(entries[0][0]))
 
     def clear(self) -> None:
         with self._lock:
             self._plans.clear()
+            self._checked.clear()
+            self._to_check.clear()
 
     def lookup(self, state: WorldState) -> tuple[PlanStep, ...] | None:
+        key = state_key(state)
         with self._lock:
-            candidate = self._plans.get(state_key(state))
-        if candidate is not None and self.task.reaches_goals(state, candidate):
+            candidate = self._plans.get(key)
+            checked = candidate is not None and self._checked.get(key) == candidate
+        if candidate is None or checked or self._check(key, candidate):
             return candidate
         return None
+
+    def check_ahead(self, budget: float) -> int:
+        """Simulate stored plans not checked yet, for about ``budget`` seconds; returns how many.
+
+        Call it from the thread that plans: unified-planning's objects are not thread-safe.
+        """
+        done, until = 0, time.perf_counter() + budget
+        while time.perf_counter() < until:
+            with self._lock:
+                if not self._to_check:
+                    break
+                key = self._to_check.popleft()
+                candidate = self._plans.get(key)
+            if candidate is not None and self._checked.get(key) != candidate:
+                self._check(key, candidate)
+                done += 1
+        return done
+
+    def _check(self, key: StateKey, steps: tuple[PlanStep, ...]) -> bool:
+        facts, values = key
+        if self.task.reaches_goals(WorldState(facts, dict(values)), steps):
+            with self._lock:
+                self._checked[key] = steps
+            return True
+        with self._lock:
+            if self._plans.get(key) == steps:
+                del self._plans[key]  # it will never fit: let a real planner's answer take its place
+        return False
 
 
 def suffix_entries(task: Task, state: WorldState, steps: tuple[PlanStep, ...]) -> list[tuple[WorldState, tuple[PlanStep, ...]]]:

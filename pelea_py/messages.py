@@ -9,6 +9,7 @@ id and a per-publisher sequence number.
 
 from __future__ import annotations
 
+import functools
 import json
 import types
 import typing
@@ -255,20 +256,29 @@ def _scalar(kind: Any, value: Any, where: str) -> Any:
     raise MessageError(f"{where}: expected {getattr(kind, '__name__', kind)}, got {type(value).__name__}")
 
 
+@functools.cache
+def _shape(kind: type) -> tuple[tuple[str, Any, bool], ...]:
+    """(field, type, required) of a payload class: resolved once, not for every message."""
+    hints = typing.get_type_hints(kind)
+    return tuple(
+        (item.name, hints[item.name], item.default is MISSING and item.default_factory is MISSING)
+        for item in fields(kind)
+    )
+
+
 def _build_dataclass(kind: type, value: Any, where: str) -> Any:
     if not isinstance(value, dict):
         raise MessageError(f"{where}: expected an object for {kind.__name__}")
-    hints = typing.get_type_hints(kind)
-    known = {f.name for f in fields(kind)}
-    unknown = set(value) - known
+    shape = _shape(kind)
+    unknown = set(value).difference(name for name, _, _ in shape)
     if unknown:
         raise MessageError(f"{where}: unknown field(s) {', '.join(sorted(unknown))}")
     arguments = {}
-    for item in fields(kind):
-        if item.name in value:
-            arguments[item.name] = _build(hints[item.name], value[item.name], f"{where}.{item.name}")
-        elif item.default is MISSING and item.default_factory is MISSING:
-            raise MessageError(f"{where}: missing field '{item.name}'")
+    for name, hint, required in shape:
+        if name in value:
+            arguments[name] = _build(hint, value[name], f"{where}.{name}")
+        elif required:
+            raise MessageError(f"{where}: missing field '{name}'")
     try:
         return kind(**arguments)
     except TypeError as exc:

@@ -113,6 +113,10 @@ class Replanner:
         default = engine_for(self.task.problem)
         return asked + ([default] if default not in asked else [])
 
+    def check_ahead(self, budget: float = 0.005) -> int:
+        """Use idle time to simulate the recoveries planned ahead, so a hit is served at once."""
+        return self.library.check_ahead(budget) if self.warm else 0
+
     def remember(self, state: WorldState, steps: tuple[PlanStep, ...]) -> None:
         """Note a new plan; it is stored by :meth:`flush`, once the answer is out."""
         self._unstored.append((state, steps))
@@ -152,12 +156,14 @@ class Replanner:
                 self.library.add_entries(message)
 
     def wait_until_anticipated(self, timeout: float = 300.0) -> bool:
-        """For benchmarks and tests: block until planning ahead has caught up."""
+        """For benchmarks and tests: block until planning ahead (and checking ahead) has caught up,
+        as decision support's idle time would."""
         self.flush()
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             with self._pending_lock:
                 if self._pending == 0:
+                    self.check_ahead(max(0.0, deadline - time.monotonic()))
                     return True
             time.sleep(0.05)
         return False

@@ -46,6 +46,20 @@ def test_recovery_plans_are_ready_ahead_and_valid_for_the_actual_state(rehab):
     assert _valid_for(rehab, event, recovery.steps)
 
 
+def test_a_recovery_planned_ahead_that_does_not_fit_its_state_is_dropped_when_checked_ahead(rehab):
+    first = rehab.plan(rehab.task.initial_state())
+    assert rehab.wait_until_anticipated()
+    state = _after(rehab, first.steps, 6)
+    event = interrupt_nominal_flow(rehab.info.apply_event(state, "patient-left", ["p1"]))
+    bogus = (("finish-exercise", ("nao", "p1", "s1", "e1")),)
+    rehab.library.clear()
+    rehab.library.add_entries([(event, bogus)])  # as if the helper had sent a wrong plan
+    assert rehab.check_ahead(budget=5.0) == 1
+    assert len(rehab.library) == 0
+    recovery = rehab.plan(event)
+    assert recovery.engine == NUMERIC_ENGINE and _valid_for(rehab, event, recovery.steps)
+
+
 def test_a_failed_action_replans_from_the_plan_suffix(rehab):
     first = rehab.plan(rehab.task.initial_state())
     rehab.flush()
