@@ -57,7 +57,8 @@ class Observer(Node):
             else:
                 record["malformed"] = message.data[:500]
             self._write(record)
-            body = envelope.get("body") if isinstance(envelope, dict) else None
+            ours = isinstance(envelope, dict) and envelope.get("session") == self.session
+            body = envelope.get("body") if ours else None  # another run on this domain: traced, not shown
             if isinstance(body, dict):
                 try:
                     self.show(topic, body)
@@ -81,6 +82,7 @@ class Observer(Node):
         self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
 
     def show(self, topic: str, body: dict) -> None:
+        """One of this run's messages on the timeline (and the outcome, from its status)."""
         if self.seen_before(topic, body):
             return  # sent again after a restart: in the trace, not twice on the timeline
         handler = {

@@ -55,8 +55,8 @@ class DecisionSupport(PeleaNode):
     def answer(self, request, status, steps, engine, seconds, message) -> None:
         # One plan per request, numbered after it, so a restarted node never reuses an id.
         plan = Plan(request.request_id, request.request_id, status, steps, engine, seconds, message)
-        self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
         self.send("/pelea/plan", plan)
+        self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
         self.answered = request.request_id
         self.memory.keep({"answered": self.answered})
 

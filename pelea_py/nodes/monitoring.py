@@ -17,6 +17,7 @@ from __future__ import annotations
 import time
 from dataclasses import asdict
 from pathlib import Path
+from typing import Any
 
 from pelea_py.memory import NodeMemory
 from pelea_py.messages import (
@@ -142,18 +143,21 @@ class Monitoring(PeleaNode):
             self.wiring_done = now
         return now - self.wiring_done >= 1.0 and (self.sensed_once or now - self.started > self.startup_wait)
 
-    def publish_status(self, outcome: str = "", message: str = "") -> None:
+    def publish_status(self, outcome: str = "", message: str = "", before: tuple[str, Any] | None = None) -> None:
+        """Keep the session in memory, then announce it (``before``: a message that must go first)."""
         plan_id = self.plan.plan_id if self.plan else 0
         self.status = Status(self.phase, plan_id, self.next_index, self.replans, outcome, message)
         self.keep()  # before the announcement: a restart must resume from what others were told
+        if before is not None:
+            self.send(*before)
         self.send("/pelea/status", self.status)
 
     def request_plan(self, reason: str) -> None:
         self.request_id += 1
         self.phase = "planning"
         self.awaiting = None
-        self.publish_status(message=reason)
-        self.send("/pelea/replan_request", ReplanRequest(self.request_id, reason, snapshot_of(self.monitor.belief)))
+        request = ReplanRequest(self.request_id, reason, snapshot_of(self.monitor.belief))
+        self.publish_status(message=reason, before=("/pelea/replan_request", request))  # the planner first
 
     def replan(self, reason: str) -> None:
         self.replans += 1
