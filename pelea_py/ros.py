@@ -20,6 +20,7 @@ from typing import Any
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
@@ -78,7 +79,13 @@ class PeleaNode(Node):
     """
 
     def __init__(self, name: str) -> None:
-        super().__init__(name)
+        # No parameter or type-description services: there is no ros2 CLI to call them, and each
+        # service is one more entity the Python executor rebuilds its wait set with at every wake-up.
+        super().__init__(
+            name,
+            start_parameter_services=False,
+            parameter_overrides=[Parameter("start_type_description_service", value=False)],
+        )
         self.session = self.declare_parameter("session", uuid.uuid4().hex[:8]).value
         self._seq = 0
         self._publishers_by_topic: dict[str, Any] = {}
