@@ -32,14 +32,8 @@ from importlib import resources
 from pathlib import Path
 
 from pelea_py.planning import PlanStep
-from pelea_py.state import GroundAtom, WorldState
+from pelea_py.state import GroundAtom, StateKey, WorldState, state_key
 from pelea_py.world import Task
-
-StateKey = tuple[frozenset[GroundAtom], tuple[tuple[GroundAtom, float], ...]]
-
-
-def state_key(state: WorldState) -> StateKey:
-    return state.facts, tuple(sorted(state.values.items()))
 
 
 class PlanLibrary:

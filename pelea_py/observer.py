@@ -32,6 +32,7 @@ class Observer(Node):
         self.injections: list[tuple[str, RobotEvent]] = []
         self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.last_phase_message = ""
+        self.replans_shown = 0
         self.shown: set[tuple] = set()
         self.subscriptions_by_topic = {
             topic: self.create_subscription(String, topic, self._receiver(topic), qos_for(topic)) for topic in TOPICS
@@ -140,8 +141,12 @@ class Observer(Node):
         self.say(f"EVENT {event['name']} {' '.join(event['args'])}")
 
     def show_status(self, status: dict) -> None:
-        if status["phase"] == "planning" and status["message"] != self.last_phase_message:
+        replanned = status["replans"] > self.replans_shown
+        if status["phase"] == "planning" and (replanned or status["message"] != self.last_phase_message):
             self.say(f"REPLAN: {status['message']}" if status["replans"] else f"planning: {status['message']}")
+        elif status["phase"] == "executing" and replanned:  # the new plan was ready at once
+            self.say(f"REPLAN: {status['message'].rsplit('; next: ', 1)[0]}")
+        self.replans_shown = max(self.replans_shown, status["replans"])
         self.last_phase_message = status["message"] if status["phase"] == "planning" else ""
         if status["phase"] == "finished" and self.outcome is None:
             self.outcome = status

@@ -56,8 +56,10 @@ def test_patient_left_injected_from_the_cli_is_recovered(run, slow_action, islan
     assert injected.returncode == 0, injected.stderr
     assert session.wait() == 0, session.output()
 
-    statuses = [s["message"] for s in session.bodies("/pelea/status") if s["phase"] == "planning"]
+    statuses = [s["message"] for s in session.bodies("/pelea/status") if s["replans"]]
     assert any("exogenous event (patient-left p1)" in m and "+(patient-left p1)" in m for m in statuses)
+    if slow_action == "correct-pose":  # correct-pose still applies without the patient: planned while it ran
+        assert any("planned while the last action ended" in m for m in statuses)
     first, recovery = session.plans()[0], session.plans()[-1]
     names = [s["name"] for s in recovery["steps"]]
     assert names[:3] == ["search-patient", f"restore-island-{island}", restoration_action]
@@ -160,9 +162,10 @@ def test_inject_rejects_bad_events_and_status_and_echo_show_the_session(run):
 
 
 def test_inject_without_a_running_session_says_so(tmp_path):
-    from tests.system import session_env
     import subprocess
     import sys
+
+    from tests.system import session_env
 
     result = subprocess.run([sys.executable, "-m", "pelea_py.cli", "inject", "patient-left", "p1"],
                             env=session_env(tmp_path / "runs", 1), capture_output=True, text=True, timeout=60)

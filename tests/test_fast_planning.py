@@ -8,7 +8,12 @@ from __future__ import annotations
 import pytest
 
 from pelea_py.fast_planning import WarmFastDownward, state_key
-from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, is_valid, plan_from_steps
+from pelea_py.planning import (
+    CLASSICAL_ENGINE,
+    NUMERIC_ENGINE,
+    is_valid,
+    plan_from_steps,
+)
 from pelea_py.replanner import LIBRARY_ENGINE, WARM_ENGINE, Replanner
 from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
 from tests.conftest import IPC
