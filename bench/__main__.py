@@ -62,6 +62,10 @@ def report(results: dict) -> str:
               f"{reaction['p90_ms']} ms | {reaction['n']} |",
               f"| architecture overhead per action (robot time zero) | {overhead['median_ms_per_action']} ms | "
               f"{overhead['p90_ms_per_action']} ms | {overhead['actions']} |",
+              "", "The reaction is measured in a twelve-pose rehabilitation session with instantaneous robot "
+              "commands: `patient-left p1` is published at the fourth pose after each recovery, 30 times "
+              "in one session. Monitoring may see the event while the action in flight ends; it then asks "
+              "for the recovery at once and uses it only if the action's result leaves that very state.",
               "", f"Recovery plans served by: {reaction['plans_served_by']}.",
               "", "## Compile time against model size", "",
               "| states | compile (s) | µs per state |", "|---|---|---|"]

@@ -131,8 +131,17 @@ def _reaction(folder: Path, probe: _Probe, domain_id: int, repetitions: int, ech
     samples: list[float] = []
     injected: list[float] = []
 
+    poses_since_reaction = [0]
+
     def on_dispatch(name: str) -> None:
-        if name == "execute-pose" and len(injected) == len(samples) and len(samples) < repetitions:
+        # At the fourth pose of each recovery (~0.15 s after it was planned): an event, not a burst
+        # of them, so the previous recovery's bookkeeping (storing it, planning its own recoveries
+        # ahead, at lower priority) is done, as it would be between two real walk-aways.
+        if name != "execute-pose" or len(injected) != len(samples) or len(samples) >= repetitions:
+            return
+        poses_since_reaction[0] += 1
+        if poses_since_reaction[0] >= 4:
+            poses_since_reaction[0] = 0
             injected.append(probe.inject())
 
     def reacted() -> bool:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import itertools
 import multiprocessing
+import os
 import threading
 import time
 from pathlib import Path
@@ -191,6 +192,7 @@ def _plan_ahead(domain, problem, info: UseCaseInfo, engines: list[str], timeout,
     from pelea_py.launcher import die_with_parent
 
     die_with_parent()
+    os.nice(10)  # planning ahead must never take the CPU from the nodes reacting now (nor its planners)
     task = load_task(domain, problem)
     bindings = event_bindings(task, info)
     planned: set = set()

@@ -34,7 +34,7 @@ class DecisionSupport(PeleaNode):
         self.listen("/pelea/replan_request", self.on_request)
         self.publisher("/pelea/plan")
         # Short slices, so a request waits at most one plan's simulation.
-        self.create_timer(0.02, self.replanner.check_ahead)
+        self.create_timer(0.05, self.replanner.check_ahead)
         self.get_logger().info(f"ready: planner {engine}, warm path {self.replanner.warm}")
 
     def on_request(self, request: ReplanRequest) -> None:

@@ -33,7 +33,7 @@ class Execution(PeleaNode):
         self.publisher("/pelea/action_result")
         self.listen("/pelea/status", self.on_status)
         self.listen("/pelea/action_result", self.on_result)
-        self.create_timer(0.02, self.check_timeout)
+        self.create_timer(0.1, self.check_timeout)  # time-outs are seconds; each wake-up costs the node CPU
 
     def on_plan(self, plan: Plan) -> None:
         # A plan id names one plan for good: a restarted decision support may answer an
