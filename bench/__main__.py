@@ -56,7 +56,11 @@ def report(results: dict) -> str:
                      f"{o['median_ms']:.1f} / {o['p90_ms']:.1f} | {o['engine']} | {r['speedup_median']}× |")
     a = results["architecture"]
     reaction, overhead = a["reaction"], a["overhead"]
-    lines += ["", "## Across the node processes", "",
+    lines += ["", "A `plan-library` answer was planned ahead by the real planner (a helper process, while the "
+              "robot was busy) and simulated with unified-planning from exactly that state while decision "
+              "support was idle: what is timed is the lookup. `fast-downward-warm` is Fast Downward's search "
+              "on the task translated once. Both fall back to the plain call when they cannot serve.",
+              "", "## Across the node processes", "",
               "| measure | p50 | p90 | n |", "|---|---|---|---|",
               f"| event on `/robot/events` → corrective action on `/robot/command` | {reaction['median_ms']} ms | "
               f"{reaction['p90_ms']} ms | {reaction['n']} |",
