@@ -23,6 +23,7 @@ import yaml
 
 from compiler import compile_file
 from compiler.output import write_outputs
+from pelea_py.memory import write_atomically
 from pelea_py.pddl_input import load_task
 from pelea_py.ros import ros_environment
 
@@ -226,9 +227,7 @@ class Launcher:
         """Rewrite ``current-run.json`` with the nodes' present pids (after a restart)."""
         info = {**self._current_info, "nodes": {name: process.pid for name, process in self.processes.items()},
                 "restarts": dict(self.restarts)}
-        staging = self.current_run.with_suffix(".tmp")
-        staging.write_text(json.dumps(info, indent=2))
-        os.replace(staging, self.current_run)
+        write_atomically(self.current_run, json.dumps(info, indent=2))
         return self.current_run
 
 

@@ -21,6 +21,8 @@ class NodeMemory:
 
     def __init__(self, folder: str, node: str) -> None:
         self.path = Path(folder) / f"{node}.json" if folder else None
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)  # once: keep() is on every action's path
 
     def recall(self) -> dict[str, Any] | None:
         """What the previous run of this node kept, or None on a first start."""
@@ -35,12 +37,15 @@ class NodeMemory:
         return data
 
     def keep(self, data: dict[str, Any]) -> None:
-        if self.path is None:
-            return
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        staging = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp")
-        staging.write_text(json.dumps(data, separators=(",", ":")), encoding="utf-8")
-        os.replace(staging, self.path)
+        if self.path is not None:
+            write_atomically(self.path, json.dumps(data, separators=(",", ":")))
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` so that a reader (or a restart) sees the old file or the new one."""
+    staging = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    staging.write_text(text, encoding="utf-8")
+    os.replace(staging, path)
 
 
 class UnreadableMemory(Exception):
