@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from pelea_py.launcher import Launcher, scenario_config
+from pelea_py.launcher import Launcher, model_config
 from pelea_py.messages import TOPICS, RobotEvent, decode, encode
 from pelea_py.ros import qos_for, ros_environment
 
@@ -79,7 +79,7 @@ class _Probe:
 
 
 def _session(folder: Path, name: str, settings: dict, domain_id: int):
-    config = scenario_config(str(_model(folder)), folder / name)
+    config = model_config(str(_model(folder)), folder / name, catalogue_dir=ROOT / "catalogues" / "rehabilitation")
     config.settings = settings
     launcher = Launcher(config, domain_id)
     launcher.start()

@@ -6,7 +6,7 @@ The model is read and validated by :mod:`compiler.reader`, checked by
 and written by :mod:`compiler.output`.
 """
 
-from compiler.errors import ModelError
+from compiler.errors import ModelError, ModelWarning
 from compiler.pipeline import CompiledUseCase, compile_file
 
-__all__ = ["ModelError", "CompiledUseCase", "compile_file"]
+__all__ = ["ModelError", "ModelWarning", "CompiledUseCase", "compile_file"]

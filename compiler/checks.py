@@ -2,26 +2,26 @@
 
 Each check raises :class:`ModelError` at the element that is wrong, with a
 sentence that says how to fix it. The first error stops compilation: the
-expert fixes one thing at a time and nothing half-valid is written.
+expert fixes one thing at a time and nothing half-valid is written. What the
+model might mean after all (a variable used once, an event that changes a fact
+the robot cannot see) is returned as a :class:`ModelWarning` instead.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 
-from compiler.errors import ModelError, SourceRef
+from compiler.errors import ModelError, ModelWarning, SourceRef
 from compiler.model import Effects, Fact, FactKind, Signature, UseCase
-
-#: Names the formalization adds itself; a model may not declare them.
-RESERVED = frozenset(
-    {"can-continue", "restore", "restore-action", "island-number", "count", "next", "less", "object"}
-)
+from compiler.names import check_names
+from compiler.slips import slips
 
 
-def check(model: UseCase) -> None:
-    """Run every check in the order an expert would fix the mistakes."""
+def check(model: UseCase) -> list[ModelWarning]:
+    """Run every check in the order an expert would fix the mistakes; return the warnings."""
     _check_types(model)
     _check_signatures(model)
+    check_names(model)
     _check_workflow_facts(model)
     _check_actions(model)
     _check_islands(model)
@@ -30,6 +30,7 @@ def check(model: UseCase) -> None:
     _check_events(model)
     for problem in model.problems:
         _check_problem(model, problem)
+    return slips(model)
 
 
 def _fail(where: SourceRef, message: str) -> None:
@@ -41,8 +42,6 @@ def _check_types(model: UseCase) -> None:
     for decl in model.types:
         if decl.name in seen:
             _fail(decl.where, f"type '{decl.name}' is declared twice (first at line {seen[decl.name]}); keep one")
-        if decl.name in RESERVED - {"object"}:
-            _fail(decl.where, f"'{decl.name}' is reserved by the compiler; rename the type")
         seen[decl.name] = decl.where.line
     for decl in model.types:
         if decl.parent and decl.parent != "object" and decl.parent not in seen:
@@ -66,8 +65,13 @@ def _known_type(model: UseCase, type_: str | None) -> bool:
 
 def _check_signatures(model: UseCase) -> None:
     for signature in (*model.predicates.values(), *model.functions.values()):
-        if signature.name in RESERVED:
-            _fail(signature.where, f"'{signature.name}' is reserved by the compiler; rename it")
+        if signature.persistent and signature.kind is not FactKind.INTERNAL:
+            _fail(
+                signature.where,
+                f"'{signature.name}' is {signature.kind.value}, and only internal facts can be persistent "
+                f"({'the sensors say whether it holds' if signature.kind is FactKind.SENSED else 'it never changes'}); "
+                "remove persistent=\"true\" or make it internal",
+            )
         for param in signature.params:
             if not _known_type(model, param.type):
                 _fail(signature.where, f"'{signature.name}' uses undefined type '{param.type}'; declare it in <types>")
@@ -192,7 +196,13 @@ def _check_loops(model: UseCase) -> None:
         counter = _check_function(model, loop.counter, loop.counter_args, loop.where)
         if counter.kind is not FactKind.INTERNAL:
             _fail(loop.where, f"for-loop counter '{loop.counter}' must be an internal function; declare it kind=\"internal\"")
-        _check_function(model, loop.bound, loop.bound_args, loop.where)
+        if loop.bound == loop.counter:
+            _fail(loop.where, f"the for-loop at state '{loop.state}' counts '{loop.counter}' up to itself, so it "
+                  "would run no round; give a static function as bound, e.g. bound=\"rounds\"")
+        bound = _check_function(model, loop.bound, loop.bound_args, loop.where)
+        if bound.kind is not FactKind.STATIC:
+            _fail(loop.where, f"for-loop bound '{loop.bound}' must be a static function (how many rounds, given in "
+                  f"the problem); '{loop.bound}' is {bound.kind.value}: declare it kind=\"static\"")
         last = model.action(loop.last)
         if last is None or last.target != loop.state:
             _fail(loop.where, f"last='{loop.last}' must be an action that returns to loop state '{loop.state}'")
@@ -200,6 +210,22 @@ def _check_loops(model: UseCase) -> None:
         _check_loop_state(model, loop.state, loop.exit, loop.where)
         if model.predicates[loop.until.predicate].kind is not FactKind.SENSED:
             _fail(loop.where, f"while-loop condition '{loop.until.predicate}' must be a sensed predicate; declare it kind=\"sensed\"")
+        _check_until_reachable(model, loop)
+
+
+def _check_until_reachable(model: UseCase, loop) -> None:
+    """The plan leaves a while-loop only once some action makes its condition true (the sensors confirm it)."""
+    predicate = loop.until.predicate
+    if predicate in set(_produced_predicates(model)):
+        return
+    if any(f.predicate == predicate for p in model.problems for f in p.init_facts):
+        return
+    _fail(
+        loop.where,
+        f"the while-loop at state '{loop.state}' waits for ({predicate} {' '.join(loop.until.args)}), but no action "
+        f"adds '{predicate}' and no problem starts with it, so the plan could never leave the loop; add it to the "
+        "effects of the action after which it should hold (the sensors then confirm or deny it)",
+    )
 
 
 def _check_loop_state(model: UseCase, state: str, exit_name: str, where: SourceRef) -> None:
@@ -224,16 +250,22 @@ def _check_events(model: UseCase) -> None:
         params = {f"?{p.name}" for p in event.params}
         for param in event.params:
             if not _known_type(model, param.type):
-                _fail(event.where, f"event '{event.name}' uses undefined type '{param.type}'")
+                _fail(event.where, f"event '{event.name}' uses undefined type '{param.type}'; declare it in <types>")
         for fact in (*event.adds, *event.deletes):
             _check_fact(model, fact, variables=True)
+        if not any(model.predicates[f.predicate].kind is FactKind.SENSED for f in event.adds):
+            _fail(
+                event.where,
+                f"event '{event.name}' adds no sensed fact, so monitoring could never notice it: the robot reports "
+                "sensed facts only; add the sensed fact that tells it happened (like (patient-left ?p))",
+            )
         for fact in event.adds:
             unbound = [a for a in fact.args if a not in params]
             if unbound:
                 _fail(fact.where, f"event '{event.name}' adds a fact with {unbound[0]}, which is not one of its <param>s; add <param name='{unbound[0][1:]}'>")
 
 
-def _check_problem(model, problem) -> None:
+def _check_problem(model: UseCase, problem) -> None:
     objects: dict[str, str | None] = {}
     for obj in problem.objects:
         if obj.name in objects:

@@ -23,6 +23,10 @@ from compiler.syntax import Action, Atom, Compare, Condition, Domain, Effect, Fl
 
 COUNT = "count"
 
+#: The largest counter value the classical target encodes: it writes one object per value and
+#: a ``(less ?n ?m)`` fact per pair, so a bound of K costs about K*K/2 facts.
+MAX_COUNT = 200
+
 
 def island_flag(number: int) -> Atom:
     return Atom(f"in-island-{number}")
@@ -46,6 +50,8 @@ def check_classical(model: UseCase) -> None:
                 )
             if update.op == "increase" and update.value != 1:
                 raise ModelError(update.where, "the classical target increases counters by 1 only; use --target numeric")
+            if update.op == "assign" and update.value > MAX_COUNT:
+                raise _too_large(update.where, update.function, update.value)
     for problem in model.problems:
         for value in problem.init_values:
             if not float(value.value).is_integer() or value.value < 0:
@@ -53,6 +59,16 @@ def check_classical(model: UseCase) -> None:
                     value.where,
                     f"the classical target needs whole, non-negative values; '{value.function}' is {value.value:g}",
                 )
+            if value.value > MAX_COUNT:
+                raise _too_large(value.where, value.function, value.value)
+
+
+def _too_large(where, function: str, value: float) -> ModelError:
+    return ModelError(
+        where,
+        f"'{function}' is {value:g}, more than the classical target's limit of {MAX_COUNT} (it writes one object "
+        "per counter value and a fact per pair of values); use a smaller number or --target numeric",
+    )
 
 
 class _ActionRewriter:

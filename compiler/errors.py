@@ -27,3 +27,18 @@ class ModelError(Exception):
 
     def __str__(self) -> str:
         return f"{self.where.file}:{self.where.line}: {self.message}"
+
+
+@dataclass(frozen=True)
+class ModelWarning:
+    """Something the model may not mean: compiled all the same, shown to the expert.
+
+    Errors are for what a model cannot mean; a warning is for what it might mean
+    (a variable used once may be a typo, or a deliberate free choice).
+    """
+
+    where: SourceRef
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.where.file}:{self.where.line}: warning: {self.message}"

@@ -211,7 +211,8 @@ class Formalizer:
         for atom in _rename_apart(self.model, self.island_additions(island)):
             pddl.add_effect(Not(atom))
         for loop in self.model.for_loops:
-            if self.model.states[loop.state].island == island.number:
+            counter = self.model.functions[loop.counter]
+            if self.model.states[loop.state].island == island.number and not counter.persistent:
                 pddl.add_effect(NumericUpdate("assign", Fluent(loop.counter, loop.counter_args), 0))
         pddl.add_effect(RESTORE)
         pddl.add_effect(Not(RESTORE_ACTION))

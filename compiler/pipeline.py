@@ -9,12 +9,12 @@ import yaml
 
 from compiler import catalogue_skeleton, checks
 from compiler.classical import check_classical, classical_domain, classical_problem
-from compiler.errors import ModelError
-from compiler.formalize import Formalizer, restorer_name
+from compiler.errors import ModelError, ModelWarning
+from compiler.formalize import RESUME_NOMINAL_FLOW, Formalizer, restorer_name
 from compiler.model import FactKind, UseCase
 from compiler.problems import numeric_problem
 from compiler.reader import read_model
-from compiler.syntax import Not
+from compiler.syntax import Domain, Not
 from compiler.writer import render_domain, render_problem
 
 TARGETS = ("numeric", "classical")
@@ -27,6 +27,7 @@ class CompiledUseCase:
     model: UseCase
     target: str
     files: dict[str, str]
+    warnings: tuple[ModelWarning, ...] = ()
 
     @property
     def domain(self) -> str:
@@ -41,7 +42,7 @@ def compile_file(path: str | Path, target: str = "numeric", problem: str | None 
     if target not in TARGETS:
         raise ValueError(f"unknown target {target!r}; choose one of {', '.join(TARGETS)}")
     model = read_model(path)
-    checks.check(model)
+    warnings = checks.check(model)
     if target == "classical":
         check_classical(model)
     problems = list(model.problems)
@@ -50,7 +51,7 @@ def compile_file(path: str | Path, target: str = "numeric", problem: str | None 
         if not problems:
             names = ", ".join(p.name for p in model.problems) or "none"
             raise ModelError(model.where, f"no problem named '{problem}' in the model (problems: {names})")
-    domain = Formalizer(model).domain()
+    domain = numeric_domain = Formalizer(model).domain()
     pddl_problems = [numeric_problem(model, p) for p in problems]
     if any(isinstance(g, Not) for p in pddl_problems for g in p.goals):
         if ":negative-preconditions" not in domain.requirements:
@@ -63,20 +64,48 @@ def compile_file(path: str | Path, target: str = "numeric", problem: str | None 
         name = "problem.pddl" if len(pddl_problems) == 1 else f"problem-{pddl_problem.name}.pddl"
         files[name] = render_problem(pddl_problem)
     sensed = {s.name: s.arity for s in model.predicates.values() if s.kind is FactKind.SENSED}
-    files["high_to_low.yaml"] = catalogue_skeleton.high_to_low(domain)
+    robot_actions = _robot_actions(numeric_domain, bookkeeping_actions(model))
+    files["high_to_low.yaml"] = catalogue_skeleton.high_to_low(domain.name, robot_actions)
     files["low_to_high.yaml"] = catalogue_skeleton.low_to_high(model.name, sensed)
-    files["usecase.yaml"] = _manifest(model, target)
-    return CompiledUseCase(model, target, files)
+    files["usecase.yaml"] = _manifest(model, target, domain, robot_actions)
+    return CompiledUseCase(model, target, files, tuple(warnings))
 
 
-def _manifest(model: UseCase, target: str) -> str:
-    """What the architecture needs to know beyond PDDL: sensed facts, islands, events."""
+def bookkeeping_actions(model: UseCase) -> list[str]:
+    """The architecture's own actions: restorers and the resume before any island, never the robot's."""
+    names = [restorer_name(i) for i in model.islands]
+    return [*names, RESUME_NOMINAL_FLOW] if model.events else names
+
+
+def _robot_actions(numeric_domain: Domain, bookkeeping: list[str]) -> dict[str, list[str]]:
+    """Each action the robot performs, with its parameter names as the expert's model gives them.
+
+    Taken from the numeric domain: the classical target only appends counter-value
+    parameters, which are the compiler's, not the robot's.
+    """
+    return {
+        a.name: [p.lstrip("?") for p, _ in a.parameters] for a in numeric_domain.actions if a.name not in bookkeeping
+    }
+
+
+def _manifest(model: UseCase, target: str, domain: Domain, robot_actions: dict[str, list[str]]) -> str:
+    """What the architecture needs to know beyond PDDL: sensed facts, islands, events, robot actions."""
     body = {
         "format": 1,
         "name": model.name,
         "target": target,
         "sensed": sorted(s.name for s in model.predicates.values() if s.kind is FactKind.SENSED),
         "static": sorted(s.name for s in model.predicates.values() if s.kind is FactKind.STATIC),
+        "predicates": {s.name: s.arity for s in model.predicates.values()},
+        "actions": {
+            a.name: {
+                "parameters": [p.lstrip("?") for p, _ in a.parameters],
+                "robot_parameters": robot_actions[a.name],
+            }
+            for a in domain.actions
+            if a.name in robot_actions
+        },
+        "bookkeeping": bookkeeping_actions(model),
         "islands": [
             {
                 "number": i.number,
@@ -97,5 +126,5 @@ def _manifest(model: UseCase, target: str) -> str:
         },
     }
     return "# What the architecture needs beyond the PDDL files (generated; do not edit).\n" + yaml.safe_dump(
-        body, sort_keys=False
+        body, sort_keys=False, default_flow_style=None
     )

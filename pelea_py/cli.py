@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-from compiler import ModelError, compile_file
+from compiler import ModelError
 from compiler.output import write_outputs
 from compiler.pipeline import TARGETS
 
@@ -33,55 +33,127 @@ def _fail(message: str) -> int:
     return EXIT_USAGE
 
 
+def _warn(warnings: list[str]) -> None:
+    for warning in dict.fromkeys(warnings):  # once each, in order, though both targets said it
+        print(warning, file=sys.stderr)
+
+
 def _compile(args: argparse.Namespace) -> int:
+    from pelea_py.preflight import Catalogues, PreflightError, check_model, find_catalogues
+
     try:
-        compiled = compile_file(args.model, target=args.target, problem=args.problem)
-        written = write_outputs(Path(args.output), compiled.files)
-    except ModelError as error:
+        catalogues = Catalogues()
+        if args.catalogue:
+            catalogues = find_catalogues(Path(args.model), "", Path(args.catalogue), {})
+        checked = check_model(Path(args.model), args.target, args.problem, catalogues)
+        written = write_outputs(Path(args.output), checked.compiled.files)
+    except (ModelError, PreflightError) as error:
         return _fail(str(error))
     except OSError as error:
         return _fail(f"{args.output}: cannot write the output: {error.strerror}")
-    kept = sorted(set(compiled.files) - set(written))
+    _warn(checked.warnings)
+    kept = sorted(set(checked.compiled.files) - set(written))
     print(f"{args.model}: {args.target} target -> {args.output}/ ({', '.join(written)})")
     if kept:
         print(f"kept your edited {', '.join(kept)} (delete them to regenerate)")
     return 0
 
 
-def _settings(pairs: list[str]) -> dict[str, dict]:
-    """``--set sim_robot.fail_once=correct-pose`` -> {"sim_robot": {"fail_once": "correct-pose"}}."""
+def _check(args: argparse.Namespace) -> int:
+    """Every check ``pelea run`` makes, for one target or both, without writing or starting anything."""
+    from compiler.reader import read_model
+    from pelea_py.preflight import PreflightError, check_model, find_catalogues, model_path
+
+    targets = [args.target] if args.target else list(TARGETS)
+    try:
+        model = model_path(args.model)
+        catalogues = find_catalogues(model, read_model(model).name, _path(args.catalogue), {})
+        warnings: list[str] = []
+        for target in targets:
+            warnings += check_model(model, target, args.problem, catalogues).warnings
+    except (ModelError, PreflightError) as error:
+        return _fail(str(error))
+    _warn(warnings)
+    count = len(dict.fromkeys(warnings))
+    print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()})")
+    return 0
+
+
+def _path(text: str | None) -> Path | None:
+    return Path(text) if text else None
+
+
+def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
+    """``--set sim_robot.fail_once=correct-pose`` -> {"sim_robot": {"fail_once": "correct-pose"}}.
+
+    Each key is checked against the nodes' declared parameters and its value given their type.
+    A catalogue set this way is returned apart, so that it is checked like any other.
+    """
+    from pelea_py.parameters import coerce
+
     settings: dict[str, dict] = {}
+    catalogues: dict[str, Path] = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
         node, dot, name = key.partition(".")
         if not (sep and dot and node and name):
             raise ValueError(f"--set takes NODE.PARAMETER=VALUE, got '{pair}'")
-        settings.setdefault(node, {})[name] = yaml.safe_load(value) if value else ""
-    return settings
+        try:
+            parsed = yaml.safe_load(value) if value else ""
+        except yaml.YAMLError:
+            parsed = value
+        parsed = coerce(node, name, parsed)
+        if name == "catalogue":
+            catalogues["high_to_low" if node == "high_to_low" else "low_to_high"] = Path(parsed)
+            continue
+        settings.setdefault(node, {})[name] = parsed
+    return settings, catalogues
+
+
+def _injections(pairs: list[list[str]]):
+    from pelea_py.messages import RobotEvent
+    from pelea_py.session import Injection
+
+    injections = []
+    for action, event in pairs:
+        words = event.split()
+        if not action.strip() or not words:
+            raise ValueError(f'--inject-after takes ACTION "EVENT ARGS...", got {action!r} {event!r}')
+        injections.append(Injection(action, RobotEvent(words[0], words[1:])))
+    return injections
 
 
 def _run(args: argparse.Namespace) -> int:
-    from pelea_py.launcher import NODES, LaunchError, pddl_config, scenario_config
-    from pelea_py.messages import RobotEvent
+    from pelea_py.launcher import LaunchError, pddl_config, scenario_config
     from pelea_py.pddl_input import PddlInputError
-    from pelea_py.session import Injection, run_session
+    from pelea_py.preflight import Catalogues, PreflightError, check_scenario, find_catalogues, object_types
+    from pelea_py.session import check_injections, run_session
+    from pelea_py.usecase import UseCaseInfo
 
-    if bool(args.scenario) == bool(args.domain or args.problem) or bool(args.domain) != bool(args.problem):
-        return _fail("pelea run: give a scenario name (or model .xml), or both --domain and --problem")
+    if args.domain:
+        if args.scenario or not args.problem:
+            return _fail("pelea run: --domain takes --problem (a PDDL file) and no scenario")
+    elif not args.scenario:
+        return _fail("pelea run: give a scenario name or a model .xml (or --domain D --problem P)")
     try:
-        settings = _settings(args.set or [])
-        unknown = sorted(set(settings) - set(NODES))
-        if unknown:
-            return _fail(f"pelea run: --set names unknown node '{unknown[0]}' (nodes: {', '.join(NODES)})")
+        settings, overrides = _settings(args.set or [])
+        injections = _injections(args.inject_after or [])
         root = _runs_root(args)
-        if args.scenario:
-            config = scenario_config(args.scenario, root, target=args.target)
+        if args.domain:
+            catalogues = Catalogues()
+            if args.catalogue or overrides:
+                catalogues = find_catalogues(Path(args.domain), "", _path(args.catalogue), overrides)
+            check_injections(injections, UseCaseInfo.plain("pddl"), {})  # a PDDL pair has no events
+            config = pddl_config(Path(args.domain), Path(args.problem), root, catalogues)
         else:
-            config = pddl_config(Path(args.domain), Path(args.problem), root)
-    except (ModelError, LaunchError, PddlInputError, ValueError) as error:
+            checked = check_scenario(args.scenario, args.target, args.problem, _path(args.catalogue), overrides)
+            check_injections(injections, checked.info, object_types(checked.compiled.model, args.problem))
+            config = scenario_config(checked, root)
+            _warn(checked.warnings)
+            print(checked.catalogues.describe())
+    except (ModelError, LaunchError, PddlInputError, PreflightError, ValueError) as error:
         return _fail(str(error))
     config.settings = settings
-    injections = [Injection(action, RobotEvent(event.split()[0], event.split()[1:])) for action, event in args.inject_after or []]
     return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
 
 
@@ -110,12 +182,9 @@ def _inject(args: argparse.Namespace) -> int:
         return _fail("pelea inject: no running session found (start one with 'pelea run')")
     info = UseCaseInfo.load(run["usecase"]) if run.get("usecase") else UseCaseInfo.plain("pddl")
     try:
-        info.event(args.event).bind(args.args)
+        info.event(args.event).check_objects(args.args, run["objects"])
     except UnknownEventError as error:
         return _fail(f"pelea inject: {error}; nothing published")
-    unknown = [a for a in args.args if a not in run["objects"]]
-    if unknown:
-        return _fail(f"pelea inject: '{unknown[0]}' is not an object of the running problem; nothing published")
     from std_msgs.msg import String
 
     from pelea_py.messages import RobotEvent, encode
@@ -204,18 +273,29 @@ def build_parser() -> argparse.ArgumentParser:
     compile_cmd.add_argument("-o", "--output", required=True, help="output folder")
     compile_cmd.add_argument("--target", choices=TARGETS, default="numeric", help="PDDL flavour (default: numeric)")
     compile_cmd.add_argument("--problem", help="compile only this problem of the model")
+    compile_cmd.add_argument("--catalogue", metavar="DIR", help="also check the catalogues in this folder")
     compile_cmd.set_defaults(handler=_compile)
+
+    check = commands.add_parser("check", help="every check pelea run makes, without writing or starting anything")
+    check.add_argument("model", help="the use-case model file (.xml) or a shipped scenario's name")
+    check.add_argument("--catalogue", metavar="DIR", help="the folder with high_to_low.yaml / low_to_high.yaml "
+                       "(default: the model's folder)")
+    check.add_argument("--target", choices=TARGETS, help="check one target only (default: both)")
+    check.add_argument("--problem", help="check only this problem of the model")
+    check.set_defaults(handler=_check)
 
     run = commands.add_parser("run", help="run a scenario (or a PDDL pair) on the simulated robot")
     run.add_argument("scenario", nargs="?", help="a shipped scenario name or a model .xml")
-    run.add_argument("--domain", help="a PDDL domain file (with --problem)")
-    run.add_argument("--problem", help="a PDDL problem file (with --domain)")
+    run.add_argument("--domain", help="a PDDL domain file (with --problem FILE)")
+    run.add_argument("--problem", help="with a model: the problem to run (by name); with --domain: the PDDL problem file")
+    run.add_argument("--catalogue", metavar="DIR", help="the folder with high_to_low.yaml / low_to_high.yaml "
+                     "(default: the model's folder, else identity)")
     run.add_argument("--target", choices=TARGETS, default="numeric", help="compile a scenario for this target")
     run.add_argument("--timeout", type=float, default=300.0, help="give up after this many seconds")
     run.add_argument("--max-restarts", type=int, default=3, metavar="N",
                      help="restart a node that dies mid-session up to N times (default 3; 0: a death ends the run)")
     run.add_argument("--inject-after", nargs=2, action="append", metavar=("ACTION", "EVENT"),
-                     help='inject EVENT (e.g. "patient-left p1") when ACTION is first dispatched')
+                     help='inject EVENT (e.g. "patient-left p1") when ACTION is first dispatched (docs/catalogues.md)')
     run.add_argument("--set", action="append", metavar="NODE.PARAM=VALUE", help="override a node parameter")
     run.set_defaults(handler=_run)
 

@@ -21,17 +21,15 @@ from pathlib import Path
 
 import yaml
 
-from compiler import compile_file
 from compiler.output import write_outputs
+from pelea_py.catalogue import CatalogueError, check_catalogues
 from pelea_py.memory import write_atomically
 from pelea_py.pddl_input import load_task
+from pelea_py.preflight import Catalogues, CheckedModel, check_scenario, pddl_domain_name
 from pelea_py.ros import ros_environment
+from pelea_py.usecase import UseCaseInfo
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = ROOT / "scenarios"
-CATALOGUES = ROOT / "catalogues"
-
-#: Node name -> module run as ``python -m MODULE``.
+#: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
 NODES = {
     "sim_robot": "sim_robot.node",
     "low_to_high": "pelea_py.nodes.low_to_high",
@@ -96,44 +94,48 @@ def new_run_dir(runs_root: Path, name: str) -> Path:
     return run_dir
 
 
-def scenario_config(scenario: str, runs_root: Path, target: str = "numeric") -> RunConfig:
-    """Compile a shipped scenario (or a model file) into a fresh run folder."""
-    model = Path(scenario)
-    if not model.suffix == ".xml":
-        model = SCENARIOS / scenario / "model.xml"
-    if not model.is_file():
-        known = ", ".join(sorted(p.name for p in SCENARIOS.iterdir() if (p / "model.xml").is_file()))
-        raise LaunchError(f"unknown scenario '{scenario}' (scenarios: {known}; or give a model .xml)")
-    compiled = compile_file(model, target=target)
-    name = compiled.model.name
+def model_config(scenario: str, runs_root: Path, target: str = "numeric", problem: str | None = None,
+                 catalogue_dir: Path | None = None, overrides: dict[str, Path] | None = None) -> RunConfig:
+    """Check a scenario or model file with its catalogues, then prepare its run folder."""
+    return scenario_config(check_scenario(scenario, target, problem, catalogue_dir, overrides), runs_root)
+
+
+def scenario_config(checked: CheckedModel, runs_root: Path) -> RunConfig:
+    """A checked model's files (compiled PDDL, use case, catalogues) in a fresh run folder."""
+    name = checked.compiled.model.name
     run_dir = new_run_dir(runs_root, name)
     out = run_dir / "compiled"
-    write_outputs(out, compiled.files)
-    problems = compiled.problem_files()
-    if not problems:
-        raise LaunchError(f"{model}: the model defines no problem to run")
-    shipped = CATALOGUES / name
+    write_outputs(out, checked.compiled.files)
+    (problem,) = checked.compiled.problem_files()
+    catalogues = checked.catalogues
     return RunConfig(
         name=name,
         run_dir=run_dir,
         domain=out / "domain.pddl",
-        problem=out / problems[0],
+        problem=out / problem,
         usecase=out / "usecase.yaml",
-        high_to_low=_first_existing(shipped / "high_to_low.yaml", out / "high_to_low.yaml"),
-        low_to_high=_first_existing(shipped / "low_to_high.yaml", out / "low_to_high.yaml"),
+        high_to_low=catalogues.high_to_low or out / "high_to_low.yaml",
+        low_to_high=catalogues.low_to_high or out / "low_to_high.yaml",
     )
 
 
-def pddl_config(domain: Path, problem: Path, runs_root: Path) -> RunConfig:
-    """Any domain/problem pair, with identity catalogues: checked before any node starts."""
-    load_task(domain, problem)
+def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalogues = Catalogues()) -> RunConfig:
+    """Any domain/problem pair: loaded and its catalogues checked before any node starts.
+
+    The run folder gets a ``usecase.yaml`` of the pair (every predicate sensed, no
+    events), so every node reads the same kind of use case whatever its source.
+    """
+    info = UseCaseInfo.of_task(pddl_domain_name(domain), load_task(domain, problem))
+    try:
+        check_catalogues(info, catalogues.high_to_low, catalogues.low_to_high)
+    except CatalogueError as error:
+        raise LaunchError(str(error)) from None
     run_dir = new_run_dir(runs_root, Path(problem).stem)
+    usecase = run_dir / "usecase.yaml"
+    usecase.write_text(info.manifest(), encoding="utf-8")
     return RunConfig(name=Path(problem).stem, run_dir=run_dir, domain=Path(domain).resolve(),
-                     problem=Path(problem).resolve())
-
-
-def _first_existing(*paths: Path) -> Path | None:
-    return next((p for p in paths if p.is_file()), None)
+                     problem=Path(problem).resolve(), usecase=usecase,
+                     high_to_low=catalogues.high_to_low, low_to_high=catalogues.low_to_high)
 
 
 def choose_domain_id() -> int:
@@ -210,7 +212,7 @@ class Launcher:
         for log in self.logs:
             log.close()
 
-    def write_current_run(self, runs_root: Path, objects: list[str]) -> Path:
+    def write_current_run(self, runs_root: Path, objects: dict[str, list[str]]) -> Path:
         """What ``pelea inject`` and ``pelea status`` need to find this run."""
         self.current_run = runs_root / "current-run.json"
         self._current_info = {
@@ -219,7 +221,7 @@ class Launcher:
             "session": self.config.session,
             "run_dir": str(self.config.run_dir),
             "usecase": str(self.config.usecase) if self.config.usecase else None,
-            "objects": objects,
+            "objects": objects,  # each object's type and the types above it, for pelea inject
         }
         return self.update_current_run()
 

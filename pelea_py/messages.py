@@ -82,7 +82,7 @@ class Status:
     plan_id: int
     next_index: int
     replans: int
-    outcome: str = ""  # "goal-reached" | "no-plan" | "gave-up" when finished
+    outcome: str = ""  # "goal-reached" | "no-plan" | "gave-up" | "rejected" when finished
     message: str = ""
 
 
@@ -104,7 +104,7 @@ class ActionResult:
     plan_id: int
     index: int
     step: Step
-    status: str  # "succeeded" | "failed" | "timeout"
+    status: str  # "succeeded" | "failed" | "timeout" | "rejected" (fails the same way every time)
     message: str = ""
     sensed: StateSnapshot | None = None
 

@@ -24,6 +24,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
+from pelea_py import parameters
 from pelea_py.messages import TOPICS, MessageError, decode, encode
 
 #: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
@@ -91,8 +92,9 @@ class PeleaNode(Node):
         self._publishers_by_topic: dict[str, Any] = {}
         self.dropped = 0
 
-    def param(self, name: str, default: Any) -> Any:
-        return self.declare_parameter(name, default).value
+    def param(self, name: str) -> Any:
+        """A parameter, with the default and type :mod:`pelea_py.parameters` declares for this node."""
+        return self.declare_parameter(name, parameters.default(self.get_name(), name)).value
 
     def publisher(self, topic: str):
         """The topic's publisher; nodes create theirs at start-up so that discovery is done before

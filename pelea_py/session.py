@@ -18,8 +18,12 @@ from pelea_py.launcher import Launcher, RunConfig, choose_domain_id
 from pelea_py.messages import RobotEvent
 from pelea_py.pddl_input import load_task
 from pelea_py.ros import ros_environment
+from pelea_py.usecase import UnknownEventError, UseCaseInfo
 
-EXIT_GOAL, EXIT_FAILED, EXIT_TIMEOUT, EXIT_NODE_DIED, EXIT_INTERRUPTED = 0, 1, 3, 4, 130
+EXIT_GOAL, EXIT_FAILED, EXIT_TIMEOUT, EXIT_NODE_DIED, EXIT_REJECTED, EXIT_INTERRUPTED = 0, 1, 3, 4, 5, 130
+#: How each outcome monitoring announces ends ``pelea run`` (2 is a model, catalogue or usage
+#: error found before any node started).
+EXIT_BY_OUTCOME = {"goal-reached": EXIT_GOAL, "rejected": EXIT_REJECTED}
 
 
 @dataclass(frozen=True)
@@ -28,6 +32,15 @@ class Injection:
 
     after_action: str
     event: RobotEvent
+
+
+def check_injections(injections: list[Injection], info: UseCaseInfo, objects: dict[str, list[str]]) -> None:
+    """The same checks as ``pelea inject``, before the run starts; ValueError names the bad one."""
+    for injection in injections:
+        try:
+            info.event(injection.event.name).check_objects(injection.event.args, objects)
+        except UnknownEventError as error:
+            raise ValueError(f"pelea run: --inject-after {injection.after_action}: {error}") from None
 
 
 def run_session(
@@ -48,7 +61,7 @@ def run_session(
 
     interrupted: list[int] = []
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
-    objects = [o.name for o in load_task(config.domain, config.problem).problem.all_objects]
+    objects = load_task(config.domain, config.problem).object_types()
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     observer = Observer(config.run_dir / "trace.jsonl", config.session, echo)
     for injection in injections:
@@ -85,7 +98,7 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
             ready.touch()  # monitoring starts the session only now: the trace sees every message
         if observer.outcome is not None:
             _drain(executor, 0.3)  # messages still on their way when the outcome arrived
-            return EXIT_GOAL if observer.outcome["outcome"] == "goal-reached" else EXIT_FAILED
+            return EXIT_BY_OUTCOME.get(observer.outcome["outcome"], EXIT_FAILED)
         if interrupted:
             echo("interrupted: stopping every node")
             return EXIT_INTERRUPTED

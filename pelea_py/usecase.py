@@ -12,10 +12,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 
 from pelea_py.state import GroundAtom, WorldState
+
+if TYPE_CHECKING:  # unified-planning is slow to import; the CLI reads use cases without it
+    from pelea_py.world import Task
 
 CAN_CONTINUE: GroundAtom = ("can-continue",)
 
@@ -42,6 +46,21 @@ class EventSpec:
             )
         return {f"?{name}": value for (name, _), value in zip(self.params, args)}
 
+    def check_objects(self, args: list[str], object_types: dict[str, list[str]]) -> None:
+        """Each argument an object of the problem, of the parameter's type (a robot is not a patient)."""
+        self.bind(args)
+        for (name, type_), value in zip(self.params, args):
+            if value not in object_types:
+                known = ", ".join(sorted(object_types)) or "none"
+                raise UnknownEventError(f"'{value}' is not an object of the running problem (objects: {known})")
+            kinds = object_types[value]
+            if type_ and type_ != "object" and kinds and type_ not in kinds:
+                fitting = sorted(o for o, k in object_types.items() if type_ in k)
+                raise UnknownEventError(
+                    f"'{value}' is a {kinds[0]}, but event '{self.name}' takes a {type_} as ?{name}"
+                    f" (a {type_}: {', '.join(fitting) or 'none in this problem'})"
+                )
+
 
 def _matches(pattern: tuple[str, ...], atom: GroundAtom, binding: dict[str, str]) -> bool:
     """A delete pattern matches an atom; a variable the event does not bind matches anything."""
@@ -57,14 +76,35 @@ def _matches(pattern: tuple[str, ...], atom: GroundAtom, binding: dict[str, str]
 
 
 @dataclass(frozen=True)
+class ActionSpec:
+    """A domain action as the robot sees it: the classical target's counter values are not the robot's."""
+
+    parameters: tuple[str, ...]
+    robot_parameters: tuple[str, ...]
+
+    def robot_args(self, args: list[str]) -> list[str]:
+        """The step's arguments for the robot's parameters, bound by name (a short step binds what it has)."""
+        values = dict(zip(self.parameters, args))
+        return [values[p] for p in self.robot_parameters if p in values]
+
+
+@dataclass(frozen=True)
 class UseCaseInfo:
-    """Sensed predicates, islands and events of the use case being run."""
+    """Sensed predicates, islands, events and robot-facing actions of the use case being run.
+
+    ``actions`` and ``predicates`` are empty when nothing is known of the domain
+    (then catalogues are taken as they are); ``bookkeeping`` names the
+    architecture's own actions (restorers), which are never sent to the robot.
+    """
 
     name: str
     sensed: frozenset[str] | None
     events: dict[str, EventSpec] = field(default_factory=dict)
     restorers: tuple[str, ...] = ()
     restoration_point_actions: tuple[str, ...] = ()
+    actions: dict[str, ActionSpec] = field(default_factory=dict)
+    bookkeeping: frozenset[str] = frozenset()
+    predicates: dict[str, int] = field(default_factory=dict)
 
     @classmethod
     def plain(cls, name: str) -> UseCaseInfo:
@@ -72,8 +112,37 @@ class UseCaseInfo:
         return cls(name=name, sensed=None)
 
     @classmethod
+    def of_task(cls, name: str, task: Task) -> UseCaseInfo:
+        """A hand-written PDDL pair: every predicate sensed, every action the robot's, no events."""
+        problem = task.problem
+        actions = {
+            a.name: ActionSpec(tuple(p.name for p in a.parameters), tuple(p.name for p in a.parameters))
+            for a in problem.actions
+        }
+        predicates = {f.name: f.arity for f in problem.fluents if f.type.is_bool_type()}
+        return cls(name=name, sensed=None, actions=actions, predicates=predicates)
+
+    def manifest(self) -> str:
+        """The ``usecase.yaml`` text of a hand-written pair, so every node reads one kind of file."""
+        body = {
+            "format": 1,
+            "name": self.name,
+            "sensed": None,
+            "predicates": self.predicates,
+            "actions": {n: {"parameters": list(a.parameters), "robot_parameters": list(a.robot_parameters)}
+                        for n, a in self.actions.items()},
+            "bookkeeping": [],
+        }
+        return yaml.safe_dump(body, sort_keys=False, default_flow_style=None)
+
+    @classmethod
     def load(cls, path: str | Path) -> UseCaseInfo:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+        return cls.parse(Path(path).read_text(encoding="utf-8"))
+
+    @classmethod
+    def parse(cls, text: str) -> UseCaseInfo:
+        """The compiler's ``usecase.yaml`` text (what :meth:`manifest` writes for a PDDL pair)."""
+        data = yaml.safe_load(text)
         events = {
             name: EventSpec(
                 name=name,
@@ -85,13 +154,25 @@ class UseCaseInfo:
             for name, spec in (data.get("events") or {}).items()
         }
         islands = data.get("islands") or []
+        sensed = data.get("sensed", [])
         return cls(
             name=data["name"],
-            sensed=frozenset(data.get("sensed", [])),
+            sensed=None if sensed is None else frozenset(sensed),
             events=events,
             restorers=tuple(i["restorer"] for i in islands),
             restoration_point_actions=tuple(a for i in islands for a in i["restoration_point_actions"]),
+            actions={
+                name: ActionSpec(tuple(spec["parameters"]), tuple(spec["robot_parameters"]))
+                for name, spec in (data.get("actions") or {}).items()
+            },
+            bookkeeping=frozenset(data.get("bookkeeping") or ()),
+            predicates=dict(data.get("predicates") or {}),
         )
+
+    def robot_args(self, name: str, args: list[str]) -> list[str]:
+        """What the robot is told of a step's arguments (all of them for an action not described)."""
+        spec = self.actions.get(name)
+        return spec.robot_args(args) if spec else list(args)
 
     def is_sensed(self, predicate: str) -> bool:
         return self.sensed is None or predicate in self.sensed

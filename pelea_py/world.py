@@ -59,6 +59,17 @@ class Task:
     def from_files(cls, domain: str | Path, problem: str | Path, environment: Environment | None = None) -> Task:
         return cls(PDDLReader(environment=environment).parse_problem(str(domain), str(problem)))
 
+    def object_types(self) -> dict[str, list[str]]:
+        """Each object's type and the types above it (empty for an untyped domain)."""
+        types: dict[str, list[str]] = {}
+        for obj in self.problem.all_objects:
+            chain, kind = [], obj.type
+            while kind is not None and kind.is_user_type():
+                chain.append(kind.name)
+                kind = kind.father
+            types[obj.name] = chain
+        return types
+
     def is_fact(self, atom: GroundAtom) -> bool:
         fluent = self._fluents.get(atom)
         return fluent is not None and fluent.fluent().type.is_bool_type()

@@ -55,19 +55,20 @@ def _delays(text: str) -> dict[str, float]:
 class SimRobot(PeleaNode):
     def __init__(self) -> None:
         super().__init__("sim_robot")
-        self.task = load_task(self.param("domain", ""), self.param("problem", ""))
-        usecase = self.param("usecase", "")
+        self.task = load_task(self.param("domain"), self.param("problem"))
+        usecase = self.param("usecase")
         self.info = UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl")
-        self.sensors = LowToHigh(self.param("catalogue", ""))
-        self.duration = float(self.param("command_duration", 0.1))
-        self.failure_probability = float(self.param("failure_probability", 0.0))
-        self.fail_once = _names(self.param("fail_once", ""))
-        self.delay_once = _delays(self.param("delay_once", ""))
-        self.random = random.Random(int(self.param("seed", 0)))
+        self.sensors = LowToHigh(self.param("catalogue"))
+        self.duration = float(self.param("command_duration"))
+        self.failure_probability = float(self.param("failure_probability"))
+        self.fail_once = _names(self.param("fail_once"))
+        self.delay_once = _delays(self.param("delay_once"))
+        self.random = random.Random(int(self.param("seed")))
         self.world = self.task.initial_state()
+        self.object_types = self.task.object_types()
         self.completed: dict[str, tuple[str, str]] = {}  # dispatch id -> (status, message)
         self.performed: list[tuple[str, Step]] = []  # (dispatch id, action): what the robot really did
-        self.memory = NodeMemory(self.param("memory_dir", ""), "sim_robot")
+        self.memory = NodeMemory(self.param("memory_dir"), "sim_robot")
         self.recall()
         self.queue: deque[RobotCommand] = deque()
         self.busy_until: float | None = None
@@ -76,7 +77,7 @@ class SimRobot(PeleaNode):
         self.publisher("/robot/feedback")
         self.listen("/robot/events", self.on_event)
         self.create_timer(0.01, self.work)
-        self.create_timer(float(self.param("sensor_period", 0.5)), self.publish_sensors)
+        self.create_timer(float(self.param("sensor_period")), self.publish_sensors)
 
     def readings(self):
         sensed = sorted(f for f in self.world.facts if self.info.is_sensed(f[0]))
@@ -121,7 +122,7 @@ class SimRobot(PeleaNode):
             head = self.queue[0]
             if self.busy_until is None:
                 extra = self.delay_once.pop(head.step.name, 0.0)
-                self.busy_until = now + self.duration * max(1, len(head.commands)) + extra
+                self.busy_until = now + self.duration * len(head.commands) + extra  # bookkeeping: none
             if now < self.busy_until:
                 return
             self.queue.popleft()
@@ -130,8 +131,11 @@ class SimRobot(PeleaNode):
 
     def complete(self, command: RobotCommand) -> None:
         step = command.step
-        status, message = "succeeded", ", ".join(f"{c.command}({' '.join(c.args)})" for c in command.commands)
-        if step.name in self.fail_once:
+        report = ", ".join(f"{c.command}({' '.join(c.args)})" for c in command.commands)
+        status, message = "succeeded", report or "bookkeeping: no robot command"
+        if not command.commands:  # the architecture's bookkeeping: nothing physical can fail
+            status, message = self.perform(command.dispatch_id, step, message)
+        elif step.name in self.fail_once:
             self.fail_once.discard(step.name)
             status, message = "failed", "commanded failure (fail_once)"
         elif self.random.random() < self.failure_probability:
@@ -157,12 +161,7 @@ class SimRobot(PeleaNode):
 
     def on_event(self, event: RobotEvent) -> None:
         try:
-            for arg in event.args:
-                self.task.problem.object(arg)
-        except Exception:
-            self.get_logger().warning(f"rejected event {event.name}: unknown object in {event.args}")
-            return
-        try:
+            self.info.event(event.name).check_objects(event.args, self.object_types)
             self.world = self.info.apply_event(self.world, event.name, event.args)
         except UnknownEventError as error:
             self.get_logger().warning(f"rejected event: {error}")

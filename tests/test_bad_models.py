@@ -30,7 +30,7 @@ EXPECTED = {
     "not-a-model": (2, '<project> is not a use-case model: the root element must be <use-case name=... format="1">'),
     "object-in-state": (22, "'ann' in (seen ...) must be a variable like ?ann"),
     "object-of-wrong-type": (42, "'robbie' is a robot, but 'done' expects a person there"),
-    "reserved-name": (11, "'restore' is reserved by the compiler; rename it"),
+    "reserved-name": (11, "'restore' is reserved by the compiler; rename the predicate"),
     "restoration-point-outside-island": (21, "restoration point 'idle' of island 'meeting' must be a state inside that island"),
     "static-predicate-changed": (23, "'wave' changes static predicate 'greeted'; mark it sensed or internal"),
     "truncated": (30, "malformed XML: AttValue: ' expected; fix the markup (every element closed, attributes quoted)"),
@@ -45,22 +45,53 @@ EXPECTED = {
     "unreachable-state": (20, "no action reaches state 'forgotten' from start 'idle'; connect it or remove it"),
     "variable-type-conflict": (24, "in 'finish', ?r is a robot in (seen ...) but a person in (done ...); use two variables or fix the predicate types"),
     "wrong-arity": (24, "'done' takes 1 argument(s) (done ?p), got 2; fix the args"),
+    # slips that used to compile without a word, then misbehaved at run time
+    "bound-is-counter": (27, "the for-loop at state 'seen-person' counts 'waves' up to itself, so it would run no round; give a static function as bound, e.g. bound=\"rounds\""),
+    "bound-not-static": (27, "for-loop bound 'wave-goal' must be a static function (how many rounds, given in the problem); 'wave-goal' is internal: declare it kind=\"static\""),
+    "event-senses-nothing": (30, "event 'person-left' adds no sensed fact, so monitoring could never notice it: the robot reports sensed facts only; add the sensed fact that tells it happened (like (patient-left ?p))"),
+    "while-never-true": (27, "the while-loop at state 'seen-person' waits for (ready ?p), but no action adds 'ready' and no problem starts with it, so the plan could never leave the loop; add it to the effects of the action after which it should hold (the sensors then confirm or deny it)"),
+    "duplicate-problem": (44, "problem 'one' is defined twice (first at line 39); rename one"),
+    "persistent-sensed": (12, "'gone' is sensed, and only internal facts can be persistent (the sensors say whether it holds); remove persistent=\"true\" or make it internal"),
+    "persistent-static": (16, "'wave-goal' is static, and only internal facts can be persistent (it never changes); remove persistent=\"true\" or make it internal"),
+    "keyword-predicate": (11, "'and' is a PDDL keyword; rename the predicate"),
+    "generated-action-name": (20, "'restore-island-1' is the name the compiler gives the restorer action of an island; rename the action"),
+    "count-object-name": (40, "'n2' is the name the classical target gives a counter value; rename the object"),
+    "action-like-predicate": (23, "the action 'greeted' has the name of the predicate at line 10; types, predicates, functions, actions and objects share one name space: rename one"),
+    "object-like-type": (40, "the object 'person' has the name of the type at line 6; objects share one name space with types, predicates, functions and actions: rename one"),
+    "duplicate-event": (37, "event 'person-left' is defined twice (first at line 30); rename one"),
+    "type-named-object": (7, "'object' is reserved by the compiler; rename the type"),
+    "function-like-action": (24, "the action 'waves' has the name of the function at line 15; types, predicates, functions, actions and objects share one name space: rename one"),
+    "corrective-like-keyword": (33, "'forall' is a PDDL keyword; rename the corrective action"),
+    "event-param-undefined-type": (30, "event 'person-left' uses undefined type 'human'; declare it in <types>"),
+}
+
+#: Wrong for one target only: the numeric target takes them.
+CLASSICAL_ONLY = {
+    "classical-bound-too-large": (41, "'wave-goal' is 5000, more than the classical target's limit of 200 (it writes one object per counter value and a fact per pair of values); use a smaller number or --target numeric"),
+}
+
+WARNINGS = Path(__file__).resolve().parent / "warning_models"
+#: Compiled, with a warning on stderr: what the model might mean after all.
+EXPECTED_WARNINGS = {
+    "typo-variable": (24, "in 'finish', ?pp is used once, so it becomes a parameter the planner may bind to any object; no other action uses it: is it a typo?"),
+    "near-variable": (24, "in 'finish', ?ppe is used once, so it becomes a parameter the planner may bind to any object; is it a typo of ?pep?"),
+    "event-internal-fact": (32, "event 'person-left' changes internal fact 'greeted', which the robot cannot sense: monitoring never learns of it (the island's restorer undoes internal facts); make it sensed, or leave it to the corrective action"),
 }
 
 
 
-def _compile(model: Path, outdir: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "pelea_py.cli", "compile", str(model), "-o", str(outdir)],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+def _pelea(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "pelea_py.cli", *args], capture_output=True, text=True, timeout=60)
+
+
+def _compile(model: Path, outdir: Path, target: str = "numeric") -> subprocess.CompletedProcess:
+    return _pelea("compile", str(model), "-o", str(outdir), "--target", target)
 
 
 def test_the_corpus_covers_every_bad_model_file():
-    assert sorted(p.stem for p in BAD.glob("*.xml")) == sorted(EXPECTED)
-    assert len(EXPECTED) >= 20
+    assert sorted(p.stem for p in BAD.glob("*.xml")) == sorted([*EXPECTED, *CLASSICAL_ONLY])
+    assert len(EXPECTED) + len(CLASSICAL_ONLY) >= 40
+    assert sorted(p.stem for p in WARNINGS.glob("*.xml")) == sorted(EXPECTED_WARNINGS)
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
@@ -89,3 +120,44 @@ def test_a_missing_model_file_is_reported_not_raised(tmp_path):
     result = _compile(tmp_path / "nowhere.xml", tmp_path / "out")
     assert result.returncode == 2
     assert result.stderr == f"{tmp_path / 'nowhere.xml'}:1: cannot read the model: No such file or directory\n"
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_pelea_check_reports_the_same_line_and_writes_nothing(name, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    line, message = EXPECTED[name]
+    result = _pelea("check", str(BAD / f"{name}.xml"))
+    assert (result.returncode, result.stdout) == (2, "")
+    assert result.stderr == f"{BAD / name}.xml:{line}: {message}\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name", sorted(CLASSICAL_ONLY))
+def test_a_model_wrong_for_the_classical_target_only(name, tmp_path):
+    line, message = CLASSICAL_ONLY[name]
+    assert _compile(BAD / f"{name}.xml", tmp_path / "numeric").returncode == 0
+    result = _compile(BAD / f"{name}.xml", tmp_path / "classical", target="classical")
+    assert result.returncode == 2
+    assert result.stderr == f"{BAD / name}.xml:{line}: {message}\n"
+    assert not (tmp_path / "classical").exists()
+    checked = _pelea("check", str(BAD / f"{name}.xml"))  # both targets unless one is named
+    assert (checked.returncode, checked.stderr) == (2, result.stderr)
+    assert _pelea("check", str(BAD / f"{name}.xml"), "--target", "numeric").returncode == 0
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_WARNINGS))
+def test_a_slip_the_model_might_mean_is_a_warning(name, tmp_path):
+    line, message = EXPECTED_WARNINGS[name]
+    expected = f"{WARNINGS / name}.xml:{line}: warning: {message}\n"
+    compiled = _compile(WARNINGS / f"{name}.xml", tmp_path / "out")
+    assert (compiled.returncode, compiled.stderr) == (0, expected)
+    assert (tmp_path / "out" / "domain.pddl").is_file()
+    checked = _pelea("check", str(WARNINGS / f"{name}.xml"))
+    assert (checked.returncode, checked.stderr) == (0, expected)  # said once, though both targets see it
+    assert "no errors, 1 warning(s)" in checked.stdout
+
+
+def test_shipped_models_check_clean():
+    for model in sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*/model.xml")):
+        result = _pelea("check", str(model))
+        assert (result.returncode, result.stderr) == (0, ""), model

@@ -19,17 +19,17 @@ class DecisionSupport(PeleaNode):
 
     def __init__(self) -> None:
         super().__init__("decision_support")
-        engine = self.param("planner", "auto")
-        usecase = self.param("usecase", "")
+        engine = self.param("planner")
+        usecase = self.param("usecase")
         self.replanner = Replanner(
-            self.param("domain", ""),
-            self.param("problem", ""),
+            self.param("domain"),
+            self.param("problem"),
             UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"),
             engine=None if engine == "auto" else engine,
-            timeout=float(self.param("planner_timeout", 60.0)),
-            warm=bool(self.param("warm_path", True)),
+            timeout=float(self.param("planner_timeout")),
+            warm=bool(self.param("warm_path")),
         )
-        self.memory = NodeMemory(self.param("memory_dir", ""), "decision_support")
+        self.memory = NodeMemory(self.param("memory_dir"), "decision_support")
         self.answered = int((self.memory.recall() or {}).get("answered", 0))
         self.listen("/pelea/replan_request", self.on_request)
         self.publisher("/pelea/plan")

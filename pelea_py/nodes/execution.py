@@ -23,7 +23,7 @@ class Execution(PeleaNode):
 
     def __init__(self) -> None:
         super().__init__("execution")
-        self.timeout = float(self.param("action_timeout", 10.0))
+        self.timeout = float(self.param("action_timeout"))
         self.plans: dict[int, Plan] = {}
         self.status: Status | None = None
         self.dispatched: set[str] = set()

@@ -1,16 +1,27 @@
-"""HIGHTOLOW: a plan action becomes the robot commands its catalogue lists."""
+"""HIGHTOLOW: a plan action becomes the robot commands its catalogue lists.
+
+The architecture's own bookkeeping (an island's restorer, the resume before any
+island) becomes a command with nothing for the robot to do: it is performed
+whatever the catalogue says, and the simulated robot only keeps its world in
+step. A step the catalogue cannot translate fails the same way every time, so
+its result is ``rejected``: monitoring ends the session with the reason instead
+of replanning into the same wall.
+"""
 
 from __future__ import annotations
 
 from pelea_py.catalogue import CatalogueError, HighToLow
 from pelea_py.messages import ActionDispatch, ActionResult, RobotCommand
 from pelea_py.ros import PeleaNode, run_node
+from pelea_py.usecase import UseCaseInfo
 
 
 class HighToLowNode(PeleaNode):
     def __init__(self) -> None:
         super().__init__("high_to_low")
-        self.catalogue = HighToLow(self.param("catalogue", ""))
+        usecase = self.param("usecase")
+        info = UseCaseInfo.load(usecase) if usecase else None
+        self.catalogue = HighToLow(self.param("catalogue"), info)
         self.listen("/pelea/action_dispatch", self.on_dispatch)
         self.publisher("/robot/command")
         self.publisher("/pelea/action_result")
@@ -22,7 +33,8 @@ class HighToLowNode(PeleaNode):
             self.get_logger().error(str(error))
             self.send(
                 "/pelea/action_result",
-                ActionResult(dispatch.dispatch_id, dispatch.plan_id, dispatch.index, dispatch.step, "failed", str(error)),
+                ActionResult(dispatch.dispatch_id, dispatch.plan_id, dispatch.index, dispatch.step, "rejected",
+                             f"highToLow catalogue: {error}"),
             )
             return
         self.send("/robot/command", RobotCommand(dispatch.dispatch_id, dispatch.step, commands))

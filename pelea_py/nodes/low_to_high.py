@@ -21,7 +21,7 @@ def _dispatch_parts(dispatch_id: str) -> tuple[int, int]:
 class LowToHighNode(PeleaNode):
     def __init__(self) -> None:
         super().__init__("low_to_high")
-        self.catalogue = LowToHigh(self.param("catalogue", ""))
+        self.catalogue = LowToHigh(self.param("catalogue"))
         self.listen("/robot/sensors", self.on_sensors)
         self.publisher("/pelea/state")
         self.publisher("/pelea/action_result")

@@ -46,16 +46,16 @@ def _facts(snapshot: StateSnapshot | None):
 class Monitoring(PeleaNode):
     def __init__(self) -> None:
         super().__init__("monitoring")
-        task = load_task(self.param("domain", ""), self.param("problem", ""))
-        usecase = self.param("usecase", "")
+        task = load_task(self.param("domain"), self.param("problem"))
+        usecase = self.param("usecase")
         self.monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
-        self.max_replans = int(self.param("max_replans", 20))
-        self.result_deadline = float(self.param("action_timeout", 10.0)) * 2 + 5.0
-        self.startup_wait = float(self.param("startup_wait", 20.0))
-        nodes = self.param("wait_for_nodes", "decision_support,execution,high_to_low,low_to_high,sim_robot")
+        self.max_replans = int(self.param("max_replans"))
+        self.result_deadline = float(self.param("action_timeout")) * 2 + 5.0
+        self.startup_wait = float(self.param("startup_wait"))
+        nodes = self.param("wait_for_nodes")
         self.wait_for_nodes = {n.strip() for n in nodes.split(",") if n.strip()}
         self.wiring_done: float | None = None
-        self.start_file = self.param("start_file", "")  # the launcher's word that the trace is wired
+        self.start_file = self.param("start_file")  # the launcher's word that the trace is wired
         self.phase = "starting"
         self.status: Status | None = None
         self.request_id = 0
@@ -70,7 +70,7 @@ class Monitoring(PeleaNode):
         self.handled: set[str] = set()
         self.started = time.monotonic()
         self.sensed_once = False
-        self.memory = NodeMemory(self.param("memory_dir", ""), "monitoring")
+        self.memory = NodeMemory(self.param("memory_dir"), "monitoring")
         self.publisher("/pelea/replan_request")
         self.publisher("/pelea/status")
         self.publisher("/pelea/expected_state")
@@ -270,6 +270,9 @@ class Monitoring(PeleaNode):
 
     def judge(self, result: ActionResult, differences: list[str]) -> None:
         step = result.step
+        if result.status == "rejected":  # it would fail the same way after any replan
+            self.finish("rejected", f"{step.text()} cannot be performed: {result.message}")
+            return
         if self.pending_events:
             self.react_to_events(differences)
             return

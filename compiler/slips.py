@@ -1,0 +1,115 @@
+"""Warnings: what compiles but may not be what the expert meant.
+
+A variable written once in an action becomes one more action parameter that the
+planner binds to any object of its type — deliberate for a free choice (the
+session ``?s`` of start-training), a slip when it is a typo (``?pt`` for ``?p``).
+It is flagged when nothing else in the model uses that variable, or when it is
+one letter away from another variable of the same action. An event that
+changes an internal fact changes what the robot cannot sense: monitoring never
+learns of it.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterable, Iterator
+
+from compiler.errors import ModelWarning, SourceRef
+from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, UseCase
+
+
+def slips(model: UseCase) -> list[ModelWarning]:
+    warnings = _variables_used_once(model)
+    warnings += _events_changing_internal_facts(model)
+    return sorted(warnings, key=lambda w: w.where.line)
+
+
+def _effect_args(effects: Effects) -> Iterator[tuple[str, ...]]:
+    for fact in (*effects.add, *effects.delete):
+        yield fact.args
+    for update in effects.numeric:
+        yield update.args
+
+
+def _nominal_args(model: UseCase, action: Action) -> Iterator[tuple[str, ...]]:
+    state = model.states.get(action.source)
+    if state is not None:
+        yield from (f.args for f in state.facts)
+    for enabling in (action.enabling, state.enabling if state else None):
+        if enabling is not None:
+            yield enabling.args
+    for loop in model.for_loops:
+        if loop.state == action.source:
+            yield loop.counter_args
+            yield loop.bound_args
+    for loop in model.while_loops:
+        if loop.state == action.source:
+            yield loop.until.args
+    yield from _effect_args(action.effects)
+
+
+def _corrective_args(corrective: CorrectiveAction) -> Iterator[tuple[str, ...]]:
+    yield from (f.args for f in corrective.preconditions)
+    yield from _effect_args(corrective.effects)
+
+
+def _variables(argument_lists: Iterable[tuple[str, ...]]) -> Counter[str]:
+    return Counter(a for args in argument_lists for a in args if a.startswith("?"))
+
+
+def _one_letter_apart(a: str, b: str) -> bool:
+    """An edit of one letter (substitution, insertion, deletion or swap), for names of 3+ letters."""
+    a, b = a.lstrip("?"), b.lstrip("?")
+    if a == b or max(len(a), len(b)) < 3 or abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        diff = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
+        return len(diff) == 1 or (len(diff) == 2 and diff[1] == diff[0] + 1 and a[diff[0]] == b[diff[1]]
+                                  and a[diff[1]] == b[diff[0]])
+    short, long_ = sorted((a, b), key=len)
+    return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
+
+
+def _variables_used_once(model: UseCase) -> list[ModelWarning]:
+    owners: list[tuple[str, SourceRef, Counter[str]]] = [
+        (a.name, a.where, _variables(_nominal_args(model, a))) for a in model.actions
+    ]
+    owners += [
+        (c.name, c.where, _variables(_corrective_args(c))) for e in model.events for c in e.corrective_actions
+    ]
+    everywhere: Counter[str] = Counter()
+    for _, _, counts in owners:
+        everywhere.update(counts.keys())
+    warnings = []
+    for name, where, counts in owners:
+        for variable, uses in counts.items():
+            if uses != 1:
+                continue
+            near = sorted(v for v in counts if v != variable and _one_letter_apart(v, variable))
+            if near:
+                hint = f"is it a typo of {near[0]}?"
+            elif everywhere[variable] == 1:
+                hint = "no other action uses it: is it a typo?"
+            else:
+                continue
+            warnings.append(ModelWarning(
+                where,
+                f"in '{name}', {variable} is used once, so it becomes a parameter the planner may bind to any "
+                f"object; {hint}",
+            ))
+    return warnings
+
+
+def _events_changing_internal_facts(model: UseCase) -> list[ModelWarning]:
+    warnings = []
+    for event in model.events:
+        changed: list[Fact] = [*event.adds, *event.deletes]
+        for fact in changed:
+            if model.predicates[fact.predicate].kind is FactKind.INTERNAL:
+                warnings.append(ModelWarning(
+                    fact.where,
+                    f"event '{event.name}' changes internal fact '{fact.predicate}', which the robot cannot sense: "
+                    "monitoring never learns of it (the island's restorer undoes internal facts); make it sensed, "
+                    "or leave it to the corrective action",
+                ))
+    return warnings

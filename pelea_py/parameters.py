@@ -1,0 +1,72 @@
+"""Every node parameter, its default and its type, in one place.
+
+Nodes read their parameters through :meth:`PeleaNode.param`, which takes the
+default from here; ``pelea run --set NODE.PARAM=VALUE`` is checked against the
+same table, so a misspelled key is an error instead of a setting silently
+ignored, and ``--set execution.action_timeout=5`` gives the node the float it
+declares (ROS refuses an int for a double parameter).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+#: Parameters the launcher gives every node (not for ``--set``).
+COMMON: dict[str, Any] = {"domain": "", "problem": "", "usecase": "", "memory_dir": "", "session": ""}
+
+NODE_PARAMETERS: dict[str, dict[str, Any]] = {
+    "sim_robot": {
+        "catalogue": "",
+        "command_duration": 0.1,
+        "failure_probability": 0.0,
+        "seed": 0,
+        "fail_once": "",
+        "delay_once": "",
+        "sensor_period": 0.5,
+    },
+    "low_to_high": {"catalogue": ""},
+    "high_to_low": {"catalogue": ""},
+    "execution": {"action_timeout": 10.0},
+    "decision_support": {"planner": "auto", "planner_timeout": 60.0, "warm_path": True},
+    "monitoring": {
+        "max_replans": 20,
+        "action_timeout": 10.0,
+        "startup_wait": 20.0,
+        "wait_for_nodes": "decision_support,execution,high_to_low,low_to_high,sim_robot",
+        "start_file": "",
+    },
+}
+
+
+class SettingError(ValueError):
+    """A ``--set`` that names no parameter or gives a value of the wrong kind."""
+
+
+def default(node: str, name: str) -> Any:
+    """The declared default of one of ``node``'s parameters (KeyError: an undeclared one)."""
+    table = NODE_PARAMETERS.get(node, {})
+    return table[name] if name in table else COMMON[name]
+
+
+def coerce(node: str, name: str, value: Any) -> Any:
+    """``value`` as the type the node declares for the parameter; SettingError if it is not one."""
+    if node not in NODE_PARAMETERS:
+        raise SettingError(f"--set names unknown node '{node}' (nodes: {', '.join(NODE_PARAMETERS)})")
+    table = NODE_PARAMETERS[node]
+    if name not in table:
+        raise SettingError(f"--set {node}.{name}: {node} has no parameter '{name}' "
+                           f"(parameters: {', '.join(table)}; see docs/catalogues.md#node-parameters)")
+    kind = type(table[name])
+    if kind is bool:
+        if isinstance(value, bool):
+            return value
+    elif kind is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+    elif kind is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif isinstance(value, (str, int, float)) and not isinstance(value, bool):
+        return str(value)
+    wanted = {bool: "true or false", float: "a number", int: "a whole number", str: "a text"}[kind]
+    raise SettingError(f"--set {node}.{name}={value}: {name} takes {wanted}")
