@@ -20,10 +20,10 @@ def high_to_low(domain_name: str, robot_actions: dict[str, list[str]]) -> str:
         for name, params in robot_actions.items()
     }
     body = {"format": 1, "domain": domain_name, "default": "identity", "actions": actions}
-    return HEADER_HIGH + yaml.safe_dump(body, sort_keys=False)
+    return HEADER_HIGH + yaml.safe_dump(body, sort_keys=False, default_flow_style=None, width=100)
 
 
 def low_to_high(domain_name: str, sensed: dict[str, int]) -> str:
     predicates = {name: {"reading": name, "arity": arity} for name, arity in sensed.items()}
     body = {"format": 1, "domain": domain_name, "default": "identity", "predicates": predicates}
-    return HEADER_LOW + yaml.safe_dump(body, sort_keys=False)
+    return HEADER_LOW + yaml.safe_dump(body, sort_keys=False, default_flow_style=None, width=100)

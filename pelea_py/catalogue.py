@@ -48,6 +48,9 @@ class _Located:
             node = yaml.compose(text, Loader=yaml.SafeLoader)
             self.data = yaml.safe_load(text)
         except yaml.MarkedYAMLError as exc:
+            if exc.context and "flow" in exc.context and exc.context_mark:  # where the [ or { was opened
+                raise CatalogueError(f"{path}:{exc.context_mark.line + 1}: malformed YAML: a [ or {{ opened here is "
+                                     f"not closed ({exc.problem}); close it, or quote the text") from None
             mark = exc.problem_mark or exc.context_mark
             line = mark.line + 1 if mark else 1
             raise CatalogueError(f"{path}:{line}: malformed YAML: {exc.problem or exc.context}; fix the indentation "
@@ -115,13 +118,17 @@ class _CommandTemplate:
 
 
 def _placeholders(template: str) -> list[str]:
-    """The ``{name}`` fields of an argument; ValueError for a text str.format cannot take."""
+    """The ``{name}`` fields of an argument; ValueError for a brace that is not one."""
+    try:
+        parts = list(string.Formatter().parse(template))
+    except ValueError:
+        raise ValueError(template) from None
     fields = []
-    for _, field, spec, conversion in string.Formatter().parse(template):
+    for _, field, spec, conversion in parts:
         if field is None:
             continue
         if not field or spec or conversion or not all(c.isalnum() or c in "-_" for c in field):
-            raise ValueError(f"'{{{field}{'!' + conversion if conversion else ''}{':' + spec if spec else ''}}}'")
+            raise ValueError(template)
         fields.append(field)
     return fields
 
@@ -201,9 +208,10 @@ class HighToLow:
         for arg in args:
             try:
                 fields = _placeholders(str(arg))
-            except ValueError as bad:
-                raise doc.error((*where, "args"), f"{bad} in a command of '{name}' is not a placeholder: write "
-                                                  "{name} with a parameter's name, or {{ and }} for braces") from None
+            except ValueError:
+                raise doc.error((*where, "args"), f"argument '{arg}' of a command of '{name}' has a brace that is "
+                                                  "not a placeholder: write {name} with a parameter's name, or {{ "
+                                                  "and }} for a brace") from None
             for field in fields:
                 if field not in params:
                     raise doc.error((*where, "args"), f"placeholder {{{field}}} in a command of '{name}' names no "

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import signal
+import subprocess
+import sys
 import time
 
 import pytest
@@ -10,7 +12,7 @@ import pytest
 from compiler import compile_file
 from compiler.output import write_outputs
 from tests.conftest import IPC, model_path
-from tests.system import Session, alive
+from tests.system import Session, alive, private_domain_id, session_env
 
 
 @pytest.fixture()
@@ -68,6 +70,23 @@ def test_patient_left_injected_from_the_cli_is_recovered(run, slow_action, islan
     assert dispatched[at : at + 3] == names[:3]
     assert len(session.plans()) == 2 and first["plan_id"] < recovery["plan_id"]
     assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+
+
+def test_the_classical_target_runs_with_the_same_catalogue_and_recovers(run):
+    """The counters the classical target adds are the compiler's: the robot never sees n0 … n3."""
+    session = run("rehabilitation", "--target", "classical", "--timeout", "120",
+                  "--set", "sim_robot.delay_once=correct-pose=8")
+    session.wait_for_dispatch("correct-pose")
+    assert session.cli("inject", "patient-left", "p1").returncode == 0
+    assert session.wait() == 0, session.output()
+    recovery = session.plans()[-1]["steps"]
+    assert [s["name"] for s in recovery[:3]] == ["search-patient", "restore-island-2", "execute-pose"]
+    assert any(arg.startswith("n") for s in recovery for arg in s["args"])  # counters in the plan ...
+    told = [c for command in session.bodies("/robot/command") for c in command["commands"]]
+    assert {"command": "perform-pose", "args": ["e1"]} in told
+    assert all(not arg.startswith("n") or arg == "nao" for c in told for arg in c["args"])  # ... not to the robot
+    statuses = session.bodies("/pelea/status")
+    assert statuses[-1]["outcome"] == "goal-reached" and statuses[-1]["replans"] == 1
 
 
 def _compiled_blocks_game(tmp_path):
@@ -170,3 +189,31 @@ def test_inject_without_a_running_session_says_so(tmp_path):
     result = subprocess.run([sys.executable, "-m", "pelea_py.cli", "inject", "patient-left", "p1"],
                             env=session_env(tmp_path / "runs", 1), capture_output=True, text=True, timeout=60)
     assert result.returncode == 2 and "no running session found" in result.stderr
+
+
+_UNCHECKED_LAUNCH = """
+import sys
+from pathlib import Path
+from pelea_py.launcher import pddl_config
+from pelea_py.session import run_session
+domain, problem, catalogue, runs = map(Path, sys.argv[1:])
+config = pddl_config(domain, problem, runs)
+config.high_to_low = catalogue  # a launcher of one's own, past the checks pelea run makes,
+config.usecase = None  # and without a use case for highToLow to check the catalogue against at start-up
+sys.exit(run_session(config, runs, timeout=120))
+"""
+
+
+def test_a_step_the_catalogue_cannot_translate_ends_the_session_at_once(tmp_path):
+    """A fault that fails the same way every time is rejected: exit 5 with the reason, no replanning loop."""
+    strict = tmp_path / "strict.yaml"
+    strict.write_text("format: 1\ndefault: none\nactions: {}\n")
+    runs = tmp_path / "runs"
+    result = subprocess.run(
+        [sys.executable, "-c", _UNCHECKED_LAUNCH, str(IPC / "gripper/domain.pddl"), str(IPC / "gripper/prob01.pddl"),
+         str(strict), str(runs)],
+        env=session_env(runs, private_domain_id()), capture_output=True, text=True, timeout=180,
+    )
+    assert result.returncode == 5, result.stdout + result.stderr
+    assert "FINISHED: rejected" in result.stdout and "no highToLow mapping for action" in result.stdout
+    assert "REPLAN" not in result.stdout

@@ -74,3 +74,29 @@ def test_without_the_event_the_nominal_flow_cannot_be_resumed_by_a_restorer(comp
     state = interrupt_nominal_flow(task.initial_state())
     assert not task.applicable(state, "restore-island-1", ["nao", "p1", "s1"])
     assert not task.applicable(state, "detect-patient", ["nao", "p1"])
+
+
+@pytest.mark.parametrize("target", ["numeric", "classical"])
+def test_a_persistent_counter_keeps_the_rounds_done_across_a_restore(tmp_path, target):
+    """The modelling choice docs/model-format.md shows: persistent="true" on the counter keeps finished poses."""
+    from compiler import compile_file
+    from compiler.output import write_outputs
+    from tests.conftest import model_path
+
+    text = model_path("rehabilitation").read_text().replace(
+        '<function name="pose-counter" kind="internal"/>', '<function name="pose-counter" kind="internal" persistent="true"/>')
+    (tmp_path / "model.xml").write_text(text)
+    write_outputs(tmp_path / "out", compile_file(tmp_path / "model.xml", target=target).files)
+    task = Task.from_files(tmp_path / "out" / "domain.pddl", tmp_path / "out" / "problem.pddl")
+    info = UseCaseInfo.load(tmp_path / "out" / "usecase.yaml")
+    nominal = solve(task.problem)
+    state = _state_after(task, nominal.steps, 10)  # the first pose finished, the second shown and corrected
+    state = interrupt_nominal_flow(info.apply_event(state, "patient-left", ["p1"]))
+
+    recovery = solve(task.problem_from(state))
+
+    names = [name for name, _ in recovery.steps]
+    assert names[:2] == ["search-patient", "restore-island-2"]
+    assert names.count("finish-pose") == POSE_NUMBER - 1  # the finished pose is not done again
+    final = _state_after(task.__class__(task.problem_from(state)), recovery.steps, len(recovery.steps))
+    assert task.goals_hold(final)

@@ -1,0 +1,9 @@
+# One reading for two predicates.
+# The person tracker reports who it sees and who stands in which zone.
+format: 1
+domain: rehabilitation
+default: identity
+predicates:
+  detected-patient: {reading: person-tracker/detected}
+  at-training-area: {reading: person-tracker/in-zone}
+  patient-left: {reading: person-tracker/in-zone}
