@@ -11,7 +11,8 @@
   increases the counter. While-loops test a sensed fact.
 * Corrective actions add ``(restore-action)``; one restorer per island removes
   what the island added, so the flow restarts at its restoration point
-  (Figure 10).
+  (Figure 10), and sets the island's loop counters back to 0 — unless the
+  expert declared a counter persistent, to keep the rounds already done.
 * An event before any island was entered (``island-number`` still 0) has
   nothing to undo: ``resume-nominal-flow`` gives back ``(can-continue)``, so
   the flow goes on from where it was, as the paper describes for a flow

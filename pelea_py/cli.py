@@ -154,7 +154,10 @@ def _run(args: argparse.Namespace) -> int:
     except (ModelError, LaunchError, PddlInputError, PreflightError, ValueError) as error:
         return _fail(str(error))
     config.settings = settings
-    return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
+    try:
+        return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
+    except PddlInputError as error:  # the compiled PDDL itself: a compiler bug, said in one line all the same
+        return _fail(str(error))
 
 
 def _current_run(args: argparse.Namespace) -> dict | None:

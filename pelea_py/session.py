@@ -59,9 +59,9 @@ def run_session(
 
     from pelea_py.observer import Observer
 
+    objects = load_task(config.domain, config.problem).object_types()  # PddlInputError before anything starts
     interrupted: list[int] = []
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
-    objects = load_task(config.domain, config.problem).object_types()
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     observer = Observer(config.run_dir / "trace.jsonl", config.session, echo)
     for injection in injections:
