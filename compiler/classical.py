@@ -19,7 +19,7 @@ from dataclasses import replace
 from compiler.errors import ModelError
 from compiler.formalize import ISLAND_NUMBER
 from compiler.model import UseCase
-from compiler.syntax import Action, Atom, Compare, Condition, Domain, Effect, Fluent, Not, NumericUpdate, Problem
+from compiler.syntax import Action, Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Problem
 
 COUNT = "count"
 
@@ -114,7 +114,9 @@ class _ActionRewriter:
             self.result.add_precondition(Atom(condition.left.function, (*condition.left.args, count_object(condition.right))))
 
     def effect(self, effect: Effect) -> None:
-        if not isinstance(effect, NumericUpdate):
+        if isinstance(effect, Forall) and isinstance(effect.effect, NumericUpdate):
+            self.assign_every(effect.variables, effect.effect)
+        elif not isinstance(effect, NumericUpdate):
             self.result.add_effect(effect)
         elif effect.fluent == ISLAND_NUMBER:
             for number in self.islands:
@@ -127,9 +129,21 @@ class _ActionRewriter:
             self.result.add_precondition(Atom("next", (current, following)))
             self.move(effect.fluent, current, following)
         else:
-            constant = count_object(effect.value)
-            self.constants.add(constant)
-            self.move(effect.fluent, self.value_of(effect.fluent), constant)
+            self.assign_every((), effect)
+
+    def assign_every(self, variables: tuple[tuple[str, str | None], ...], update: NumericUpdate) -> None:
+        """``(assign (f ?x) K)``: every value of ``f`` deleted, then ``nK`` added.
+
+        No precondition binds the old value, so a restorer keeps no parameter; PDDL applies the
+        deletes before the adds, so ``nK`` holds afterwards even if it held before.
+        """
+        constant = count_object(update.value)
+        self.constants.add(constant)
+        value = ("?old-value", COUNT)
+        fluent = update.fluent
+        self.result.add_effect(Forall((*variables, value), Not(Atom(fluent.function, (*fluent.args, value[0])))))
+        added = Atom(fluent.function, (*fluent.args, constant))
+        self.result.add_effect(Forall(variables, added) if variables else added)
 
     def move(self, fluent: Fluent, old: str, new: str) -> None:
         self.result.add_effect(Not(Atom(fluent.function, (*fluent.args, old))))
@@ -148,6 +162,8 @@ def classical_domain(domain: Domain, islands: list[int]) -> Domain:
         constants.add(count_object(0))
     predicates += [(island_flag(n).predicate, []) for n in islands]
     requirements = [r for r in domain.requirements if r != ":fluents"]
+    if ":conditional-effects" not in requirements and any(isinstance(e, Forall) for a in actions for e in a.effects):
+        requirements.append(":conditional-effects")
     types = list(domain.types)
     if functions:
         if ":typing" not in requirements:

@@ -22,11 +22,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
+from typing import Any
 
 from compiler.errors import ModelError, SourceRef
-from compiler.model import Action, CorrectiveAction, Fact, FactKind, Island, UseCase
-from compiler.syntax import Atom, Compare, Condition, Domain, Effect, Fluent, Not, NumericUpdate, Or
+from compiler.model import Action, CorrectiveAction, Fact, FactKind, Island, Signature, UseCase
+from compiler.syntax import Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Or
 from compiler.syntax import Action as PddlAction
 
 CAN_CONTINUE = Atom("can-continue")
@@ -190,11 +191,20 @@ class Formalizer:
         island = self.restoration_points.get(action.source)
         if island is None:
             pddl.preconditions.append(CAN_CONTINUE)
+            if self.leaves_islands(action):  # a closing phase: nothing to restart, the flow resumes there
+                pddl.add_effect(NumericUpdate("assign", ISLAND_NUMBER, 0))
             return
         pddl.preconditions.append(Or((CAN_CONTINUE, RESTORE)))
         pddl.add_effect(CAN_CONTINUE)
         pddl.add_effect(Not(RESTORE))
-        pddl.add_effect(NumericUpdate("assign", ISLAND_NUMBER, island.number))
+        entered = 0 if self.leaves_islands(action) else island.number  # straight out: a closing phase
+        pddl.add_effect(NumericUpdate("assign", ISLAND_NUMBER, entered))
+
+    def leaves_islands(self, action: Action) -> bool:
+        """An action from a state inside an island to a state outside every island."""
+        source = self.model.states[action.source]
+        target = self.model.states.get(action.target) if action.target else None
+        return source.island is not None and target is not None and target.island is None
 
     def corrective_action(self, corrective: CorrectiveAction) -> PddlAction:
         pddl = PddlAction(corrective.name, [])
@@ -206,18 +216,26 @@ class Formalizer:
         return _typed(self.model, pddl, corrective.where)
 
     def restorer(self, island: Island) -> PddlAction:
+        """Restart the island for every object: no parameters, so the planner cannot pick one binding.
+
+        It deletes every instance of the internal, non-persistent facts the island's actions add,
+        gives back every instance of what the restoration point needs that the island's actions
+        delete, and sets the island's loop counters back to 0 (a persistent counter keeps its rounds).
+        """
         pddl = PddlAction(restorer_name(island), [])
         pddl.add_precondition(RESTORE_ACTION)
         pddl.add_precondition(Compare("=", ISLAND_NUMBER, island.number))
-        for atom in _rename_apart(self.model, self.island_additions(island)):
-            pddl.add_effect(Not(atom))
+        for signature in self.island_additions(island):
+            pddl.add_effect(_every(signature, Not))
+        for signature in self.taken_from_restoration_point(island):
+            pddl.add_effect(_every(signature, lambda atom: atom))
         for loop in self.model.for_loops:
             counter = self.model.functions[loop.counter]
             if self.model.states[loop.state].island == island.number and not counter.persistent:
-                pddl.add_effect(NumericUpdate("assign", Fluent(loop.counter, loop.counter_args), 0))
+                pddl.add_effect(_every(counter, lambda fluent: NumericUpdate("assign", fluent, 0), numeric=True))
         pddl.add_effect(RESTORE)
         pddl.add_effect(Not(RESTORE_ACTION))
-        return _typed(self.model, pddl, island.where)
+        return pddl
 
     def resume_before_islands(self) -> PddlAction:
         """The island-0 case the paper leaves open: an event before the first restoration point."""
@@ -228,39 +246,45 @@ class Formalizer:
         pddl.add_effect(Not(RESTORE_ACTION))
         return pddl
 
-    def island_additions(self, island: Island) -> list[Atom]:
-        """Internal, non-persistent facts the island's actions add (sensed ones are re-sensed)."""
-        atoms: list[Atom] = []
+    def island_additions(self, island: Island) -> list[Signature]:
+        """Internal, non-persistent predicates the island's actions add (sensed ones are re-sensed),
+        less those the restorer gives back to the restoration point."""
+        given_back = {s.name for s in self.taken_from_restoration_point(island)}
+        found: dict[str, Signature] = {}
         for action in self.model.actions_in(island.number):
             for fact in action.effects.add:
                 signature = self.model.predicates[fact.predicate]
-                if signature.kind is FactKind.INTERNAL and not signature.persistent:
-                    atom = Atom(fact.predicate, fact.args)
-                    if atom not in atoms:
-                        atoms.append(atom)
-        return atoms
+                if signature.kind is FactKind.INTERNAL and not signature.persistent and signature.name not in given_back:
+                    found.setdefault(signature.name, signature)
+        return list(found.values())
+
+    def taken_from_restoration_point(self, island: Island) -> list[Signature]:
+        """Internal predicates the restoration point needs that the island's own actions delete."""
+        deleted = {f.predicate for a in self.model.actions_in(island.number) for f in a.effects.delete}
+        found: dict[str, Signature] = {}
+        for fact in restoration_point_needs(self.model, island):
+            signature = self.model.predicates[fact.predicate]
+            if not fact.negated and fact.predicate in deleted and signature.kind is FactKind.INTERNAL:
+                found.setdefault(signature.name, signature)
+        return list(found.values())
 
 
-def _rename_apart(model: UseCase, atoms: Iterable[Atom]) -> list[Atom]:
-    """Give a variable a new name where two actions used it with unrelated types."""
-    types: dict[str, str | None] = {}
-    renamed: list[Atom] = []
-    for atom in atoms:
-        signature = model.predicates[atom.predicate]
-        args = []
-        for arg, param in zip(atom.args, signature.params):
-            name = arg
-            suffix = 2
-            while name in types and not (
-                model.is_subtype(param.type, types[name]) or model.is_subtype(types[name], param.type)
-            ):
-                name, suffix = f"{arg}{suffix}", suffix + 1
-            types.setdefault(name, param.type)
-            args.append(name)
-        candidate = Atom(atom.predicate, tuple(args))
-        if candidate not in renamed:
-            renamed.append(candidate)
-    return renamed
+def restoration_point_needs(model: UseCase, island: Island) -> list[Fact]:
+    """The facts an action leaving the restoration point requires: the state's and the enabling ones."""
+    state = model.states[island.restoration_point]
+    needs = list(state.facts)
+    for enabling in (state.enabling, *(a.enabling for a in model.actions_from(state.id))):
+        if enabling is not None and enabling not in needs:
+            needs.append(enabling)
+    return needs
+
+
+def _every(signature: Signature, make: Callable[[Any], Atom | Not | NumericUpdate], numeric: bool = False) -> Effect:
+    """``make`` applied to every instance of a predicate (or function): a forall over its parameters."""
+    variables = tuple((f"?{p.name}", p.type) for p in signature.params)
+    names = tuple(v for v, _ in variables)
+    inner = make(Fluent(signature.name, names) if numeric else Atom(signature.name, names))
+    return Forall(variables, inner) if variables else inner
 
 
 def _walk(conditions: Iterable[Condition | Effect]) -> Iterable[Condition | Effect]:
@@ -279,6 +303,8 @@ def _requirements(model: UseCase, actions: list[PddlAction]) -> list[str]:
         requirements.append(":negative-preconditions")
     if any(isinstance(c, Or) for c in preconditions):
         requirements.append(":disjunctive-preconditions")
+    if any(isinstance(e, Forall) for a in actions for e in a.effects):
+        requirements.append(":conditional-effects")  # universally quantified effects (the restorers)
     if model.functions or model.has_recovery:
         requirements.append(":fluents")
     return requirements

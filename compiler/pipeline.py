@@ -14,6 +14,7 @@ from compiler.formalize import RESUME_NOMINAL_FLOW, Formalizer, restorer_name
 from compiler.model import FactKind, UseCase
 from compiler.problems import numeric_problem
 from compiler.reader import read_model
+from compiler.recovery import check_recovery
 from compiler.syntax import Domain, Not
 from compiler.writer import render_domain, render_problem
 
@@ -52,6 +53,7 @@ def compile_file(path: str | Path, target: str = "numeric", problem: str | None 
             names = ", ".join(p.name for p in model.problems) or "none"
             raise ModelError(model.where, f"no problem named '{problem}' in the model (problems: {names})")
     domain = numeric_domain = Formalizer(model).domain()
+    check_recovery(model, numeric_domain)
     pddl_problems = [numeric_problem(model, p) for p in problems]
     if any(isinstance(g, Not) for p in pddl_problems for g in p.goals):
         if ":negative-preconditions" not in domain.requirements:

@@ -69,8 +69,20 @@ class NumericUpdate:
         return f"({self.op} {self.fluent.render()} {_number(self.value)})"
 
 
+@dataclass(frozen=True)
+class Forall:
+    """A universally quantified effect: ``effect`` for every binding of ``variables``."""
+
+    variables: tuple[tuple[str, str | None], ...]
+    effect: Atom | Not | NumericUpdate
+
+    def render(self) -> str:
+        listed = " ".join(f"{name} - {type_}" if type_ else name for name, type_ in self.variables)
+        return f"(forall ({listed}) {self.effect.render()})"
+
+
 Condition = Atom | Not | Or | Compare
-Effect = Atom | Not | NumericUpdate
+Effect = Atom | Not | NumericUpdate | Forall
 
 
 @dataclass

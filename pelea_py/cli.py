@@ -39,13 +39,14 @@ def _warn(warnings: list[str]) -> None:
 
 
 def _compile(args: argparse.Namespace) -> int:
-    from pelea_py.preflight import Catalogues, PreflightError, check_model, find_catalogues
+    from pelea_py.preflight import Catalogues, PreflightError, check_model, find_catalogues, model_path
 
     try:
+        model = model_path(args.model)
         catalogues = Catalogues()
         if args.catalogue:
-            catalogues = find_catalogues(Path(args.model), "", Path(args.catalogue), {})
-        checked = check_model(Path(args.model), args.target, args.problem, catalogues)
+            catalogues = find_catalogues(model, "", Path(args.catalogue), {})
+        checked = check_model(model, args.target, args.problem, catalogues)
         written = write_outputs(Path(args.output), checked.compiled.files)
     except (ModelError, PreflightError) as error:
         return _fail(str(error))
@@ -110,24 +111,12 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
     return settings, catalogues
 
 
-def _injections(pairs: list[list[str]]):
-    from pelea_py.messages import RobotEvent
-    from pelea_py.session import Injection
-
-    injections = []
-    for action, event in pairs:
-        words = event.split()
-        if not action.strip() or not words:
-            raise ValueError(f'--inject-after takes ACTION "EVENT ARGS...", got {action!r} {event!r}')
-        injections.append(Injection(action, RobotEvent(words[0], words[1:])))
-    return injections
-
-
 def _run(args: argparse.Namespace) -> int:
     from pelea_py.launcher import LaunchError, pddl_config, scenario_config
     from pelea_py.pddl_input import PddlInputError
     from pelea_py.preflight import Catalogues, PreflightError, check_scenario, find_catalogues, object_types
-    from pelea_py.session import check_injections, run_session
+    from pelea_py.injection import check_injections, parse_injections
+    from pelea_py.session import run_session
     from pelea_py.usecase import UseCaseInfo
 
     if args.domain:
@@ -137,7 +126,7 @@ def _run(args: argparse.Namespace) -> int:
         return _fail("pelea run: give a scenario name or a model .xml (or --domain D --problem P)")
     try:
         settings, overrides = _settings(args.set or [])
-        injections = _injections(args.inject_after or [])
+        injections = parse_injections(args.inject_after or [])
         root = _runs_root(args)
         if args.domain:
             catalogues = Catalogues()
@@ -147,7 +136,9 @@ def _run(args: argparse.Namespace) -> int:
             config = pddl_config(Path(args.domain), Path(args.problem), root, catalogues)
         else:
             checked = check_scenario(args.scenario, args.target, args.problem, _path(args.catalogue), overrides)
-            check_injections(injections, checked.info, object_types(checked.compiled.model, args.problem))
+            actions = {name: len(spec.robot_parameters) for name, spec in checked.info.actions.items()}
+            actions.update(dict.fromkeys(checked.info.bookkeeping, 0))
+            check_injections(injections, checked.info, object_types(checked.compiled.model, args.problem), actions)
             config = scenario_config(checked, root)
             _warn(checked.warnings)
             print(checked.catalogues.describe())
@@ -198,7 +189,8 @@ def _inject(args: argparse.Namespace) -> int:
         node = rclpy.create_node("pelea_inject")
         publisher = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         if not _wait_for_robot(rclpy, node, publisher, "/robot/events", timeout=10.0):
-            return _fail("pelea inject: the simulated robot is not listening on /robot/events; nothing published")
+            return _fail("pelea inject: the simulated robot (or the run's trace) is not listening on /robot/events; "
+                         "nothing published")
         publisher.publish(String(data=encode(RobotEvent(args.event, list(args.args)), run["session"], 1)))
         publisher.wait_for_all_acked(rclpy.duration.Duration(seconds=2))
         print(f"published {args.event} {' '.join(args.args)} to /robot/events")
@@ -208,17 +200,19 @@ def _inject(args: argparse.Namespace) -> int:
 
 
 def _wait_for_robot(rclpy, node, publisher, topic: str, timeout: float) -> bool:
-    """Until sim_robot, and every other listener discovery knows of, is matched to ``publisher``.
+    """Until sim_robot and the run's trace (its observer), and every other listener discovery knows
+    of, are matched to ``publisher``.
 
     Events are not latched (a restarted robot must not replay an old one), so a
-    message sent before the robot matched would be lost.
+    message sent before the robot matched would be lost — and one sent before the
+    observer matched would be missing from the timeline and the trace.
     """
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         rclpy.spin_once(node, timeout_sec=0.05)
         listeners = node.get_subscriptions_info_by_topic(topic)
-        robot_listens = any(info.node_name == "sim_robot" for info in listeners)
-        if robot_listens and publisher.get_subscription_count() >= len(listeners):
+        names = {info.node_name for info in listeners}
+        if {"sim_robot", "pelea_observer"} <= names and publisher.get_subscription_count() >= len(listeners):
             return True
     return False
 
@@ -272,7 +266,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
 
     compile_cmd = commands.add_parser("compile", help="compile a use-case model (XML) into PDDL")
-    compile_cmd.add_argument("model", help="the use-case model file (.xml)")
+    compile_cmd.add_argument("model", help="the use-case model file (.xml) or a shipped scenario's name")
     compile_cmd.add_argument("-o", "--output", required=True, help="output folder")
     compile_cmd.add_argument("--target", choices=TARGETS, default="numeric", help="PDDL flavour (default: numeric)")
     compile_cmd.add_argument("--problem", help="compile only this problem of the model")
@@ -298,7 +292,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--max-restarts", type=int, default=3, metavar="N",
                      help="restart a node that dies mid-session up to N times (default 3; 0: a death ends the run)")
     run.add_argument("--inject-after", nargs=2, action="append", metavar=("ACTION", "EVENT"),
-                     help='inject EVENT (e.g. "patient-left p1") when ACTION is first dispatched (docs/catalogues.md)')
+                     help='inject EVENT (e.g. "patient-left p1") right after ACTION is dispatched; ACTION may give '
+                          'the arguments and the occurrence: "correct-pose nao e1 p1#2" (README)')
     run.add_argument("--set", action="append", metavar="NODE.PARAM=VALUE", help="override a node parameter")
     run.set_defaults(handler=_run)
 

@@ -17,19 +17,23 @@ from typing import IO
 from rclpy.node import Node
 from std_msgs.msg import String
 
+from pelea_py.injection import Injector
 from pelea_py.messages import TOPICS, RobotEvent, encode
 from pelea_py.ros import qos_for
 
 
 class Observer(Node):
-    def __init__(self, trace_path: Path, session: str, echo: Callable[[str], None] = print) -> None:
+    def __init__(self, trace_path: Path, session: str, echo: Callable[[str], None] = print,
+                 injector: Injector | None = None) -> None:
         super().__init__("pelea_observer")
         self.session = session
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
         self.echo = echo
         self.started = time.monotonic()
         self.outcome: dict | None = None
-        self.injections: list[tuple[str, RobotEvent]] = []
+        self.refused: str = ""  # why the session must stop before its first action
+        self.injector = injector or Injector([])
+        self.first_plan_seen = False
         self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.last_phase_message = ""
         self.replans_shown = 0
@@ -41,10 +45,6 @@ class Observer(Node):
     def matched_everything(self) -> bool:
         """Whether every topic a node publishes on is matched, so the trace will miss nothing."""
         return all(s.get_publisher_count() >= 1 for t, s in self.subscriptions_by_topic.items() if t != "/robot/events")
-
-    def inject_when(self, action: str, event: RobotEvent) -> None:
-        """Publish ``event`` right after the first dispatch of ``action``."""
-        self.injections.append((action, event))
 
     def _receiver(self, topic: str):
         def receive(message: String) -> None:
@@ -118,16 +118,21 @@ class Observer(Node):
         if plan["status"] != "solved":
             self.say(f"NO PLAN from {plan['engine']} ({plan['message']})")
             return
+        if not self.first_plan_seen:
+            self.first_plan_seen = True
+            steps = [(s["name"], s["args"]) for s in plan["steps"]]
+            unmatched = self.injector.unmatched_by(steps)
+            if unmatched:
+                self.refused = (f"--inject-after {unmatched[0].after.text()}: no step of the first plan matches it "
+                                f"(plan: {', '.join(' '.join([n, *a]) for n, a in steps)}); stopped at the first plan")
         self.say(f"PLAN {plan['plan_id']}: {len(plan['steps'])} steps by {plan['engine']} in {plan['planning_seconds']:.3f} s")
         for number, step in enumerate(plan["steps"], 1):
             self.echo(f"{'':12}{number:3}. {self.step_text(step)}")
 
     def show_dispatch(self, dispatch: dict) -> None:
         self.say(f"-> {self.step_text(dispatch['step'])}")
-        for action, event in list(self.injections):
-            if action == dispatch["step"]["name"]:
-                self.injections.remove((action, event))
-                self.publish_event(event)
+        for event in self.injector.dispatched(dispatch["step"]["name"], dispatch["step"]["args"]):
+            self.publish_event(event)
 
     def publish_event(self, event: RobotEvent) -> None:
         self.event_publisher.publish(String(data=encode(event, self.session, 1)))

@@ -11,36 +11,19 @@ import os
 import signal
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
 from pelea_py.launcher import Launcher, RunConfig, choose_domain_id
-from pelea_py.messages import RobotEvent
 from pelea_py.pddl_input import load_task
 from pelea_py.ros import ros_environment
-from pelea_py.usecase import UnknownEventError, UseCaseInfo
+from pelea_py.injection import Injection, Injector
+from pelea_py.usecase import UseCaseInfo
 
+EXIT_USAGE = 2
 EXIT_GOAL, EXIT_FAILED, EXIT_TIMEOUT, EXIT_NODE_DIED, EXIT_REJECTED, EXIT_INTERRUPTED = 0, 1, 3, 4, 5, 130
 #: How each outcome monitoring announces ends ``pelea run`` (2 is a model, catalogue or usage
 #: error found before any node started).
 EXIT_BY_OUTCOME = {"goal-reached": EXIT_GOAL, "rejected": EXIT_REJECTED}
-
-
-@dataclass(frozen=True)
-class Injection:
-    """Inject ``event`` when ``after_action`` is first dispatched."""
-
-    after_action: str
-    event: RobotEvent
-
-
-def check_injections(injections: list[Injection], info: UseCaseInfo, objects: dict[str, list[str]]) -> None:
-    """The same checks as ``pelea inject``, before the run starts; ValueError names the bad one."""
-    for injection in injections:
-        try:
-            info.event(injection.event.name).check_objects(injection.event.args, objects)
-        except UnknownEventError as error:
-            raise ValueError(f"pelea run: --inject-after {injection.after_action}: {error}") from None
 
 
 def run_session(
@@ -63,9 +46,8 @@ def run_session(
     interrupted: list[int] = []
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    observer = Observer(config.run_dir / "trace.jsonl", config.session, echo)
-    for injection in injections:
-        observer.inject_when(injection.after_action, injection.event)
+    info = UseCaseInfo.load(config.usecase) if config.usecase else None
+    observer = Observer(config.run_dir / "trace.jsonl", config.session, echo, Injector(list(injections), info))
     executor = SingleThreadedExecutor()
     executor.add_node(observer)
     launcher = Launcher(config, domain_id, max_restarts)
@@ -96,9 +78,17 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
         executor.spin_once(timeout_sec=0.05)
         if not ready.exists() and observer.matched_everything():
             ready.touch()  # monitoring starts the session only now: the trace sees every message
+        if observer.refused:
+            echo(f"FAILED: {observer.refused}")
+            return EXIT_USAGE
         if observer.outcome is not None:
             _drain(executor, 0.3)  # messages still on their way when the outcome arrived
-            return EXIT_BY_OUTCOME.get(observer.outcome["outcome"], EXIT_FAILED)
+            code = EXIT_BY_OUTCOME.get(observer.outcome["outcome"], EXIT_FAILED)
+            for injection in observer.injector.pending:  # asked for, never tested: not a success
+                echo(f"FAILED: --inject-after {injection.after.text()} never matched a dispatched step; "
+                     f"{injection.event.name} was not injected")
+                code = code or EXIT_FAILED
+            return code
         if interrupted:
             echo("interrupted: stopping every node")
             return EXIT_INTERRUPTED

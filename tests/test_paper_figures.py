@@ -29,18 +29,22 @@ FIGURE_8 = """
 """
 
 # Section 5: requires (restore-action) and the island number, deletes what the island's
-# actions added except persistent facts, adds (restore) and removes (restore-action).
+# actions added except persistent facts, adds (restore) and removes (restore-action). Figure 10
+# itself is not in the text; the deletes quantify over every object, so that the island restarts
+# for everyone (with one parameter per variable the planner would pick one binding to undo).
 FIGURE_10 = """
 (:action restore-island-1
- :parameters (?r - robot ?p - patient ?s - session)
+ :parameters ()
  :precondition (and (restore-action) (= (island-number) 1))
- :effect (and (not (greeted-patient ?r ?p)) (not (started-session ?r ?p ?s))
+ :effect (and (forall (?robot - robot ?patient - patient) (not (greeted-patient ?robot ?patient)))
+              (forall (?robot - robot ?patient - patient ?session - session)
+                      (not (started-session ?robot ?patient ?session)))
               (restore) (not (restore-action))))
 """
 
 HEADER = """
 (define (domain rehabilitation)
-  (:requirements :strips :typing :disjunctive-preconditions :fluents)
+  (:requirements :strips :typing :disjunctive-preconditions :conditional-effects :fluents)
   (:types agent location session exercise - object robot patient - agent)
   (:predicates (detected-patient ?r - robot ?p - patient) (identified-patient ?r - robot ?p - patient)
                (greeted-patient ?r - robot ?p - patient) (at-training-area ?a - agent ?l - location)

@@ -72,7 +72,7 @@ def test_without_the_event_the_nominal_flow_cannot_be_resumed_by_a_restorer(comp
     """A restorer needs (restore-action): only a corrective action makes it applicable."""
     task = _task(compiled_dir, "numeric")
     state = interrupt_nominal_flow(task.initial_state())
-    assert not task.applicable(state, "restore-island-1", ["nao", "p1", "s1"])
+    assert not task.applicable(state, "restore-island-1", [])
     assert not task.applicable(state, "detect-patient", ["nao", "p1"])
 
 

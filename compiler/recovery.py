@@ -1,0 +1,89 @@
+"""Whether every exogenous event can be recovered from, wherever it happens: checked at compile time.
+
+The rule the formalization follows (docs/model-format.md, "Where an event sends the session"):
+
+* in an island, the corrective action runs, the island's restorer restarts the island for every
+  object and the session goes on from its restoration point;
+* before the first island, and in a closing phase after an island (an action leaving an island
+  for a state outside every island sets ``island-number`` back to 0), there is nothing to
+  restart: after the corrective action the flow resumes where it stopped.
+
+So recovery in island *k* is impossible when its restoration point needs a fact that nothing can
+make true again after the event: a fact the event deletes that no corrective action of the event
+adds back, or an internal fact the island's own actions add, which its restorer removes. Both are
+reported at the element that blocks recovery, naming the fact.
+"""
+
+from __future__ import annotations
+
+from compiler.errors import ModelError
+from compiler.formalize import restoration_point_needs
+from compiler.model import ExogenousEvent, Fact, FactKind, Island, UseCase
+from compiler.syntax import Domain
+
+
+def check_recovery(model: UseCase, domain: Domain) -> None:
+    """Raise ModelError where a restoration point can no longer be reached after an event."""
+    if not model.events:
+        return
+    parameter_types = {a.name: dict(a.parameters) for a in domain.actions}
+    for island in model.islands:
+        _check_restorer_keeps_the_restoration_point(model, island)
+        needs = [(f, _needed_types(model, island, f, parameter_types)) for f in restoration_point_needs(model, island)]
+        for event in model.events:
+            _check_event(model, island, event, needs)
+
+
+def _check_restorer_keeps_the_restoration_point(model: UseCase, island: Island) -> None:
+    added = {f.predicate for a in model.actions_in(island.number) for f in a.effects.add}
+    deleted = {f.predicate for a in model.actions_in(island.number) for f in a.effects.delete}
+    for fact in restoration_point_needs(model, island):
+        signature = model.predicates[fact.predicate]
+        removed_by_restorer = signature.kind is FactKind.INTERNAL and not signature.persistent
+        if not fact.negated and fact.predicate in added - deleted and removed_by_restorer:
+            raise ModelError(
+                model.states[island.restoration_point].where,
+                f"restoration point '{island.restoration_point}' of island '{island.name}' needs "
+                f"({fact.predicate} {' '.join(fact.args)}), which the island's own actions add, so restoring the "
+                "island removes it and the session could never start the island again; mark "
+                f"'{fact.predicate}' persistent, or let an action before the island add it",
+            )
+
+
+def _needed_types(model: UseCase, island: Island, fact: Fact, parameter_types) -> list[str | None]:
+    """The most specific type of each argument, as the actions leaving the restoration point type it."""
+    signature = model.predicates[fact.predicate]
+    types: list[str | None] = [p.type for p in signature.params]
+    for action in model.actions_from(island.restoration_point):
+        known = parameter_types.get(action.name, {})
+        types = [known.get(arg, t) for arg, t in zip(fact.args, types)]
+    return types
+
+
+def _event_types(model: UseCase, event: ExogenousEvent, fact: Fact) -> list[str | None]:
+    params = {f"?{p.name}": p.type for p in event.params}
+    signature = model.predicates[fact.predicate]
+    return [params.get(arg, p.type) for arg, p in zip(fact.args, signature.params)]
+
+
+def _overlap(model: UseCase, a: list[str | None], b: list[str | None]) -> bool:
+    return all(model.is_subtype(x, y) or model.is_subtype(y, x) for x, y in zip(a, b))
+
+
+def _check_event(model: UseCase, island: Island, event: ExogenousEvent, needs) -> None:
+    readded = {f.predicate for c in event.corrective_actions for f in c.effects.add}
+    for deleted in event.deletes:
+        if deleted.predicate in readded:
+            continue
+        deleted_types = _event_types(model, event, deleted)
+        for needed, needed_types in needs:
+            if needed.negated or needed.predicate != deleted.predicate:
+                continue
+            if _overlap(model, deleted_types, needed_types):
+                raise ModelError(
+                    deleted.where,
+                    f"event '{event.name}' deletes ({deleted.predicate} {' '.join(deleted.args)}), which island "
+                    f"'{island.name}' needs at its restoration point '{island.restoration_point}', and no corrective "
+                    f"action of '{event.name}' adds it back: after '{event.name}' in that island the session could "
+                    "not be recovered; add it to a corrective action's effects",
+                )
