@@ -22,6 +22,7 @@ NODE_PARAMETERS: dict[str, dict[str, Any]] = {
         "seed": 0,
         "fail_once": "",
         "delay_once": "",
+        "clock": "",
         "sensor_period": 0.5,
     },
     "low_to_high": {"catalogue": ""},

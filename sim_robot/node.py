@@ -36,6 +36,7 @@ from pelea_py.messages import (
 )
 from pelea_py.pddl_input import load_task
 from pelea_py.ros import PeleaNode, run_node
+from pelea_py.state import WorldState
 from pelea_py.usecase import UnknownEventError, UseCaseInfo
 
 
@@ -63,6 +64,11 @@ class SimRobot(PeleaNode):
         self.failure_probability = float(self.param("failure_probability"))
         self.fail_once = _names(self.param("fail_once"))
         self.delay_once = _delays(self.param("delay_once"))
+        self.clock = _delays(self.param("clock"))  # "time-over=600": true 600 s after the first command
+        self.clock_started: float | None = None  # wall time, so that a restarted robot keeps the same clock
+        for predicate in self.clock:
+            if not self.task.is_fact((predicate,)):
+                raise ValueError(f"clock: '{predicate}' is not a predicate without arguments of the domain")
         self.random = random.Random(int(self.param("seed")))
         self.world = self.task.initial_state()
         self.object_types = self.task.object_types()
@@ -79,7 +85,16 @@ class SimRobot(PeleaNode):
         self.create_timer(0.01, self.work)
         self.create_timer(float(self.param("sensor_period")), self.publish_sensors)
 
+    def timed(self, world: WorldState) -> WorldState:
+        """The clock's predicates say what the clock says, whatever the actions added or deleted."""
+        if not self.clock:
+            return world
+        elapsed = time.time() - self.clock_started if self.clock_started is not None else 0.0
+        over = {(p,) for p, seconds in self.clock.items() if elapsed >= seconds}
+        return world.with_changes(add=over, delete={(p,) for p in self.clock} - over)
+
     def readings(self):
+        self.world = self.timed(self.world)
         sensed = sorted(f for f in self.world.facts if self.info.is_sensed(f[0]))
         return [self.sensors.to_reading(f) for f in sensed]
 
@@ -95,6 +110,7 @@ class SimRobot(PeleaNode):
         self.performed = [(item["dispatch_id"], from_dict(Step, item["step"])) for item in memory["performed"]]
         self.fail_once = set(memory["fail_once"])
         self.delay_once = dict(memory["delay_once"])
+        self.clock_started = memory.get("clock_started")
         self.get_logger().info(f"restarted: {len(self.performed)} action(s) already performed")
 
     def keep(self) -> None:
@@ -104,9 +120,12 @@ class SimRobot(PeleaNode):
             "performed": [{"dispatch_id": ident, "step": asdict(step)} for ident, step in self.performed],
             "fail_once": sorted(self.fail_once),
             "delay_once": self.delay_once,
+            "clock_started": self.clock_started,
         })
 
     def on_command(self, command: RobotCommand) -> None:
+        if self.clock_started is None:
+            self.clock_started = time.time()
         if command.dispatch_id in self.completed:  # sent again (a restart upstream): answer, do not redo
             status, message = self.completed[command.dispatch_id]
             self.send("/robot/feedback", RobotFeedback(command.dispatch_id, command.step, status, message, self.readings()))
@@ -150,12 +169,12 @@ class SimRobot(PeleaNode):
     def perform(self, dispatch_id: str, step: Step, report: str) -> tuple[str, str]:
         """Apply the action to the true world, if the world allows it."""
         try:
-            successor = self.task.apply(self.world, step.name, step.args)
+            successor = self.task.apply(self.timed(self.world), step.name, step.args)
         except Exception as error:  # an action or object this world does not have
             return "failed", f"{step.text()} cannot be done: {error}"
         if successor is None:
             return "failed", f"{step.text()} cannot be done: its preconditions do not hold"
-        self.world = successor
+        self.world = self.timed(successor)
         self.performed.append((dispatch_id, step))
         return "succeeded", report
 

@@ -97,3 +97,20 @@ def test_an_inject_after_target_the_first_plan_lacks_stops_the_session(run):
     session = run("free-play", "--timeout", "120", "--inject-after", "lead-activity ana nao drums", "child-upset ana")
     assert session.wait() == 2, session.output()
     assert "FAILED: --inject-after lead-activity ana nao drums: no step of the first plan matches it" in session.output()
+
+
+def test_a_time_budget_keeps_the_play_going_until_the_robot_clock_says_so(run):
+    """The budget of tests/models/timed-play.xml: a while-loop on the sensed (time-over) of the robot's clock."""
+    from tests.conftest import ROOT
+
+    budget = 6.0
+    session = run(str(ROOT / "tests" / "models" / "timed-play.xml"), "--timeout", "120",
+                  "--set", "sim_robot.command_duration=0.3", "--set", f"sim_robot.clock=time-over={budget:g}")
+    assert session.wait() == 0, session.output()
+    commands = [r["t"] for r in session.records() if r["topic"] == "/robot/command"]
+    end_play = [r["t"] for r in session.records() if r["topic"] == "/robot/command"
+                and r["message"]["body"]["step"]["name"] == "end-play"]
+    assert end_play and end_play[0] - commands[0] >= budget  # the play closed only once time was over
+    replans = [s["message"] for s in session.bodies("/pelea/status") if s["replans"]]
+    assert any("sensed -(time-over)" in m for m in replans)  # a round the plan thought last was not
+    assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
