@@ -63,6 +63,9 @@ EXPECTED = {
     "function-like-action": (24, "the action 'waves' has the name of the function at line 15; types, predicates, functions, actions and objects share one name space: rename one"),
     "corrective-like-keyword": (33, "'forall' is a PDDL keyword; rename the corrective action"),
     "event-param-undefined-type": (30, "event 'person-left' uses undefined type 'human'; declare it in <types>"),
+    # recovery that a model makes impossible
+    "event-breaks-restoration-point": (32, "event 'person-left' deletes (seen ?r ?p), which island 'meeting' needs at its restoration point 'seen-person', and no corrective action of 'person-left' adds it back: after 'person-left' in that island the session could not be recovered; add it to a corrective action's effects"),
+    "restoration-point-needs-island-fact": (22, "restoration point 'seen-person' of island 'meeting' needs (greeted ?r ?p), which the island's own actions add, so restoring the island removes it and the session could never start the island again; mark 'greeted' persistent, or let an action before the island add it"),
 }
 
 #: Wrong for one target only: the numeric target takes them.
