@@ -145,10 +145,7 @@ def _run(args: argparse.Namespace) -> int:
     except (ModelError, LaunchError, PddlInputError, PreflightError, ValueError) as error:
         return _fail(str(error))
     config.settings = settings
-    try:
-        return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
-    except PddlInputError as error:  # the compiled PDDL itself: a compiler bug, said in one line all the same
-        return _fail(str(error))
+    return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
 
 
 def _current_run(args: argparse.Namespace) -> dict | None:

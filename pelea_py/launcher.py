@@ -24,8 +24,7 @@ import yaml
 from compiler.output import write_outputs
 from pelea_py.catalogue import CatalogueError, check_catalogues
 from pelea_py.memory import write_atomically
-from pelea_py.pddl_input import load_task
-from pelea_py.preflight import Catalogues, CheckedModel, check_scenario, pddl_domain_name
+from pelea_py.preflight import Catalogues, CheckedModel, check_scenario, object_types, pddl_domain_name
 from pelea_py.ros import ros_environment
 from pelea_py.usecase import UseCaseInfo
 
@@ -56,6 +55,7 @@ class RunConfig:
     high_to_low: Path | None = None
     low_to_high: Path | None = None
     settings: dict[str, dict] = field(default_factory=dict)
+    objects: dict[str, list[str]] = field(default_factory=dict)  # each object's types, for pelea inject
 
     @property
     def memory_dir(self) -> Path:
@@ -116,6 +116,7 @@ def scenario_config(checked: CheckedModel, runs_root: Path) -> RunConfig:
         usecase=out / "usecase.yaml",
         high_to_low=catalogues.high_to_low or out / "high_to_low.yaml",
         low_to_high=catalogues.low_to_high or out / "low_to_high.yaml",
+        objects=object_types(checked.compiled.model, checked.problem),
     )
 
 
@@ -125,7 +126,10 @@ def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalo
     The run folder gets a ``usecase.yaml`` of the pair (every predicate sensed, no
     events), so every node reads the same kind of use case whatever its source.
     """
-    info = UseCaseInfo.of_task(pddl_domain_name(domain), load_task(domain, problem))
+    from pelea_py.pddl_input import load_task  # unified-planning: only for a PDDL pair, to check it
+
+    task = load_task(domain, problem)
+    info = UseCaseInfo.of_task(pddl_domain_name(domain), task)
     try:
         check_catalogues(info, catalogues.high_to_low, catalogues.low_to_high)
     except CatalogueError as error:
@@ -135,7 +139,8 @@ def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalo
     usecase.write_text(info.manifest(), encoding="utf-8")
     return RunConfig(name=Path(problem).stem, run_dir=run_dir, domain=Path(domain).resolve(),
                      problem=Path(problem).resolve(), usecase=usecase,
-                     high_to_low=catalogues.high_to_low, low_to_high=catalogues.low_to_high)
+                     high_to_low=catalogues.high_to_low, low_to_high=catalogues.low_to_high,
+                     objects=task.object_types())
 
 
 def choose_domain_id() -> int:

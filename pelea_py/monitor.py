@@ -98,13 +98,3 @@ class Monitor:
 
     def predicted_after(self, name: str, args: Sequence[str]) -> WorldState | None:
         return self.task.apply(self.belief, name, args)
-
-    def interrupted_after(self, name: str, args: Sequence[str], sensed: Iterable[GroundAtom]) -> WorldState | None:
-        """The state a replan will start from if the action in flight ends as planned after an event:
-        the event's sensed facts, then the action's effects, then no ``(can-continue)``.
-
-        Monitoring plans from it while the robot finishes the action, and uses that plan only if the
-        belief after the action's result is exactly this state. None if the action would not apply.
-        """
-        after = self.task.apply(self.merged(self.belief, sensed), name, args)
-        return None if after is None else interrupt_nominal_flow(after)

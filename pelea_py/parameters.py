@@ -28,7 +28,7 @@ NODE_PARAMETERS: dict[str, dict[str, Any]] = {
     "low_to_high": {"catalogue": ""},
     "high_to_low": {"catalogue": ""},
     "execution": {"action_timeout": 10.0},
-    "decision_support": {"planner": "auto", "planner_timeout": 60.0, "warm_path": True},
+    "decision_support": {"planner": "auto", "planner_timeout": 60.0},
     "monitoring": {
         "max_replans": 20,
         "action_timeout": 10.0,

@@ -19,11 +19,13 @@ import pddl
 from pddl.core import Domain
 from pddl.formatter import domain_to_string
 from pddl.logic import Predicate, Variable
-from unified_planning.environment import Environment
-from unified_planning.io import PDDLReader
-from unified_planning.model import Problem
+from typing import TYPE_CHECKING
 
-from pelea_py.world import Task
+if TYPE_CHECKING:  # unified-planning is imported when a task is loaded: ~1.6 s nobody else should pay
+    from unified_planning.environment import Environment
+    from unified_planning.model import Problem
+
+    from pelea_py.world import Task
 
 
 class PddlInputError(Exception):
@@ -35,13 +37,15 @@ def load_task(domain: str | Path, problem: str | Path, environment: Environment 
 
     ``environment``: a separate UP environment, for a task used from another thread.
     """
+    from pelea_py.world import Task
+
     for path in (domain, problem):
         if not Path(path).is_file():
             raise PddlInputError(f"{path}:1: no such file")
     try:
         return Task(_read(domain, problem, environment))
     except Exception as first:  # UP raises SyntaxError, UPException and others
-        repaired = _distinct_declaration_parameters(domain)
+        repaired = distinct_declaration_parameters(domain)
         if repaired is None:
             raise PddlInputError(_describe(domain, problem, first)) from None
         with tempfile.TemporaryDirectory(prefix="pelea-domain-") as folder:
@@ -54,10 +58,12 @@ def load_task(domain: str | Path, problem: str | Path, environment: Environment 
 
 
 def _read(domain: str | Path, problem: str | Path, environment: Environment | None) -> Problem:
+    from unified_planning.io import PDDLReader
+
     return PDDLReader(environment=environment).parse_problem(str(domain), str(problem))
 
 
-def _distinct_declaration_parameters(domain: str | Path) -> str | None:
+def distinct_declaration_parameters(domain: str | Path) -> str | None:
     """The domain re-printed with unique predicate parameter names, or None if that is not the issue."""
     try:
         parsed: Domain = pddl.parse_domain(str(domain))

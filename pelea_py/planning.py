@@ -1,23 +1,23 @@
 """Planning through unified-planning: engine choice, solving, plan validation.
 
 Decision support and the tests share this module so that a plan the tests
-accept is exactly a plan the running system would dispatch.
+accept is exactly a plan the running system would dispatch. unified-planning is
+imported by the functions that use it, not here: decision support plans with
+Kairos and loads unified-planning (~1.6 s) only if it has to fall back.
 """
 
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from unified_planning.engines import PlanGenerationResultStatus, ValidationResultStatus
-from unified_planning.model import Problem
-from unified_planning.plans import ActionInstance, SequentialPlan
-
-import pelea_py.world  # noqa: F401  (silences UP's credits banner)
+if TYPE_CHECKING:
+    from unified_planning.model import Problem
+    from unified_planning.plans import SequentialPlan
 
 CLASSICAL_ENGINE = "fast-downward"
 NUMERIC_ENGINE = "enhsp-opt"
-SOLVED = (PlanGenerationResultStatus.SOLVED_SATISFICING, PlanGenerationResultStatus.SOLVED_OPTIMALLY)
 
 PlanStep = tuple[str, tuple[str, ...]]
 
@@ -53,12 +53,17 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
     The engines come from the problem's own UP environment, so a background
     thread with its own environment can plan beside the main one.
     """
+    from unified_planning.engines import PlanGenerationResultStatus
+
+    import pelea_py.world  # noqa: F401  (silences UP's credits banner)
+
     name = engine or engine_for(problem)
     started = time.perf_counter()
     with problem.environment.factory.OneshotPlanner(name=name) as planner:
         result = planner.solve(problem, timeout=timeout)
     seconds = time.perf_counter() - started
-    if result.status not in SOLVED or result.plan is None:
+    solved = (PlanGenerationResultStatus.SOLVED_SATISFICING, PlanGenerationResultStatus.SOLVED_OPTIMALLY)
+    if result.status not in solved or result.plan is None:
         return PlanOutcome(None, name, seconds, result.status.name.lower())
     if not is_valid(problem, result.plan):
         return PlanOutcome(None, name, seconds, "invalid_plan")
@@ -66,12 +71,16 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
 
 
 def is_valid(problem: Problem, plan: SequentialPlan) -> bool:
+    from unified_planning.engines import ValidationResultStatus
+
     with problem.environment.factory.PlanValidator(problem_kind=problem.kind, plan_kind=plan.kind) as validator:
         return validator.validate(problem, plan).status is ValidationResultStatus.VALID
 
 
 def plan_from_steps(problem: Problem, steps: tuple[PlanStep, ...]) -> SequentialPlan:
     """A UP plan for ``problem`` from named steps, e.g. to check a plan against another domain."""
+    from unified_planning.plans import ActionInstance, SequentialPlan
+
     instances = [
         ActionInstance(problem.action(name), tuple(problem.object(a) for a in args)) for name, args in steps
     ]

@@ -54,6 +54,7 @@ class CheckedModel:
     info: UseCaseInfo
     catalogues: Catalogues
     warnings: list[str] = field(default_factory=list)
+    problem: str | None = None  # the problem asked for (None: the model's only one)
 
 
 def model_path(scenario: str) -> Path:
@@ -106,7 +107,7 @@ def check_model(model: Path, target: str, problem: str | None, catalogues: Catal
         warnings += check_catalogues(info, catalogues.high_to_low, catalogues.low_to_high)
     except CatalogueError as error:
         raise PreflightError(f"{error} ({target} target)" if target != "numeric" else str(error)) from None
-    return CheckedModel(compiled, info, catalogues, warnings)
+    return CheckedModel(compiled, info, catalogues, warnings, problem)
 
 
 def check_scenario(scenario: str, target: str = "numeric", problem: str | None = None,

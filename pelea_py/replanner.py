@@ -1,101 +1,186 @@
-"""Decision support's planning policy: the warm path first, the plain planner call behind it.
+"""Decision support's planning: every request planned cold and in-process, every plan validated.
 
-Order for each request: a plan from the :class:`~pelea_py.fast_planning.PlanLibrary`
-(checked against the state), then warm Fast Downward (classical tasks), then
-the plain ``OneshotPlanner`` call. Every plan that comes out has been simulated
-from the requested state to the goals. Each new plan is stored with its
-suffixes, and a helper process plans ahead the recovery from each exogenous
-event at each state the plan passes through — the paper's "less than 0.01 s"
-needs the answer ready before the patient walks away. The helper is a process
-(not a thread) because unified-planning's objects are not safe to share
-between threads; it uses the machine's second core.
+Kairos (``kairos-planner``, a compiled numeric and temporal PDDL planner with a
+Python API) plans in decision support's own process: the domain is parsed once
+per session, and per request only the problem's initial state is written anew
+from the requested state. Its plan is checked by Kairos' validator against the
+domain and that state before it is published. Measured here (docs/performance.md):
+about 1 ms to plan a rehabilitation recovery and 0.4 ms to validate it, against
+0.3–0.9 s for a planner started through unified-planning.
+
+Two details decide the speed: ``Planner.plans()`` yields each plan as soon as the
+search finds it, where ``Planner.solve()`` adds a constant ~4 ms of its own; and
+nothing but the ``(:init …)`` block is rewritten per request. The search goes on
+for better plans until it proves one optimal or finds none better for
+:data:`IMPROVEMENT_WINDOW`, so the robot is not sent round a needless detour.
+
+Whatever Kairos declines — a domain it cannot read, a search that ends without a
+plan — goes to unified-planning's ``OneshotPlanner`` chain (ENHSP for numeric
+tasks, Fast Downward for classical ones), whose plans UP's validator checks. Only
+an unsolvability Kairos has proven by exhausting the search is reported as is.
 """
 
 from __future__ import annotations
 
-import itertools
-import multiprocessing
-import os
-import threading
+import contextlib
+import re
 import time
+from fractions import Fraction
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from pelea_py.fast_planning import (
-    PlanLibrary,
-    WarmFastDownward,
-    state_key,
-    suffix_entries,
-)
-from pelea_py.pddl_input import load_task
-from pelea_py.planning import CLASSICAL_ENGINE, PlanOutcome, PlanStep, engine_for, solve
+import kairos
+
+from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, PlanOutcome, PlanStep, engine_for, solve
 from pelea_py.state import WorldState
-from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
-from pelea_py.world import Task
+from pelea_py.usecase import UseCaseInfo
 
-LIBRARY_ENGINE = "plan-library"
-WARM_ENGINE = "fast-downward-warm"
-_DONE = "done"
+if TYPE_CHECKING:
+    from pelea_py.world import Task
+
+IN_PROCESS = "kairos"
+#: After a plan, how long the search may go on without finding a better one. A first plan can
+#: carry a stray step (a greeting again after the exercise was restored); the rehabilitation
+#: recoveries are proven optimal in about 1 ms, and a large IPC task pays at most this much more.
+IMPROVEMENT_WINDOW = 0.005
+
+
+class InProcessPlanner:
+    """Kairos through its own API, for one domain and problem; ``plan`` takes only a state."""
+
+    def __init__(self, domain_text: str, problem_text: str) -> None:
+        self.domain_text = domain_text
+        self.domain = kairos.parse_domain(domain_text, "domain.pddl")
+        self.head, self.tail = _around_init(problem_text)
+        kairos.parse_problem(problem_text, self.domain, "problem.pddl")  # refuses now, not at the first request
+        self.last_status = ""
+
+    @classmethod
+    def for_files(cls, domain: Path, problem: Path) -> InProcessPlanner | None:
+        """The planner, or None if Kairos cannot read the pair (the plain chain then serves)."""
+        problem_text = problem.read_text(encoding="utf-8", errors="replace")
+        try:
+            return cls(domain.read_text(encoding="utf-8", errors="replace"), problem_text)
+        except (kairos.PddlError, ValueError, RuntimeError):
+            pass
+        from pelea_py.pddl_input import distinct_declaration_parameters  # a known quirk of published domains
+
+        repaired = distinct_declaration_parameters(domain)
+        try:
+            return None if repaired is None else cls(repaired, problem_text)
+        except (kairos.PddlError, ValueError, RuntimeError):
+            return None
+
+    @property
+    def numeric(self) -> bool:
+        return "numeric-fluents" in self.domain.features()
+
+    def problem_text(self, state: WorldState) -> str:
+        return f"{self.head}(:init {init_text(state)})\n{self.tail}"
+
+    def plan(self, state: WorldState, timeout: float | None) -> tuple[PlanStep, ...] | None:
+        """A validated plan from ``state``; None when Kairos has none (see ``last_status``)."""
+        text = self.problem_text(state)
+        problem = kairos.parse_problem(text, self.domain, "problem.pddl")
+        limit = {} if timeout is None else {"timeout": timeout}
+        options = {"anytime": True, "stop_after_no_improvement": IMPROVEMENT_WINDOW, **limit}
+        planner = kairos.Planner()
+        plan = None
+        with contextlib.closing(planner.plans(problem, **options)) as found:
+            for plan in found:  # each better than the last, until proven optimal or no better one comes
+                pass
+        if plan is None:
+            result = planner.solve(problem, anytime=False, **limit)  # only to learn why: a proof or a give-up
+            proven = result.status is kairos.Status.UNSOLVABLE and result.stop_reason is kairos.StopReason.EXHAUSTED
+            self.last_status = "unsolvable_proven" if proven else result.status.name.lower()
+            return None
+        if not kairos.validate_plan(self.domain_text, text, plan).valid:
+            self.last_status = "invalid_plan"
+            return None
+        # Kairos, like unified-planning, spells every name in lower case: the steps match the task's.
+        return tuple((s.name, tuple(s.args)) for s in plan.steps)
+
+
+_INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)
+
+
+def _around_init(text: str) -> tuple[str, str]:
+    """The problem text before and after its ``(:init …)`` block (comments skipped)."""
+    match = _INIT.search(text)
+    if match is None:
+        raise ValueError("the problem has no (:init ...) section")
+    depth, index = 0, match.start()
+    while index < len(text):
+        char = text[index]
+        if char == ";":
+            index = text.find("\n", index)
+            if index < 0:
+                break
+            continue
+        depth += (char == "(") - (char == ")")
+        index += 1
+        if depth == 0:
+            return text[: match.start()], text[index:]
+    raise ValueError("the problem's (:init ...) section is not closed")
+
+
+def _number(value) -> str:
+    value = Fraction(value).limit_denominator(10**9) if not isinstance(value, Fraction) else value
+    return str(value.numerator) if value.denominator == 1 else repr(float(value))
+
+
+def init_text(state: WorldState) -> str:
+    """The state as a PDDL ``:init`` body: its facts and every numeric value."""
+    facts = [f"({' '.join(atom)})" for atom in sorted(state.facts)]
+    values = [f"(= ({' '.join(key)}) {_number(value)})" for key, value in sorted(state.values.items())]
+    return " ".join(facts + values)
 
 
 class Replanner:
-    """Plans for states; fast when it can be, always valid, and able to say which path served."""
+    """Plans for states: in-process first, the plain planner call behind it; says which served."""
 
-    def __init__(
-        self,
-        domain: str | Path,
-        problem: str | Path,
-        info: UseCaseInfo,
-        engine: str | None = None,
-        timeout: float | None = None,
-        warm: bool = True,
-        anticipate: bool = True,
-    ) -> None:
+    def __init__(self, domain: str | Path, problem: str | Path, info: UseCaseInfo, engine: str | None = None,
+                 timeout: float | None = None) -> None:
         self.domain, self.problem = Path(domain), Path(problem)
         self.info = info
-        self.task = load_task(domain, problem)
         self.engine = engine
         self.timeout = timeout
-        self.warm = warm
-        self.library = PlanLibrary(self.task)
-        self.warm_fd = self._warm_fast_downward() if warm else None
-        self._pending = 0
-        self._unstored: list[tuple[WorldState, tuple[PlanStep, ...]]] = []
-        self._pending_lock = threading.Lock()
-        self._helper = None
-        if warm and anticipate and info.events:
-            self._start_helper()
+        self._task: Task | None = None
+        self.in_process = InProcessPlanner.for_files(self.domain, self.problem) if IN_PROCESS in self.asked() else None
 
-    def _warm_fast_downward(self) -> WarmFastDownward | None:
-        if self.engine_chain()[0] != CLASSICAL_ENGINE:
-            return None
-        try:
-            return WarmFastDownward(self.domain, self.problem, self.task.initial_state())
-        except Exception:  # a task the translator refuses: the plain path still serves
-            return None
+    @property
+    def task(self) -> Task:
+        """The task in unified-planning, loaded when first needed: only the fallback plans with it,
+        and importing unified-planning takes ~1.6 s of a node's start-up."""
+        if self._task is None:
+            from pelea_py.pddl_input import load_task
+
+            self._task = load_task(self.domain, self.problem)
+        return self._task
 
     def plan(self, state: WorldState) -> PlanOutcome:
         started = time.perf_counter()
-        if self.warm:
-            steps = self.library.lookup(state)
+        failures: list[str] = []
+        if self.in_process is not None:
+            try:
+                steps = self.in_process.plan(state, self.timeout)
+            except (kairos.PddlError, RuntimeError, ValueError) as error:
+                steps, self.in_process.last_status = None, f"failed: {' '.join(str(error).split())[:200]}"
             if steps is not None:
-                return PlanOutcome(steps, LIBRARY_ENGINE, time.perf_counter() - started, "solved")
-            if self.warm_fd is not None:
-                steps = self.warm_fd.plan(state)
-                if steps is not None and self.task.reaches_goals(state, steps):
-                    self.remember(state, steps)
-                    return PlanOutcome(steps, WARM_ENGINE, time.perf_counter() - started, "solved")
-        outcome = self.plan_with_engines(state)
-        if outcome.steps is not None and self.warm:
-            self.remember(state, outcome.steps)
-        return outcome
+                return PlanOutcome(steps, IN_PROCESS, time.perf_counter() - started, "solved")
+            if self.in_process.last_status == "unsolvable_proven":
+                return PlanOutcome(None, IN_PROCESS, time.perf_counter() - started, "unsolvable_proven")
+            failures.append(f"{IN_PROCESS}: {self.in_process.last_status}")
+        return self.plan_with_engines(state, failures, started)
 
-    def plan_with_engines(self, state: WorldState) -> PlanOutcome:
+    def plan_with_engines(self, state: WorldState, failures: list[str] | None = None,
+                          started: float | None = None) -> PlanOutcome:
         """The plain call, engine after engine: a planner that crashes, times out or returns an
         invalid plan does not end the session while another engine can still answer."""
+        failures = list(failures or [])
+        started = time.perf_counter() if started is None else started
         problem = self.task.problem_from(state)
-        failures: list[str] = []
-        started = time.perf_counter()
-        for engine in self.engine_chain():
+        for engine in (e for e in self.engine_chain() if e != IN_PROCESS):
             try:
                 outcome = solve(problem, engine=engine, timeout=self.timeout)
             except Exception as error:
@@ -108,116 +193,17 @@ class Replanner:
             failures.append(f"{engine}: {outcome.status}")
         return PlanOutcome(None, "none", time.perf_counter() - started, "; ".join(failures) or "no engine")
 
+    def asked(self) -> list[str]:
+        """The engines asked for, in order (``auto``: Kairos in-process)."""
+        asked = [e.strip() for e in (self.engine or "auto").split(",") if e.strip()]
+        return [IN_PROCESS if e == "auto" else e for e in asked]
+
     def engine_chain(self) -> list[str]:
-        """The engines to try, in order: those asked for, then the default for the problem's kind."""
-        asked = [e.strip() for e in (self.engine or "").split(",") if e.strip()]
-        default = engine_for(self.task.problem)
+        """The engines to try, in order: those asked for, then the unified-planning default for the
+        problem's kind (told by Kairos when it read the domain, so unified-planning need not load)."""
+        asked = self.asked()
+        if self.in_process is not None:
+            default = NUMERIC_ENGINE if self.in_process.numeric else CLASSICAL_ENGINE
+        else:
+            default = engine_for(self.task.problem)
         return asked + ([default] if default not in asked else [])
-
-    def check_ahead(self, budget: float = 0.005) -> int:
-        """Use idle time to simulate the recoveries planned ahead, so a hit is served at once."""
-        return self.library.check_ahead(budget) if self.warm else 0
-
-    def remember(self, state: WorldState, steps: tuple[PlanStep, ...]) -> None:
-        """Note a new plan; it is stored by :meth:`flush`, once the answer is out."""
-        self._unstored.append((state, steps))
-
-    def flush(self) -> None:
-        """Store the plans given since the last call, and have the recoveries along them planned ahead."""
-        while self._unstored:
-            state, steps = self._unstored.pop(0)
-            self.library.add_with_suffixes(state, steps)
-            if self._helper is not None:
-                with self._pending_lock:
-                    self._pending += 1
-                self._jobs.put((state, steps))
-
-    # -- planning ahead, in a helper process -----------------------------------------------
-    def _start_helper(self) -> None:
-        context = multiprocessing.get_context("spawn")
-        self._jobs = context.Queue()
-        self._results = context.Queue()
-        self._helper = context.Process(
-            target=_plan_ahead,
-            args=(str(self.domain), str(self.problem), self.info, self.engine_chain(), self.timeout, self._jobs,
-                  self._results),
-            name="pelea-plan-ahead",
-            daemon=True,
-        )
-        self._helper.start()
-        threading.Thread(target=self._collect, name="plan-ahead-results", daemon=True).start()
-
-    def _collect(self) -> None:
-        while True:
-            message = self._results.get()
-            if message == _DONE:
-                with self._pending_lock:
-                    self._pending -= 1
-            else:
-                self.library.add_entries(message)
-
-    def wait_until_anticipated(self, timeout: float = 300.0) -> bool:
-        """For benchmarks and tests: block until planning ahead (and checking ahead) has caught up,
-        as decision support's idle time would."""
-        self.flush()
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            with self._pending_lock:
-                if self._pending == 0:
-                    self.check_ahead(max(0.0, deadline - time.monotonic()))
-                    return True
-            time.sleep(0.05)
-        return False
-
-    def close(self) -> None:
-        if self._helper is not None and self._helper.is_alive():
-            self._helper.terminate()
-            self._helper.join(timeout=2)
-
-
-def event_bindings(task: Task, info: UseCaseInfo) -> list[tuple[str, list[str]]]:
-    """Every way each event can happen in this problem: one argument per parameter, of its type."""
-    bindings = []
-    for name, spec in info.events.items():
-        choices = []
-        for _, type_name in spec.params:
-            objects = task.problem.objects(task.problem.user_type(type_name)) if type_name else task.problem.all_objects
-            choices.append([o.name for o in objects])
-        bindings += [(name, list(args)) for args in itertools.product(*choices)]
-    return bindings
-
-
-def _plan_ahead(domain, problem, info: UseCaseInfo, engines: list[str], timeout, jobs, results) -> None:
-    """Helper process: for each plan, the recovery from every event at every state along it."""
-    from pelea_py.launcher import die_with_parent
-
-    die_with_parent()
-    os.nice(10)  # planning ahead must never take the CPU from the nodes reacting now (nor its planners)
-    task = load_task(domain, problem)
-    bindings = event_bindings(task, info)
-    planned: set = set()
-    while True:
-        state, steps = jobs.get()
-        try:
-            for prefix in (s for s, _ in suffix_entries(task, state, steps)):
-                for event, args in bindings:
-                    interrupted = interrupt_nominal_flow(info.apply_event(prefix, event, args))
-                    if state_key(interrupted) in planned:
-                        continue
-                    planned.add(state_key(interrupted))
-                    steps = _first_plan(task.problem_from(interrupted), engines, timeout)
-                    if steps is not None:
-                        results.put(suffix_entries(task, interrupted, steps))
-        finally:
-            results.put(_DONE)
-
-
-def _first_plan(problem, engines: list[str], timeout) -> tuple[PlanStep, ...] | None:
-    for engine in engines:
-        try:
-            outcome = solve(problem, engine=engine, timeout=timeout)
-        except Exception:
-            continue  # planning ahead is an optimisation: a failure here changes nothing
-        if outcome.steps is not None:
-            return outcome.steps
-    return None

@@ -14,7 +14,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 from pelea_py.launcher import Launcher, RunConfig, choose_domain_id
-from pelea_py.pddl_input import load_task
 from pelea_py.ros import ros_environment
 from pelea_py.injection import Injection, Injector
 from pelea_py.usecase import UseCaseInfo
@@ -42,7 +41,6 @@ def run_session(
 
     from pelea_py.observer import Observer
 
-    objects = load_task(config.domain, config.problem).object_types()  # PddlInputError before anything starts
     interrupted: list[int] = []
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
@@ -55,7 +53,7 @@ def run_session(
     echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}, localhost only)")
     try:
         launcher.start()
-        current = launcher.write_current_run(runs_root, objects)
+        current = launcher.write_current_run(runs_root, config.objects)
         code = _follow(executor, observer, launcher, timeout, interrupted, echo)
     finally:
         launcher.stop()

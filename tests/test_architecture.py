@@ -60,8 +60,6 @@ def test_patient_left_injected_from_the_cli_is_recovered(run, slow_action, islan
 
     statuses = [s["message"] for s in session.bodies("/pelea/status") if s["replans"]]
     assert any("exogenous event (patient-left p1)" in m and "+(patient-left p1)" in m for m in statuses)
-    if slow_action == "correct-pose":  # correct-pose still applies without the patient: planned while it ran
-        assert any("planned while the last action ended" in m for m in statuses)
     first, recovery = session.plans()[0], session.plans()[-1]
     names = [s["name"] for s in recovery["steps"]]
     assert names[:3] == ["search-patient", f"restore-island-{island}", restoration_action]

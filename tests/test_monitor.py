@@ -57,26 +57,6 @@ def test_the_patient_leaving_is_an_event_that_stops_the_nominal_flow(session):
     assert monitor.new_events(left) == []  # now believed: not reported twice
 
 
-def test_the_state_planned_from_while_an_action_ends_is_the_belief_its_result_leaves(session):
-    monitor, steps = session
-    for name, args in steps[:6]:
-        monitor.action_succeeded(name, args, _sensed_after(monitor, name, args))
-    name, args = steps[6]  # in flight when the patient walks away
-    at_event = (monitor.sensed_part(monitor.belief.facts) - {("at-training-area", "p1", "gym"),
-                ("detected-patient", "nao", "p1")}) | {("patient-left", "p1")}
-    ahead = monitor.interrupted_after(name, args, at_event)
-    assert ahead is not None and ("can-continue",) not in ahead.facts
-    robot_after = monitor.sensed_part(monitor.task.apply(monitor.merged(monitor.belief, at_event), name, args).facts)
-    before = monitor.belief
-    monitor.action_succeeded(name, args, robot_after | {("detected-patient", "nao", "p1")})  # came back at once
-    monitor.interrupt()
-    assert monitor.belief != ahead  # another outcome: the plan asked for ahead is not used
-    monitor.belief = before
-    monitor.action_succeeded(name, args, robot_after)
-    monitor.interrupt()
-    assert monitor.belief == ahead  # the outcome it was asked for: it is used
-
-
 def test_a_sensed_difference_the_plan_does_not_need_is_tolerated(session):
     monitor, steps = session
     name, args = steps[0]

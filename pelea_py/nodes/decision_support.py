@@ -1,8 +1,8 @@
-"""DECISION SUPPORT: plans from the state monitoring sends, through unified-planning.
+"""DECISION SUPPORT: plans from the state monitoring sends.
 
-The warm path (:mod:`pelea_py.replanner`) answers first when it can; the plan
-message names the path that served (``plan-library``, ``fast-downward-warm``
-or the UP engine) and the time it took.
+Every request is planned cold, in this process (:mod:`pelea_py.replanner`:
+Kairos first, unified-planning's planners behind it); the plan message names the
+engine that served and the time it took.
 """
 
 from __future__ import annotations
@@ -25,17 +25,14 @@ class DecisionSupport(PeleaNode):
             self.param("domain"),
             self.param("problem"),
             UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"),
-            engine=None if engine == "auto" else engine,
+            engine=engine,
             timeout=float(self.param("planner_timeout")),
-            warm=bool(self.param("warm_path")),
         )
         self.memory = NodeMemory(self.param("memory_dir"), "decision_support")
         self.answered = int((self.memory.recall() or {}).get("answered", 0))
         self.listen("/pelea/replan_request", self.on_request)
         self.publisher("/pelea/plan")
-        # Short slices, so a request waits at most one plan's simulation.
-        self.create_timer(0.05, self.replanner.check_ahead)
-        self.get_logger().info(f"ready: planner {engine}, warm path {self.replanner.warm}")
+        self.get_logger().info(f"ready: planners {', '.join(self.replanner.engine_chain())}")
 
     def on_request(self, request: ReplanRequest) -> None:
         if request.request_id <= self.answered:
@@ -50,7 +47,6 @@ class DecisionSupport(PeleaNode):
             return
         steps = [Step(name, list(args)) for name, args in outcome.steps]
         self.answer(request, "solved", steps, outcome.engine, outcome.seconds, request.reason)
-        self.replanner.flush()  # after the answer is out: storing plans costs the robot nothing then
 
     def answer(self, request, status, steps, engine, seconds, message) -> None:
         # One plan per request, numbered after it, so a restarted node never reuses an id.

@@ -35,7 +35,7 @@ from pelea_py.monitor import Monitor
 from pelea_py.nodes.execution import dispatch_id
 from pelea_py.pddl_input import load_task
 from pelea_py.ros import PeleaNode, run_node
-from pelea_py.state import StateKey, atom_text, state_key
+from pelea_py.state import atom_text
 from pelea_py.usecase import UseCaseInfo
 
 
@@ -65,8 +65,6 @@ class Monitoring(PeleaNode):
         self.next_index = 0
         self.awaiting: tuple[str, float] | None = None
         self.pending_events: list = []
-        self.ahead: tuple[int, StateKey] | None = None  # a replan asked for while an action ends
-        self.ahead_plan: Plan | None = None
         self.handled: set[str] = set()
         self.started = time.monotonic()
         self.sensed_once = False
@@ -143,7 +141,9 @@ class Monitoring(PeleaNode):
             if (missing or waiting_for_trace) and now - self.started < self.startup_wait:
                 return False
             self.wiring_done = now
-        return now - self.wiring_done >= 1.0 and (self.sensed_once or now - self.started > self.startup_wait)
+        # Plans, status, dispatches and commands are latched and results re-delivered, so a late
+        # match loses nothing; a quarter second lets the endpoints that are still matching settle.
+        return now - self.wiring_done >= 0.25 and (self.sensed_once or now - self.started > self.startup_wait)
 
     def publish_status(self, outcome: str = "", message: str = "", before: tuple[str, Any] | None = None) -> None:
         """Keep the session in memory, then announce it (``before``: a message that must go first)."""
@@ -157,43 +157,9 @@ class Monitoring(PeleaNode):
     def request_plan(self, reason: str) -> None:
         self.phase = "planning"
         self.awaiting = None
-        if self.ahead is not None and self.ahead[1] == state_key(self.monitor.belief):
-            self.adopt_plan_asked_ahead(reason)
-            return
-        self.ahead = self.ahead_plan = None
         self.request_id += 1
         request = ReplanRequest(self.request_id, reason, snapshot_of(self.monitor.belief))
         self.publish_status(message=reason, before=("/pelea/replan_request", request))  # the planner first
-
-    def ask_ahead(self, sensed: frozenset) -> None:
-        """An event while an action is in flight: plan from the state the action should leave, now.
-
-        The robot finishes the action anyway; if its result leaves exactly that state, the plan is
-        already here when monitoring replans (the request and the planning are off the reaction).
-        """
-        assert self.plan is not None
-        step = self.plan.steps[self.next_index]
-        state = self.monitor.interrupted_after(step.name, step.args, sensed)
-        if state is None:
-            return
-        self.request_id += 1
-        self.ahead, self.ahead_plan = (self.request_id, state_key(state)), None
-        self.keep()  # the id is taken: a restarted monitoring must not ask with it again
-        self.send("/pelea/replan_request", ReplanRequest(self.request_id, f"ahead of {step.text()}", snapshot_of(state)))
-
-    def adopt_plan_asked_ahead(self, reason: str) -> None:
-        plan, self.ahead = self.ahead_plan, None
-        reason = f"{reason} (planned while the last action ended)"
-        if plan is None:  # still on its way: on_plan takes it, its request being the current one
-            self.publish_status(message=reason)
-        elif plan.status != "solved":
-            self.plan = plan
-            self.finish("no-plan", plan.message or plan.status)
-        else:
-            # One status, not "planning" then "executing": a latched topic keeps only the newest
-            # sample, and the trace would miss the first.
-            self.plan = plan
-            self.authorize(0, why=reason)
 
     def replan(self, reason: str) -> None:
         self.replans += 1
@@ -212,9 +178,6 @@ class Monitoring(PeleaNode):
 
     # -- plans and actions ---------------------------------------------------------------
     def on_plan(self, plan: Plan) -> None:
-        if self.ahead is not None and plan.request_id == self.ahead[0]:
-            self.ahead_plan = plan  # asked ahead: used if the action's result leaves the state it was asked for
-            return
         if plan.request_id != self.request_id or self.phase != "planning":
             return  # an answer to an older request, or a re-delivered one
         if plan.status != "solved":
@@ -224,7 +187,7 @@ class Monitoring(PeleaNode):
         self.plan = plan
         self.authorize(0)
 
-    def authorize(self, index: int, why: str = "") -> None:
+    def authorize(self, index: int) -> None:
         assert self.plan is not None
         self.next_index = index
         if index >= len(self.plan.steps):
@@ -236,7 +199,7 @@ class Monitoring(PeleaNode):
         step = self.plan.steps[index]
         self.phase = "executing"
         self.awaiting = (dispatch_id(self.plan.plan_id, index), time.monotonic() + self.result_deadline)
-        self.publish_status(message=f"{why}; next: {step.text()}" if why else f"next: {step.text()}")  # first: the robot should not wait for introspection
+        self.publish_status(message=f"next: {step.text()}")  # first: the robot should not wait for introspection
         predicted = self.monitor.predicted_after(step.name, step.args)
         if predicted is not None:
             self.send("/pelea/expected_state", ExpectedState(self.plan.plan_id, index, [list(f) for f in sorted(predicted.facts)]))
@@ -304,8 +267,6 @@ class Monitoring(PeleaNode):
         self.sensed_once = True
         self.pending_events += self.monitor.new_events(sensed)
         if self.awaiting is not None:
-            if self.pending_events and self.ahead is None and self.phase == "executing":
-                self.ask_ahead(sensed)
             return  # the action's own result brings the sensed state it left behind
         self.monitor.sensed(sensed)
         if self.pending_events and self.phase == "planning":

@@ -1,0 +1,116 @@
+"""Decision support's planning, without DDS: Kairos in-process for every request, every plan valid.
+
+Each plan Kairos gives is checked here by unified-planning's own validator (an independent
+implementation of the semantics); the plan lengths are compared with enhsp-opt's optimal ones
+on the rehabilitation use case; what Kairos declines goes to the UP planners.
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, is_valid, plan_from_steps, solve
+from pelea_py.replanner import IN_PROCESS, Replanner
+from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
+from tests.conftest import IPC
+
+
+def _valid(replanner: Replanner, state, steps) -> bool:
+    problem = replanner.task.problem_from(state)
+    return is_valid(problem, plan_from_steps(problem, steps))
+
+
+def _states_along(replanner: Replanner, steps):
+    state = replanner.task.initial_state()
+    yield state
+    for name, args in steps:
+        state = replanner.task.apply(state, name, args)
+        yield state
+
+
+@pytest.mark.parametrize("target", ["numeric", "classical"])
+def test_every_rehabilitation_request_is_planned_in_process_and_valid(compiled_dir, target):
+    out = compiled_dir("rehabilitation", target)
+    info = UseCaseInfo.load(out / "usecase.yaml")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", info)
+    nominal = replanner.plan(replanner.task.initial_state())
+    assert nominal.engine == IN_PROCESS and len(nominal.steps) == 15
+    for done, state in enumerate(list(_states_along(replanner, nominal.steps))[:-1]):
+        rest = replanner.plan(state)
+        assert rest.engine == IN_PROCESS and _valid(replanner, state, rest.steps)
+        assert len(rest.steps) == 15 - done  # as short as the rest of the (optimal) nominal plan
+        event = interrupt_nominal_flow(info.apply_event(state, "patient-left", ["p1"]))
+        recovery = replanner.plan(event)
+        assert recovery.engine == IN_PROCESS, recovery.status
+        assert _valid(replanner, event, recovery.steps)
+        assert [n for n, _ in recovery.steps].count("greet-patient") <= 1  # never a stray second greeting
+
+
+@pytest.mark.parametrize(("target", "optimal"), [("numeric", NUMERIC_ENGINE), ("classical", CLASSICAL_ENGINE)])
+@pytest.mark.parametrize("executed", [3, 9])  # island 1, island 2
+def test_a_recovery_is_no_longer_than_the_optimal_plan(compiled_dir, target, optimal, executed):
+    out = compiled_dir("rehabilitation", target)
+    info = UseCaseInfo.load(out / "usecase.yaml")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", info)
+    nominal = replanner.plan(replanner.task.initial_state())
+    state = list(_states_along(replanner, nominal.steps))[executed]
+    event = interrupt_nominal_flow(info.apply_event(state, "patient-left", ["p1"]))
+    ours = replanner.plan(event)
+    reference = solve(replanner.task.problem_from(event), engine=NUMERIC_ENGINE if target == "numeric" else optimal)
+    assert ours.engine == IN_PROCESS and reference.solved
+    assert len(ours.steps) <= len(reference.steps)
+
+
+@pytest.mark.parametrize("pair", [
+    ("logistics00/domain.pddl", "logistics00/probLOGISTICS-6-2.pddl"),  # (in ?obj ?obj): repaired for Kairos too
+    ("blocks/domain.pddl", "blocks/probBLOCKS-8-0.pddl"),
+    ("gripper/domain.pddl", "gripper/prob02.pddl"),
+])
+def test_ipc_tasks_and_perturbed_states_are_planned_in_process_and_valid(pair):
+    replanner = Replanner(IPC / pair[0], IPC / pair[1], UseCaseInfo.plain("ipc"))
+    assert replanner.in_process is not None
+    nominal = replanner.plan(replanner.task.initial_state())
+    assert nominal.engine == IN_PROCESS and _valid(replanner, replanner.task.initial_state(), nominal.steps)
+    states = list(_states_along(replanner, nominal.steps))
+    for seed in range(3):  # a step done out of turn: a state the plan never passes through
+        at = random.Random(seed).randrange(len(nominal.steps) // 2)
+        ahead = [s for s in nominal.steps[at + 1:] if replanner.task.applicable(states[at], *s)]
+        if not ahead:
+            continue
+        state = replanner.task.apply(states[at], *random.Random(seed).choice(ahead))
+        outcome = replanner.plan(state)
+        assert outcome.engine == IN_PROCESS and _valid(replanner, state, outcome.steps)
+
+
+def test_what_kairos_declines_goes_to_the_unified_planning_planners(compiled_dir, monkeypatch):
+    out = compiled_dir("blocksworld", "classical")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", UseCaseInfo.plain("blocks"))
+    assert replanner.engine_chain() == [IN_PROCESS, CLASSICAL_ENGINE]
+
+    def declined(state, timeout):
+        replanner.in_process.last_status = "timeout"
+        return None
+
+    monkeypatch.setattr(replanner.in_process, "plan", declined)
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert outcome.engine == CLASSICAL_ENGINE and "kairos: timeout" in outcome.status
+    assert _valid(replanner, replanner.task.initial_state(), outcome.steps)
+
+
+def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_dir):
+    out = compiled_dir("blocksworld", "classical")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", UseCaseInfo.plain("blocks"),
+                          engine="no-such-planner")
+    assert replanner.engine_chain() == ["no-such-planner", CLASSICAL_ENGINE] and replanner.in_process is None
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert outcome.engine == CLASSICAL_ENGINE and "no-such-planner failed" in outcome.status
+    assert _valid(replanner, replanner.task.initial_state(), outcome.steps)
+
+
+def test_an_unsolvable_problem_is_a_definite_no_plan():
+    replanner = Replanner(IPC / "gripper" / "domain.pddl", IPC.parent / "unreachable-gripper.pddl",
+                          UseCaseInfo.plain("gripper"))
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert outcome.steps is None and outcome.status == "unsolvable_proven" and outcome.engine == IN_PROCESS
