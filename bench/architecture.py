@@ -125,8 +125,7 @@ def _overhead(folder: Path, probe: _Probe, domain_id: int, echo) -> dict:
 
 
 def _reaction(folder: Path, probe: _Probe, domain_id: int, repetitions: int, echo) -> dict:
-    # The first action is slow so that decision support can plan the recoveries ahead.
-    settings = {"sim_robot": {"command_duration": 0.0, "delay_once": "detect-patient=45"}}
+    settings = {"sim_robot": {"command_duration": 0.0}}
     launcher, probe.session = _session(folder, "reaction", settings, domain_id)
     samples: list[float] = []
     injected: list[float] = []
@@ -134,9 +133,7 @@ def _reaction(folder: Path, probe: _Probe, domain_id: int, repetitions: int, ech
     poses_since_reaction = [0]
 
     def on_dispatch(name: str) -> None:
-        # At the fourth pose of each recovery (~0.15 s after it was planned): an event, not a burst
-        # of them, so the previous recovery's bookkeeping (storing it, planning its own recoveries
-        # ahead, at lower priority) is done, as it would be between two real walk-aways.
+        # At the fourth pose of each recovery: one event at a time, as between two real walk-aways.
         if name != "execute-pose" or len(injected) != len(samples) or len(samples) >= repetitions:
             return
         poses_since_reaction[0] += 1

@@ -22,11 +22,11 @@ def synthetic_model(states: int) -> str:
     lines += ['<predicate name="gone" kind="sensed"><param name="p" type="person"/></predicate>',
               "</predicates>", '<workflow start="s0">', '<state id="s0"/>']
     for i in range(states - 1):
-        if i % 10 == 0:
+        lines.append(f'<action name="step-{i}" from="s{i}" to="s{i + 1}"><add predicate="done-{i}" args="?r ?p"/></action>')
+        if i % 10 == 0:  # the action into an island belongs to the phase before it
             if i:
                 lines.append("</island>")
             lines.append(f'<island name="phase-{i // 10}" restoration-point="s{i + 1}">')
-        lines.append(f'<action name="step-{i}" from="s{i}" to="s{i + 1}"><add predicate="done-{i}" args="?r ?p"/></action>')
         lines.append(f'<state id="s{i + 1}"><fact predicate="done-{i}" args="?r ?p"/></state>')
     lines += ["</island>" if states > 1 else "", "</workflow>",
               '<events><event name="left"><param name="p" type="person"/><unexpected><add predicate="gone" args="?p"/>'

@@ -1,11 +1,11 @@
-"""Replan latency, state in -> plan out: the warm path against the plain OneshotPlanner call.
+"""Replan latency, state in -> plan out: decision support's planner against a cold OneshotPlanner call.
 
-Both are measured in the same run, on the same states. Rehabilitation states are
-the paper's case (the patient leaves in island 1 or island 2): the warm path
-serves them from recovery plans computed ahead. Blocks-game and IPC states are
-mid-plan states perturbed by a later plan step done out of turn (an exogenous
-change the library cannot know): the warm path serves them with the
-translated-once Fast Downward, its library cleared before each repetition.
+Both are measured in the same run, on the same states, each call cold (nothing
+is kept between requests but the parsed domain). Rehabilitation states are the
+paper's case (the patient leaves in island 1 or island 2). Blocks-game and IPC
+states are mid-plan states perturbed by a later plan step done out of turn. The
+plan lengths are reported beside the reference planner's (enhsp-opt for the
+numeric rehabilitation, Fast Downward for the rest).
 """
 
 from __future__ import annotations
@@ -34,14 +34,13 @@ def summary(samples: list[float]) -> dict:
         "n": len(samples),
         "median_ms": round(statistics.median(ordered) * 1000, 3),
         "p90_ms": round(ordered[min(len(ordered) - 1, int(0.9 * len(ordered)))] * 1000, 3),
+        "max_ms": round(ordered[-1] * 1000, 3),
     }
 
 
-def _time(function, repetitions: int, before=None) -> tuple[list[float], object]:
+def _time(function, repetitions: int) -> tuple[list[float], object]:
     samples, result = [], None
     for _ in range(repetitions):
-        if before:
-            before()
         started = time.perf_counter()
         result = function()
         samples.append(time.perf_counter() - started)
@@ -86,11 +85,10 @@ def _block_fell(replanner: Replanner, steps):
     raise AssertionError("nobody holds a block in this plan")
 
 
-def _case(label: str, replanner: Replanner, state, repetitions: int, clear_library: bool) -> dict:
-    before = replanner.library.clear if clear_library else None
-    fast_samples, fast = _time(lambda: replanner.plan(state), repetitions, before)
-    replanner.flush()
-    plain_samples, plain = _time(lambda: solve(replanner.task.problem_from(state)), repetitions)
+def _case(label: str, replanner: Replanner, state, repetitions: int) -> dict:
+    fast_samples, fast = _time(lambda: replanner.plan(state), repetitions)
+    problem = replanner.task.problem_from(state)
+    plain_samples, plain = _time(lambda: solve(problem), max(3, repetitions // 4))
     fast_summary, plain_summary = summary(fast_samples), summary(plain_samples)
     return {
         "case": label,
@@ -109,28 +107,30 @@ def run(repetitions: int = 20, echo=print) -> list[dict]:
             info = UseCaseInfo.load(out / "usecase.yaml")
             replanner = Replanner(out / "domain.pddl", out / "problem.pddl", info)
             nominal = replanner.plan(replanner.task.initial_state())
-            replanner.wait_until_anticipated()
             for island, executed in ((1, 3), (2, 9)):
-                state = interrupt_nominal_flow(info.apply_event(_after(replanner, nominal.steps, executed), "patient-left", ["p1"]))
-                results.append(_case(f"rehabilitation {target}, patient left in island {island}", replanner, state, repetitions, False))
+                state = interrupt_nominal_flow(info.apply_event(_after(replanner, nominal.steps, executed),
+                                                                "patient-left", ["p1"]))
+                results.append(_case(f"rehabilitation {target}, patient left in island {island}", replanner, state,
+                                     repetitions))
                 echo(_line(results[-1]))
-            replanner.close()
         out = _compiled("blocks-game", "classical", folder)
         pairs = [("blocks-game (a held block fell)", out / "domain.pddl", out / "problem.pddl")]
-        pairs += [(f"IPC logistics {p} (perturbed)", IPC / "logistics00" / "domain.pddl", IPC / "logistics00" / f"probLOGISTICS-{p}.pddl") for p in LOGISTICS]
-        pairs += [(f"IPC blocks {p} (perturbed)", IPC / "blocks" / "domain.pddl", IPC / "blocks" / f"probBLOCKS-{p}.pddl") for p in BLOCKS]
+        pairs += [(f"IPC logistics {p} (perturbed)", IPC / "logistics00" / "domain.pddl",
+                   IPC / "logistics00" / f"probLOGISTICS-{p}.pddl") for p in LOGISTICS]
+        pairs += [(f"IPC blocks {p} (perturbed)", IPC / "blocks" / "domain.pddl", IPC / "blocks" / f"probBLOCKS-{p}.pddl")
+                  for p in BLOCKS]
         for seed, (label, domain, problem) in enumerate(pairs):
             replanner = Replanner(domain, problem, UseCaseInfo.plain(label))
             nominal = replanner.plan(replanner.task.initial_state())
-            replanner.flush()
             fell = label.startswith("blocks-game")
             state = _block_fell(replanner, nominal.steps) if fell else _perturbed(replanner, nominal.steps, seed)
-            results.append(_case(label, replanner, state, repetitions, True))
+            results.append(_case(label, replanner, state, repetitions))
             echo(_line(results[-1]))
     return results
 
 
 def _line(result: dict) -> str:
     fast, plain = result["fast_path"], result["oneshot"]
-    return (f"{result['case']:52} fast {fast['median_ms']:8.2f} ms (p90 {fast['p90_ms']:8.2f}, {fast['served_by']}) "
-            f"| oneshot {plain['median_ms']:8.2f} ms | x{result['speedup_median']}")
+    return (f"{result['case']:52} {fast['served_by']} {fast['median_ms']:8.2f} ms (p90 {fast['p90_ms']:8.2f}, "
+            f"{fast['plan_length']} steps) | {plain['engine']} {plain['median_ms']:8.2f} ms ({plain['plan_length']} "
+            f"steps) | x{result['speedup_median']}")

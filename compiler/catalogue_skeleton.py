@@ -7,7 +7,7 @@ the real robot (see docs/catalogues.md).
 
 from __future__ import annotations
 
-import yaml
+from compiler.yaml_text import dump
 
 HEADER_HIGH = "# highToLow catalogue: each plan action -> the robot commands that perform it.\n"
 HEADER_LOW = "# lowToHigh catalogue: each sensor reading -> the predicate it makes true.\n"
@@ -20,10 +20,10 @@ def high_to_low(domain_name: str, robot_actions: dict[str, list[str]]) -> str:
         for name, params in robot_actions.items()
     }
     body = {"format": 1, "domain": domain_name, "default": "identity", "actions": actions}
-    return HEADER_HIGH + yaml.safe_dump(body, sort_keys=False, default_flow_style=None, width=100)
+    return HEADER_HIGH + dump(body)
 
 
 def low_to_high(domain_name: str, sensed: dict[str, int]) -> str:
     predicates = {name: {"reading": name, "arity": arity} for name, arity in sensed.items()}
     body = {"format": 1, "domain": domain_name, "default": "identity", "predicates": predicates}
-    return HEADER_LOW + yaml.safe_dump(body, sort_keys=False, default_flow_style=None, width=100)
+    return HEADER_LOW + dump(body)

@@ -5,8 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
 from compiler import catalogue_skeleton, checks
 from compiler.classical import check_classical, classical_domain, classical_problem
 from compiler.errors import ModelError, ModelWarning
@@ -17,6 +15,7 @@ from compiler.reader import read_model
 from compiler.recovery import check_recovery
 from compiler.syntax import Domain, Not
 from compiler.writer import render_domain, render_problem
+from compiler.yaml_text import dump
 
 TARGETS = ("numeric", "classical")
 
@@ -127,6 +126,4 @@ def _manifest(model: UseCase, target: str, domain: Domain, robot_actions: dict[s
             for e in model.events
         },
     }
-    return "# What the architecture needs beyond the PDDL files (generated; do not edit).\n" + yaml.safe_dump(
-        body, sort_keys=False, default_flow_style=None
-    )
+    return "# What the architecture needs beyond the PDDL files (generated; do not edit).\n" + dump(body)

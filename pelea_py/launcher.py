@@ -12,6 +12,7 @@ from __future__ import annotations
 import ctypes
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -25,6 +26,7 @@ from compiler.output import write_outputs
 from pelea_py.catalogue import CatalogueError, check_catalogues
 from pelea_py.memory import write_atomically
 from pelea_py.preflight import Catalogues, CheckedModel, check_scenario, object_types, pddl_domain_name
+from pelea_py.processes import become_subreaper, children_of, stop_children
 from pelea_py.ros import ros_environment
 from pelea_py.usecase import UseCaseInfo
 
@@ -163,11 +165,17 @@ class Launcher:
         self.restarts: dict[str, int] = {}
         self.domain_id = domain_id
         self.env = ros_environment(domain_id)
+        # A planner killed mid-call leaves its temporary folder behind: keep them in the run folder.
+        self.tmp = config.run_dir / "tmp"
+        self.env["TMPDIR"] = str(self.tmp)
         self.params_file = config.run_dir / "params.yaml"
         self.processes: dict[str, subprocess.Popen] = {}
         self.logs: list = []
 
     def start(self) -> None:
+        self.tmp.mkdir(exist_ok=True)
+        self.strangers = frozenset(children_of(os.getpid()))  # children this process had before the run
+        become_subreaper()
         self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
         for name in NODES:
             self.start_node(name)
@@ -214,8 +222,10 @@ class Launcher:
             except subprocess.TimeoutExpired:
                 _signal_group(process, signal.SIGKILL)
                 process.wait(timeout=5)
+        stop_children(grace, keep=self.strangers)  # planners handed over by a node that died mid-call
         for log in self.logs:
             log.close()
+        shutil.rmtree(self.tmp, ignore_errors=True)
 
     def write_current_run(self, runs_root: Path, objects: dict[str, list[str]]) -> Path:
         """What ``pelea inject`` and ``pelea status`` need to find this run."""

@@ -25,6 +25,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import String
 
 from pelea_py import parameters
+from pelea_py.processes import stop_children
 from pelea_py.messages import TOPICS, MessageError, decode, encode
 
 #: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
@@ -146,6 +147,7 @@ def spin(node: Node, period: float = 0.05) -> None:
             executor.remove_node(node)
             node.destroy_node()
         rclpy.try_shutdown()
+        stop_children(grace=0.2)  # a planner call still running: it must not outlive the node
 
 
 def run_node(factory: Callable[[], Node]) -> None:

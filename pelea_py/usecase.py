@@ -14,8 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import yaml
-
+from compiler.yaml_text import dump, load
 from pelea_py.state import GroundAtom, WorldState
 
 if TYPE_CHECKING:  # unified-planning is slow to import; the CLI reads use cases without it
@@ -133,7 +132,7 @@ class UseCaseInfo:
                         for n, a in self.actions.items()},
             "bookkeeping": [],
         }
-        return yaml.safe_dump(body, sort_keys=False, default_flow_style=None)
+        return dump(body)
 
     @classmethod
     def load(cls, path: str | Path) -> UseCaseInfo:
@@ -142,7 +141,7 @@ class UseCaseInfo:
     @classmethod
     def parse(cls, text: str) -> UseCaseInfo:
         """The compiler's ``usecase.yaml`` text (what :meth:`manifest` writes for a PDDL pair)."""
-        data = yaml.safe_load(text)
+        data = load(text)
         events = {
             name: EventSpec(
                 name=name,

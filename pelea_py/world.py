@@ -13,15 +13,19 @@ from collections.abc import Iterable
 from fractions import Fraction
 from pathlib import Path
 
-from unified_planning.engines.compilers.grounder import GrounderHelper
-from unified_planning.engines.sequential_simulator import UPSequentialSimulator
-from unified_planning.environment import Environment
-from unified_planning.io import PDDLReader
-from unified_planning.model import Problem, UPState
-from unified_planning.plans import ActionInstance
-from unified_planning.shortcuts import get_environment
+from pelea_py.deferred_imports import defer_configspace
 
-from pelea_py.state import GroundAtom, WorldState
+defer_configspace()  # before unified-planning is imported: 1.1 s less for every node that simulates
+
+from unified_planning.engines.compilers.grounder import GrounderHelper  # noqa: E402
+from unified_planning.engines.sequential_simulator import UPSequentialSimulator  # noqa: E402
+from unified_planning.environment import Environment  # noqa: E402
+from unified_planning.io import PDDLReader  # noqa: E402
+from unified_planning.model import Problem, UPState  # noqa: E402
+from unified_planning.plans import ActionInstance  # noqa: E402
+from unified_planning.shortcuts import get_environment  # noqa: E402
+
+from pelea_py.state import GroundAtom, WorldState  # noqa: E402
 
 get_environment().credits_stream = None
 

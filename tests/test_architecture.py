@@ -68,6 +68,23 @@ def test_patient_left_injected_from_the_cli_is_recovered(run, slow_action, islan
     assert dispatched[at : at + 3] == names[:3]
     assert len(session.plans()) == 2 and first["plan_id"] < recovery["plan_id"]
     assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+    _every_published_plan_is_valid_from_its_request(session)
+
+
+def _every_published_plan_is_valid_from_its_request(session) -> None:
+    """Checked by unified-planning's validator, independent of the planner that made the plans."""
+    from pelea_py.messages import StateSnapshot, from_dict, state_of
+    from pelea_py.planning import is_valid, plan_from_steps
+    from pelea_py.world import Task
+
+    compiled = session.trace_path().parent / "compiled"
+    task = Task.from_files(compiled / "domain.pddl", compiled / "problem.pddl")
+    requests = {r["request_id"]: r for r in session.bodies("/pelea/replan_request")}
+    for plan in session.plans():
+        state = state_of(from_dict(StateSnapshot, requests[plan["request_id"]]["state"]))
+        problem = task.problem_from(state)
+        steps = tuple((s["name"], tuple(s["args"])) for s in plan["steps"])
+        assert is_valid(problem, plan_from_steps(problem, steps)), plan
 
 
 def test_the_classical_target_runs_with_the_same_catalogue_and_recovers(run):

@@ -1,0 +1,20 @@
+"""YAML in and out through libyaml when PyYAML has it: the pure-Python emitter took most of a
+10 000-state compilation (6.5 of 7.4 s) writing the manifest and the catalogue skeleton."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import yaml
+
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def dump(body: Any) -> str:
+    """Keys in the order given; short lists and mappings inline, as a person would write them."""
+    return yaml.dump(body, Dumper=_DUMPER, sort_keys=False, default_flow_style=None, width=100, allow_unicode=True)
+
+
+def load(text: str) -> Any:
+    return yaml.load(text, Loader=_LOADER)
