@@ -61,7 +61,14 @@ def report(results: dict) -> str:
                      f"{stats.get('max_ms')} | {', '.join(served)} |")
     first = seen["first_dispatch"]
     lines += ["", f"`pelea run` → first dispatch over the same {first['n']} sessions: p50 {first.get('median_s')} s, "
-              f"worst {first.get('max_s')} s.", "",
+              f"worst {first.get('max_s')} s. Where it goes (one session traced by hand): the CLI checks and "
+              "compiles the model and writes the run folder in 0.55 s; six node processes start on two cores — "
+              "rclpy alone is 0.25 s each, and monitoring and the simulated robot import unified-planning "
+              "(0.4 s since its ConfigSpace import is deferred to first use; 1.6 s before) and load the task; "
+              "decision support plans with Kairos and does not import unified-planning at all. Then discovery: "
+              "with Fast DDS's initial announcements over 0.5 s, a participant started later waited for a "
+              "periodic announcement, and the trace matched every topic at 4.0 s; announcing over the first "
+              "3 s, at 2.6 s. Monitoring starts the session 0.25 s later, once the robot has sensed once.", "",
               "## Replan latency in decision support (state in → plan out)", "",
               "The same states planned by decision support's planner and by a cold `OneshotPlanner` call, "
               "with each plan's length.", "",

@@ -32,3 +32,20 @@ def compiled_dir(tmp_path_factory):
         return cache[name, target]
 
     return build
+
+
+@pytest.fixture()
+def run(tmp_path):
+    """Start ``pelea run ARGS`` sessions (real processes, a private domain); stopped after the test."""
+    from tests.system import Session
+
+    sessions: list[Session] = []
+
+    def start(*args: str) -> Session:
+        session = Session(tmp_path / f"s{len(sessions)}", list(args))
+        sessions.append(session)
+        return session
+
+    yield start
+    for session in sessions:
+        session.close()

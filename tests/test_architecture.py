@@ -12,21 +12,7 @@ import pytest
 from compiler import compile_file
 from compiler.output import write_outputs
 from tests.conftest import IPC, model_path
-from tests.system import Session, alive, private_domain_id, session_env
-
-
-@pytest.fixture()
-def run(tmp_path):
-    sessions: list[Session] = []
-
-    def start(*args: str) -> Session:
-        session = Session(tmp_path / f"s{len(sessions)}", list(args))
-        sessions.append(session)
-        return session
-
-    yield start
-    for session in sessions:
-        session.close()
+from tests.system import alive, private_domain_id, session_env
 
 
 def _index_of(names: list[str], name: str, start: int = 0) -> int:

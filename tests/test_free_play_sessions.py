@@ -16,20 +16,6 @@ import pytest
 from tests.system import Session
 
 
-@pytest.fixture()
-def run(tmp_path):
-    sessions: list[Session] = []
-
-    def start(*args: str) -> Session:
-        session = Session(tmp_path / f"s{len(sessions)}", list(args))
-        sessions.append(session)
-        return session
-
-    yield start
-    for session in sessions:
-        session.close()
-
-
 def _steps(session: Session) -> list[tuple[str, tuple[str, ...]]]:
     return [(d["step"]["name"], tuple(d["step"]["args"])) for d in session.bodies("/pelea/action_dispatch")]
 

@@ -17,7 +17,6 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import ROOT
-from tests.system import Session
 
 OWN = Path(__file__).resolve().parent / "own_use_case"
 
@@ -27,20 +26,6 @@ def folder(tmp_path) -> Path:
     mine = tmp_path / "care-team" / "memory-game"
     shutil.copytree(OWN, mine)
     return mine
-
-
-@pytest.fixture()
-def run(tmp_path):
-    sessions: list[Session] = []
-
-    def start(*args: str) -> Session:
-        session = Session(tmp_path / f"s{len(sessions)}", list(args))
-        sessions.append(session)
-        return session
-
-    yield start
-    for session in sessions:
-        session.close()
 
 
 def _pelea(*args: str) -> subprocess.CompletedProcess:
