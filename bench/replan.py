@@ -105,7 +105,7 @@ def run(repetitions: int = 20, echo=print) -> list[dict]:
         for target in ("numeric", "classical"):
             out = _compiled("rehabilitation", target, folder)
             info = UseCaseInfo.load(out / "usecase.yaml")
-            replanner = Replanner(out / "domain.pddl", out / "problem.pddl", info)
+            replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
             nominal = replanner.plan(replanner.task.initial_state())
             for island, executed in ((1, 3), (2, 9)):
                 state = interrupt_nominal_flow(info.apply_event(_after(replanner, nominal.steps, executed),
@@ -120,7 +120,7 @@ def run(repetitions: int = 20, echo=print) -> list[dict]:
         pairs += [(f"IPC blocks {p} (perturbed)", IPC / "blocks" / "domain.pddl", IPC / "blocks" / f"probBLOCKS-{p}.pddl")
                   for p in BLOCKS]
         for seed, (label, domain, problem) in enumerate(pairs):
-            replanner = Replanner(domain, problem, UseCaseInfo.plain(label))
+            replanner = Replanner(domain, problem)
             nominal = replanner.plan(replanner.task.initial_state())
             fell = label.startswith("blocks-game")
             state = _block_fell(replanner, nominal.steps) if fell else _perturbed(replanner, nominal.steps, seed)

@@ -38,6 +38,14 @@ def count_object(value: float) -> str:
 
 def check_classical(model: UseCase) -> None:
     """Reject numeric content that has no bounded-counter encoding."""
+    if model.functions and not model.typed:
+        first = next(iter(model.functions.values()))
+        raise ModelError(
+            first.where,
+            f"the classical target writes the values of '{first.name}' as objects n0, n1, …, and in an untyped "
+            "model an action could take one of them for any of its parameters; declare <types>, or use "
+            "--target numeric",
+        )
     corrective = [c for e in model.events for c in e.corrective_actions]
     for action in (*model.actions, *corrective):
         for update in action.effects.numeric:

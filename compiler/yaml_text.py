@@ -18,3 +18,8 @@ def dump(body: Any) -> str:
 
 def load(text: str) -> Any:
     return yaml.load(text, Loader=_LOADER)
+
+
+def compose(text: str) -> yaml.Node | None:
+    """The YAML node tree, with the line of every key and item (for FILE:LINE messages)."""
+    return yaml.compose(text, Loader=_LOADER)

@@ -21,6 +21,7 @@ from typing import Any
 
 import yaml
 
+from compiler import yaml_text
 from pelea_py.messages import Command, Reading, Step
 from pelea_py.state import GroundAtom
 from pelea_py.usecase import UseCaseInfo
@@ -45,8 +46,8 @@ class _Located:
         except (OSError, UnicodeDecodeError) as exc:
             raise CatalogueError(f"{path}:1: cannot read the catalogue: {getattr(exc, 'strerror', None) or exc}") from None
         try:
-            node = yaml.compose(text, Loader=yaml.SafeLoader)
-            self.data = yaml.safe_load(text)
+            node = yaml_text.compose(text)
+            self.data = yaml_text.load(text)
         except yaml.MarkedYAMLError as exc:
             if exc.context and "flow" in exc.context and exc.context_mark:  # where the [ or { was opened
                 raise CatalogueError(f"{path}:{exc.context_mark.line + 1}: malformed YAML: a [ or {{ opened here is "

@@ -105,7 +105,8 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
             parsed = value
         parsed = coerce(node, name, parsed)
         if name == "catalogue":
-            catalogues["high_to_low" if node == "high_to_low" else "low_to_high"] = Path(parsed)
+            if parsed:  # an empty one: identity, as the parameter's default
+                catalogues["high_to_low" if node == "high_to_low" else "low_to_high"] = Path(parsed)
             continue
         settings.setdefault(node, {})[name] = parsed
     return settings, catalogues

@@ -20,11 +20,9 @@ NAME = "ConfigSpace"
 
 
 def _real() -> types.ModuleType:
-    module = sys.modules.get(NAME)
-    if isinstance(module, _Deferred):
+    if isinstance(sys.modules.get(NAME), _Deferred):
         del sys.modules[NAME]
-        module = importlib.import_module(NAME)  # the real package, from now on for everyone
-    return module
+    return importlib.import_module(NAME)  # the real package, from now on for everyone
 
 
 class _DeferredConfigurationSpace:

@@ -168,13 +168,13 @@ class Launcher:
         # A planner killed mid-call leaves its temporary folder behind: keep them in the run folder.
         self.tmp = config.run_dir / "tmp"
         self.env["TMPDIR"] = str(self.tmp)
+        self.strangers = frozenset(children_of(os.getpid()))  # children this process had before the run
         self.params_file = config.run_dir / "params.yaml"
         self.processes: dict[str, subprocess.Popen] = {}
         self.logs: list = []
 
     def start(self) -> None:
         self.tmp.mkdir(exist_ok=True)
-        self.strangers = frozenset(children_of(os.getpid()))  # children this process had before the run
         become_subreaper()
         self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
         for name in NODES:

@@ -53,9 +53,8 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
     The engines come from the problem's own UP environment, so a background
     thread with its own environment can plan beside the main one.
     """
+    import pelea_py.world  # noqa: F401  (first: it defers an import of UP's and silences its credits banner)
     from unified_planning.engines import PlanGenerationResultStatus
-
-    import pelea_py.world  # noqa: F401  (silences UP's credits banner)
 
     name = engine or engine_for(problem)
     started = time.perf_counter()
@@ -71,6 +70,7 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
 
 
 def is_valid(problem: Problem, plan: SequentialPlan) -> bool:
+    import pelea_py.world  # noqa: F401  (first: it defers an import of UP's)
     from unified_planning.engines import ValidationResultStatus
 
     with problem.environment.factory.PlanValidator(problem_kind=problem.kind, plan_kind=plan.kind) as validator:

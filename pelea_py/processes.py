@@ -18,8 +18,8 @@ from pathlib import Path
 PR_SET_CHILD_SUBREAPER = 36
 
 
-def children_of(parent: int) -> list[int]:
-    """The live (not zombie) processes whose parent is ``parent``."""
+def children_of(parent: int, zombies: bool = False) -> list[int]:
+    """The processes whose parent is ``parent`` (exited ones waiting to be reaped only if ``zombies``)."""
     found = []
     for entry in Path("/proc").iterdir():
         if not entry.name.isdigit():
@@ -28,7 +28,7 @@ def children_of(parent: int) -> list[int]:
             fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
         except (OSError, IndexError):
             continue
-        if int(fields[1]) == parent and fields[0] != "Z":
+        if int(fields[1]) == parent and (zombies or fields[0] != "Z"):
             found.append(int(entry.name))
     return found
 
@@ -48,7 +48,7 @@ def stop_children(grace: float = 0.5, keep: frozenset[int] = frozenset()) -> Non
     A child that dies hands its own children to a subreaper, so this goes round until none is left.
     """
     for _ in range(3):
-        pending = [pid for pid in children_of(os.getpid()) if pid not in keep]
+        pending = [pid for pid in children_of(os.getpid(), zombies=True) if pid not in keep]
         if not pending:
             return
         for pid in pending:

@@ -33,7 +33,6 @@ import kairos
 
 from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, PlanOutcome, PlanStep, engine_for, solve
 from pelea_py.state import WorldState
-from pelea_py.usecase import UseCaseInfo
 
 if TYPE_CHECKING:
     from pelea_py.world import Task
@@ -53,6 +52,7 @@ class InProcessPlanner:
         self.domain = kairos.parse_domain(domain_text, "domain.pddl")
         self.head, self.tail = _around_init(problem_text)
         kairos.parse_problem(problem_text, self.domain, "problem.pddl")  # refuses now, not at the first request
+        kairos.parse_problem(self.problem_text(WorldState(frozenset(), {})), self.domain, "problem.pddl")  # a good split
         self.last_status = ""
 
     @classmethod
@@ -86,11 +86,15 @@ class InProcessPlanner:
         options = {"anytime": True, "stop_after_no_improvement": IMPROVEMENT_WINDOW, **limit}
         planner = kairos.Planner()
         plan = None
+        started = time.monotonic()
         with contextlib.closing(planner.plans(problem, **options)) as found:
             for plan in found:  # each better than the last, until proven optimal or no better one comes
                 pass
         if plan is None:
-            result = planner.solve(problem, anytime=False, **limit)  # only to learn why: a proof or a give-up
+            if timeout is not None and time.monotonic() - started >= 0.9 * timeout:
+                self.last_status = "timeout"  # the search used its time: running it again would double that
+                return None
+            result = planner.solve(problem, anytime=False, **limit)  # it ended early: learn why (a proof?)
             proven = result.status is kairos.Status.UNSOLVABLE and result.stop_reason is kairos.StopReason.EXHAUSTED
             self.last_status = "unsolvable_proven" if proven else result.status.name.lower()
             return None
@@ -102,11 +106,12 @@ class InProcessPlanner:
 
 
 _INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)
+_COMMENT = re.compile(r";[^\n]*")
 
 
 def _around_init(text: str) -> tuple[str, str]:
     """The problem text before and after its ``(:init …)`` block (comments skipped)."""
-    match = _INIT.search(text)
+    match = _INIT.search(_COMMENT.sub(lambda m: " " * len(m.group()), text))  # same offsets, no comments
     if match is None:
         raise ValueError("the problem has no (:init ...) section")
     depth, index = 0, match.start()
@@ -139,10 +144,9 @@ def init_text(state: WorldState) -> str:
 class Replanner:
     """Plans for states: in-process first, the plain planner call behind it; says which served."""
 
-    def __init__(self, domain: str | Path, problem: str | Path, info: UseCaseInfo, engine: str | None = None,
+    def __init__(self, domain: str | Path, problem: str | Path, engine: str | None = None,
                  timeout: float | None = None) -> None:
         self.domain, self.problem = Path(domain), Path(problem)
-        self.info = info
         self.engine = engine
         self.timeout = timeout
         self._task: Task | None = None

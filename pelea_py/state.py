@@ -34,13 +34,3 @@ class WorldState:
         deleted = set(delete)
         facts = (self.facts - deleted) | set(add)
         return WorldState(frozenset(facts), {**self.values, **(values or {})})
-
-
-
-
-#: A state as a dictionary key: equal keys, equal states (facts and every value).
-StateKey = tuple[frozenset[GroundAtom], tuple[tuple[GroundAtom, float], ...]]
-
-
-def state_key(state: WorldState) -> StateKey:
-    return state.facts, tuple(sorted(state.values.items()))

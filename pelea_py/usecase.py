@@ -99,8 +99,6 @@ class UseCaseInfo:
     name: str
     sensed: frozenset[str] | None
     events: dict[str, EventSpec] = field(default_factory=dict)
-    restorers: tuple[str, ...] = ()
-    restoration_point_actions: tuple[str, ...] = ()
     actions: dict[str, ActionSpec] = field(default_factory=dict)
     bookkeeping: frozenset[str] = frozenset()
     predicates: dict[str, int] = field(default_factory=dict)
@@ -152,14 +150,11 @@ class UseCaseInfo:
             )
             for name, spec in (data.get("events") or {}).items()
         }
-        islands = data.get("islands") or []
         sensed = data.get("sensed", [])
         return cls(
             name=data["name"],
             sensed=None if sensed is None else frozenset(sensed),
             events=events,
-            restorers=tuple(i["restorer"] for i in islands),
-            restoration_point_actions=tuple(a for i in islands for a in i["restoration_point_actions"]),
             actions={
                 name: ActionSpec(tuple(spec["parameters"]), tuple(spec["robot_parameters"]))
                 for name, spec in (data.get("actions") or {}).items()

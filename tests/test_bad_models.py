@@ -70,6 +70,7 @@ EXPECTED = {
 
 #: Wrong for one target only: the numeric target takes them.
 CLASSICAL_ONLY = {
+    "classical-untyped-counter": (11, "the classical target writes the values of 'waves' as objects n0, n1, …, and in an untyped model an action could take one of them for any of its parameters; declare <types>, or use --target numeric"),
     "classical-bound-too-large": (41, "'wave-goal' is 5000, more than the classical target's limit of 200 (it writes one object per counter value and a fact per pair of values); use a smaller number or --target numeric"),
 }
 

@@ -33,7 +33,7 @@ EXPECTED = {
     "restorer-listed": ("high_to_low", 7, "'restore-island-1' is the architecture's own bookkeeping (it restores the flow), never sent to the robot: remove it"),
     "same-reading-twice": ("low_to_high", 9, "reading 'person-tracker/in-zone' already means 'at-training-area'; one reading can mean one predicate only"),
     "too-few-parameters": ("high_to_low", 22, "'go-to-training-area' takes 3 parameter(s) [r, p, tr], the catalogue lists 2: list them all, in that order"),
-    "unclosed-list": ("high_to_low", 13, "malformed YAML: a [ or { opened here is not closed (expected ',' or ']', but got ':'); close it, or quote the text"),
+    "unclosed-list": ("high_to_low", 13, "malformed YAML: a [ or { opened here is not closed (did not find expected ',' or ']'); close it, or quote the text"),
     "unknown-placeholder": ("high_to_low", 19, "placeholder {patient} in a command of 'greet-patient' names no parameter (parameters: r, p)"),
     "unknown-top-key": ("high_to_low", 6, "unknown key 'actoins'; did you mean 'actions'? (keys: format, domain, default, actions)"),
     "wrong-arity": ("low_to_high", 9, "'patient-left' takes 1 argument(s), not 2"),

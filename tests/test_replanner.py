@@ -34,7 +34,7 @@ def _states_along(replanner: Replanner, steps):
 def test_every_rehabilitation_request_is_planned_in_process_and_valid(compiled_dir, target):
     out = compiled_dir("rehabilitation", target)
     info = UseCaseInfo.load(out / "usecase.yaml")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", info)
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
     nominal = replanner.plan(replanner.task.initial_state())
     assert nominal.engine == IN_PROCESS and len(nominal.steps) == 15
     for done, state in enumerate(list(_states_along(replanner, nominal.steps))[:-1]):
@@ -53,7 +53,7 @@ def test_every_rehabilitation_request_is_planned_in_process_and_valid(compiled_d
 def test_a_recovery_is_no_longer_than_the_optimal_plan(compiled_dir, target, optimal, executed):
     out = compiled_dir("rehabilitation", target)
     info = UseCaseInfo.load(out / "usecase.yaml")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", info)
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
     nominal = replanner.plan(replanner.task.initial_state())
     state = list(_states_along(replanner, nominal.steps))[executed]
     event = interrupt_nominal_flow(info.apply_event(state, "patient-left", ["p1"]))
@@ -69,7 +69,7 @@ def test_a_recovery_is_no_longer_than_the_optimal_plan(compiled_dir, target, opt
     ("gripper/domain.pddl", "gripper/prob02.pddl"),
 ])
 def test_ipc_tasks_and_perturbed_states_are_planned_in_process_and_valid(pair):
-    replanner = Replanner(IPC / pair[0], IPC / pair[1], UseCaseInfo.plain("ipc"))
+    replanner = Replanner(IPC / pair[0], IPC / pair[1])
     assert replanner.in_process is not None
     nominal = replanner.plan(replanner.task.initial_state())
     assert nominal.engine == IN_PROCESS and _valid(replanner, replanner.task.initial_state(), nominal.steps)
@@ -86,7 +86,7 @@ def test_ipc_tasks_and_perturbed_states_are_planned_in_process_and_valid(pair):
 
 def test_what_kairos_declines_goes_to_the_unified_planning_planners(compiled_dir, monkeypatch):
     out = compiled_dir("blocksworld", "classical")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", UseCaseInfo.plain("blocks"))
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
     assert replanner.engine_chain() == [IN_PROCESS, CLASSICAL_ENGINE]
 
     def declined(state, timeout):
@@ -101,8 +101,7 @@ def test_what_kairos_declines_goes_to_the_unified_planning_planners(compiled_dir
 
 def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_dir):
     out = compiled_dir("blocksworld", "classical")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", UseCaseInfo.plain("blocks"),
-                          engine="no-such-planner")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", engine="no-such-planner")
     assert replanner.engine_chain() == ["no-such-planner", CLASSICAL_ENGINE] and replanner.in_process is None
     outcome = replanner.plan(replanner.task.initial_state())
     assert outcome.engine == CLASSICAL_ENGINE and "no-such-planner failed" in outcome.status
@@ -110,7 +109,16 @@ def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_di
 
 
 def test_an_unsolvable_problem_is_a_definite_no_plan():
-    replanner = Replanner(IPC / "gripper" / "domain.pddl", IPC.parent / "unreachable-gripper.pddl",
-                          UseCaseInfo.plain("gripper"))
+    replanner = Replanner(IPC / "gripper" / "domain.pddl", IPC.parent / "unreachable-gripper.pddl")
     outcome = replanner.plan(replanner.task.initial_state())
     assert outcome.steps is None and outcome.status == "unsolvable_proven" and outcome.engine == IN_PROCESS
+
+
+def test_a_comment_that_mentions_init_does_not_move_the_rewritten_state(tmp_path, compiled_dir):
+    out = compiled_dir("rehabilitation")
+    problem = tmp_path / "problem.pddl"
+    problem.write_text("; the robot's (:init is sensed, see below\n" + (out / "problem.pddl").read_text())
+    replanner = Replanner(out / "domain.pddl", problem)
+    assert replanner.in_process is not None
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert outcome.engine == IN_PROCESS and len(outcome.steps) == 15

@@ -11,7 +11,6 @@ from pelea_py.memory import NodeMemory
 from pelea_py.messages import Plan, ReplanRequest, Step, state_of
 from pelea_py.replanner import Replanner
 from pelea_py.ros import PeleaNode, run_node
-from pelea_py.usecase import UseCaseInfo
 
 
 class DecisionSupport(PeleaNode):
@@ -20,14 +19,8 @@ class DecisionSupport(PeleaNode):
     def __init__(self) -> None:
         super().__init__("decision_support")
         engine = self.param("planner")
-        usecase = self.param("usecase")
-        self.replanner = Replanner(
-            self.param("domain"),
-            self.param("problem"),
-            UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"),
-            engine=engine,
-            timeout=float(self.param("planner_timeout")),
-        )
+        self.replanner = Replanner(self.param("domain"), self.param("problem"), engine=engine,
+                                   timeout=float(self.param("planner_timeout")))
         self.memory = NodeMemory(self.param("memory_dir"), "decision_support")
         self.answered = int((self.memory.recall() or {}).get("answered", 0))
         self.listen("/pelea/replan_request", self.on_request)
