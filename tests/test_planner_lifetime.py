@@ -34,12 +34,16 @@ def _processes_of(run_dir: Path) -> list[int]:
     return found
 
 
+def _cmdline(pid: int) -> bytes:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:  # it has ended meanwhile
+        return b""
+
+
 def _planner_running(session: Session) -> bool:
     trace = session.trace_path()
-    if trace is None:
-        return False
-    return any(b"java" in (Path(f"/proc/{pid}/cmdline").read_bytes() if Path(f"/proc/{pid}").exists() else b"")
-               for pid in _processes_of(trace.parent))
+    return trace is not None and any(b"java" in _cmdline(pid) for pid in _processes_of(trace.parent))
 
 
 @pytest.mark.parametrize("ending", ["ctrl-c", "time-out"])
