@@ -88,7 +88,9 @@ def test_a_killed_node_is_restarted_and_the_session_reaches_its_goal_without_rep
     if node == "decision_support":
         failed = [r for r in run.bodies("/pelea/action_result") if r["status"] == "failed"]
         assert [r["step"]["name"] for r in failed] == ["correct-pose"]
-        assert len(plans) == 2
+        # The second plan is the restarted node's, and it is the one the session finished on. (Read from the
+        # status: once, the trace missed that plan — the observer had not yet matched the new node's writer.)
+        assert run.bodies("/pelea/status")[-1]["plan_id"] == 2 and set(plans) <= {1, 2}
         restarted_part = _log(run, "decision_support").split("ready:")[2]  # the second start's log
         assert "plan 2: solved" in restarted_part
     else:
