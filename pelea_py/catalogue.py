@@ -73,15 +73,17 @@ class _Located:
             for number, item in enumerate(node.value):
                 self._index(item, (*path, number))
 
-    def error(self, path: tuple, message: str) -> CatalogueError:
+    def line(self, path: tuple) -> int:
+        """The line of ``path``, or of the nearest enclosing key that has one."""
         while path not in self.lines and path:
             path = path[:-1]
-        return CatalogueError(f"{self.path}:{self.lines.get(path, 1)}: {message}")
+        return self.lines.get(path, 1)
+
+    def error(self, path: tuple, message: str) -> CatalogueError:
+        return CatalogueError(f"{self.path}:{self.line(path)}: {message}")
 
     def warning(self, path: tuple, message: str) -> str:
-        while path not in self.lines and path:
-            path = path[:-1]
-        return f"{self.path}:{self.lines.get(path, 1)}: warning: {message}"
+        return f"{self.path}:{self.line(path)}: warning: {message}"
 
 
 def _suggest(name: str, known) -> str:
