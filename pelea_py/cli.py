@@ -259,6 +259,36 @@ def _echo(args: argparse.Namespace) -> int:
     return _listen(args, args.topic, args.count, args.timeout, print)
 
 
+def _edit(args: argparse.Namespace) -> int:
+    """Serve the editor for one model (a new use case without one) on 127.0.0.1 until Ctrl-C."""
+    from pelea_py.editor.document import EditError
+    from pelea_py.editor.serve import serve
+    from pelea_py.preflight import PreflightError, model_path
+
+    try:
+        model = model_path(args.model) if args.model else None
+        return serve(model, args.port, open_browser=not args.no_browser)
+    except (EditError, PreflightError, ModelError) as error:
+        return _fail(str(error))
+    except OSError as error:
+        return _fail(f"cannot serve the editor on port {args.port}: {error.strerror}")
+
+
+def _draw(args: argparse.Namespace) -> int:
+    """The model's diagram as an SVG or PNG file, without a browser."""
+    from pelea_py.editor.drawing import DrawError, draw_file
+    from pelea_py.preflight import PreflightError, model_path
+
+    try:
+        written = draw_file(model_path(args.model), Path(args.output))
+    except (DrawError, PreflightError, ModelError) as error:
+        return _fail(str(error))
+    except OSError as error:
+        return _fail(f"{args.output}: cannot write the picture: {error.strerror}")
+    print(f"{args.model} -> {written}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pelea", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -312,6 +342,17 @@ def build_parser() -> argparse.ArgumentParser:
     echo.add_argument("--count", type=int, default=0, help="stop after N messages (default: until Ctrl-C)")
     echo.add_argument("--timeout", type=float, default=3600.0)
     echo.set_defaults(handler=_echo)
+
+    edit = commands.add_parser("edit", help="draw and check a use case in the browser (served on 127.0.0.1)")
+    edit.add_argument("model", nargs="?", help="the model .xml (or a shipped scenario's name); none: a new use case")
+    edit.add_argument("--port", type=int, default=0, help="the port to serve on (default: a free one)")
+    edit.add_argument("--no-browser", action="store_true", help="only print the URL; do not open a browser")
+    edit.set_defaults(handler=_edit)
+
+    draw = commands.add_parser("draw", help="draw a model's diagram into an .svg or .png file")
+    draw.add_argument("model", help="the model .xml or a shipped scenario's name")
+    draw.add_argument("-o", "--output", required=True, help="the picture file (.svg or .png)")
+    draw.set_defaults(handler=_draw)
 
     for sub in (inject, status, echo):
         sub.add_argument("--runs-dir", help="where the running session's folder is (default ./runs)")

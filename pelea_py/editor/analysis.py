@@ -1,0 +1,115 @@
+"""What the editor shows beside the diagram: the checks of ``pelea check``, inferred parameters, PDDL.
+
+Every check is the one a run makes (:func:`pelea_py.preflight.check_model`), on
+the model as the page has it, written to a private folder under the model's
+own file name so that every message reads as ``pelea check`` would print it.
+Each message is then tied to the element on its line, for the page to show it
+there.
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from compiler import ModelError
+from compiler.formalize import Formalizer
+from compiler.pipeline import TARGETS
+from compiler.yaml_text import dump
+from pelea_py.editor.document import ModelDocument, element_at
+from pelea_py.preflight import HIGH, LOW, Catalogues, PreflightError, check_model
+
+_WHERE = re.compile(r"^(?P<file>[^:\n]+):(?P<line>\d+): (?P<warning>warning: )?(?P<text>.*)$", re.S)
+CATALOGUE_FILES = {"high_to_low": HIGH, "low_to_high": LOW}
+
+
+@dataclass
+class Message:
+    """One error or warning, where the page shows it."""
+
+    severity: str  # "error" | "warning"
+    text: str  # as pelea check prints it: FILE:LINE: ...
+    target: str | None  # the target that said it (None: both)
+    path: list[int] | None = None  # the model element it concerns
+    catalogue: str | None = None  # or the catalogue it concerns
+    line: int | None = None
+
+    def as_json(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass
+class Analysis:
+    messages: list[Message] = field(default_factory=list)
+    parameters: dict[str, list[list[str]]] = field(default_factory=dict)  # action -> [[name, type], ...]
+    pddl: dict[str, dict[str, str]] = field(default_factory=dict)  # target -> file -> text
+    problems: list[str] = field(default_factory=list)
+
+    def as_json(self) -> dict[str, Any]:
+        return {"messages": [m.as_json() for m in self.messages], "parameters": self.parameters,
+                "pddl": self.pddl, "problems": self.problems}
+
+
+def catalogue_texts(catalogues: dict[str, Any]) -> dict[str, str]:
+    """The catalogue files the page's tables stand for (a table left empty: no file, identity)."""
+    return {CATALOGUE_FILES[key]: dump(data) for key, data in catalogues.items()
+            if key in CATALOGUE_FILES and data}
+
+
+def analyse(document: ModelDocument, file_name: str, catalogues: dict[str, Any]) -> Analysis:
+    """Both targets checked and compiled; each message tied to its element or catalogue line."""
+    analysis = Analysis()
+    data = document.to_bytes()
+    root = ModelDocument.parse(data, file_name).tree.getroot()
+    analysis.problems = [p.get("name", "") for p in root.iter("problem")]
+    with tempfile.TemporaryDirectory(prefix="pelea-editor-") as folder:
+        work = Path(folder)
+        model = work / file_name
+        model.write_bytes(data)
+        texts = catalogue_texts(catalogues)
+        for name, text in texts.items():
+            (work / name).write_text(text, encoding="utf-8")
+        found = Catalogues(work / HIGH if HIGH in texts else None, work / LOW if LOW in texts else None,
+                           "from the model's folder")
+        seen: dict[str, Message] = {}
+        for target in TARGETS:
+            for message in _check(analysis, model, target, found, root):
+                text = message.text.replace(f"{work}/", "")
+                if text in seen:
+                    seen[text].target = None
+                    continue
+                message.text = text
+                seen[text] = message
+                analysis.messages.append(message)
+    return analysis
+
+
+def _check(analysis: Analysis, model: Path, target: str, catalogues: Catalogues, root) -> list[Message]:
+    try:
+        checked = check_model(model, target, None, catalogues)
+    except (ModelError, PreflightError) as error:
+        return [_located("error", str(error), target, root)]
+    analysis.pddl[target] = {name: text for name, text in checked.compiled.files.items() if name.endswith(".pddl")}
+    if target == "numeric":
+        domain = Formalizer(checked.compiled.model).domain()
+        analysis.parameters = {a.name: [[name.lstrip("?"), kind or "object"] for name, kind in a.parameters]
+                               for a in domain.actions}
+    return [_located("warning", w, target, root) for w in checked.warnings]
+
+
+def _located(severity: str, text: str, target: str, root) -> Message:
+    message = Message(severity, text, target)
+    match = _WHERE.match(text)
+    if not match:
+        return message
+    file, line = Path(match["file"]).name, int(match["line"])
+    message.line = line
+    catalogue = next((key for key, name in CATALOGUE_FILES.items() if name == file), None)
+    if catalogue:
+        message.catalogue = catalogue
+    else:
+        message.path = element_at(root, line)
+    return message

@@ -1,0 +1,266 @@
+"""The editor's web server: one model folder, one token, on 127.0.0.1 only.
+
+The page is trusted with nothing: every request needs the token made at start
+(in the URL once, then a same-site cookie) or gets 403; no request names a path
+the server would open — it reads and writes the opened model and its two
+catalogues in the model's folder, and a new model's file name is a bare
+``NAME.xml`` there; bodies are size-limited; a malformed request gets an error
+for the page, never a server crash.
+"""
+
+from __future__ import annotations
+
+import hmac
+import json
+import re
+import secrets
+import tempfile
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+from starlette.applications import Starlette
+from starlette.middleware import Middleware
+from starlette.requests import Request
+from starlette.responses import FileResponse, JSONResponse, RedirectResponse, Response
+from starlette.routing import Mount, Route
+from starlette.staticfiles import StaticFiles
+from starlette.types import ASGIApp, Receive, Scope, Send
+
+from compiler.output import write_outputs
+from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
+from pelea_py.editor.document import EditError, ModelDocument
+from pelea_py.memory import write_atomically
+from pelea_py.preflight import find_catalogues
+
+COOKIE = "pelea-editor-token"
+MAX_BODY = 2 * 1024 * 1024  # a model of 10 000 states is ~1.5 MB as a page tree
+MAX_MODEL = 16 * 1024 * 1024
+_FILE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,100}\.xml$")
+STATIC = Path(str(resources.files("pelea_py.editor").joinpath("static")))
+
+
+class BadRequest(Exception):
+    """A request the page should not have sent: answered 400 with the reason."""
+
+
+@dataclass
+class EditorState:
+    """The model being edited: its folder, file and the document as last read or saved."""
+
+    folder: Path
+    file_name: str | None  # None: a new use case, named at its first save
+    token: str = field(default_factory=lambda: secrets.token_urlsafe(24))
+    document: ModelDocument = field(default_factory=ModelDocument.new)
+    catalogues: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def open(cls, model: Path) -> EditorState:
+        """The model's file (a new use case if it does not exist yet) and its catalogues."""
+        state = cls(model.resolve().parent, model.name)
+        if not model.exists():
+            return state
+        state.document = ModelDocument.parse(_read(model, MAX_MODEL), model.name)
+        name = state.document.tree.getroot().get("name", "")
+        found = find_catalogues(model, name, None, {})  # a shipped scenario's own pair is read, never written
+        for key, path in (("high_to_low", found.high_to_low), ("low_to_high", found.low_to_high)):
+            if path is not None:
+                state.catalogues[key] = _yaml(path)
+        return state
+
+    @property
+    def model(self) -> Path | None:
+        return self.folder / self.file_name if self.file_name else None
+
+
+def _read(path: Path, limit: int) -> bytes:
+    if not path.is_file():
+        raise EditError(f"{path}: not a regular file")
+    with path.open("rb") as handle:
+        data = handle.read(limit + 1)
+    if len(data) > limit:
+        raise EditError(f"{path}: larger than {limit // (1024 * 1024)} MB")
+    return data
+
+
+def _yaml(path: Path) -> Any:
+    try:
+        return yaml.safe_load(_read(path, MAX_BODY)) or {}
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        line = f":{mark.line + 1}" if mark else ""
+        raise EditError(f"{path}{line}: malformed YAML; fix it by hand first") from None
+
+
+class TokenGate:
+    """403 for any request without the start's token; the URL's token becomes a cookie."""
+
+    def __init__(self, app: ASGIApp, token: str) -> None:
+        self.app, self.token = app, token
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        request = Request(scope)
+        given = request.query_params.get("token")
+        if given is not None and hmac.compare_digest(given, self.token):
+            response: Response = RedirectResponse(request.url.path, status_code=303)
+            response.set_cookie(COOKIE, self.token, httponly=True, samesite="strict")
+            await response(scope, receive, send)
+            return
+        cookie = request.cookies.get(COOKIE, "")
+        if not hmac.compare_digest(cookie, self.token):
+            await Response("forbidden: open the editor with the URL pelea edit printed", 403)(scope, receive, send)
+            return
+        await self.app(scope, receive, send)
+
+
+async def _body(request: Request) -> dict[str, Any]:
+    declared = request.headers.get("content-length")
+    if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY):
+        raise BadRequest(f"request larger than {MAX_BODY // (1024 * 1024)} MB")
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > MAX_BODY:
+            raise BadRequest(f"request larger than {MAX_BODY // (1024 * 1024)} MB")
+        chunks.append(chunk)
+    try:
+        body = json.loads(b"".join(chunks) or b"{}")
+    except (ValueError, UnicodeDecodeError):
+        raise BadRequest("the request is not JSON") from None
+    if not isinstance(body, dict):
+        raise BadRequest("the request must be a JSON object")
+    return body
+
+
+def _edited(state: EditorState, body: dict[str, Any]) -> tuple[ModelDocument, dict[str, Any]]:
+    if "tree" not in body:
+        raise BadRequest("the request has no model tree")
+    catalogues = body.get("catalogues", state.catalogues)
+    if not isinstance(catalogues, dict) or any(k not in CATALOGUE_FILES for k in catalogues):
+        raise BadRequest(f"catalogues must be a map with keys {', '.join(CATALOGUE_FILES)}")
+    try:
+        return state.document.edited(body["tree"]), catalogues
+    except EditError as error:
+        raise BadRequest(str(error)) from None
+
+
+def create_app(state: EditorState) -> Starlette:
+    """The editor's routes for one model; every one behind the token."""
+
+    def name() -> str:
+        return state.file_name or "model.xml"
+
+    async def index(request: Request) -> Response:
+        return FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-store"})
+
+    async def model(request: Request) -> Response:
+        analysis = analyse(state.document, name(), state.catalogues)
+        return JSONResponse({"file": state.file_name, "folder": str(state.folder),
+                             "tree": state.document.page_tree(), "catalogues": state.catalogues,
+                             "analysis": analysis.as_json()})
+
+    async def check(request: Request) -> Response:
+        document, catalogues = _edited(state, await _body(request))
+        return JSONResponse(analyse(document, name(), catalogues).as_json())
+
+    async def save(request: Request) -> Response:
+        body = await _body(request)
+        document, catalogues = _edited(state, body)
+        if state.file_name is None:
+            wanted = str(body.get("file_name", ""))
+            if not _FILE_NAME.match(wanted):
+                raise BadRequest(f"'{wanted}' is not a file name for the model: letters, digits, - _ . and .xml")
+            if (state.folder / wanted).exists():
+                raise BadRequest(f"{wanted} already exists in {state.folder}; choose another name")
+            state.file_name = wanted
+        saved = [state.file_name]
+        write_atomically_bytes(state.folder / state.file_name, document.to_bytes())
+        for file, text in catalogue_texts(catalogues).items():
+            key = next(k for k, f in CATALOGUE_FILES.items() if f == file)
+            if catalogues.get(key) != state.catalogues.get(key):
+                write_atomically(state.folder / file, text)
+                saved.append(file)
+        state.document = ModelDocument.parse(document.to_bytes(), state.file_name)
+        state.catalogues = catalogues
+        return JSONResponse({"saved": saved, "folder": str(state.folder), "file": state.file_name,
+                             "analysis": analyse(state.document, name(), catalogues).as_json()})
+
+    async def export(request: Request) -> Response:
+        body = await _body(request)
+        document, catalogues = _edited(state, body)
+        target = str(body.get("target", "numeric"))
+        analysis = analyse(document, name(), catalogues)
+        if target not in analysis.pddl:
+            raise BadRequest(f"the {target} target does not compile: fix the errors first")
+        folder = state.folder / f"pddl-{target}"
+        written = write_outputs(folder, _compiled_files(document, name(), target))
+        return JSONResponse({"folder": str(folder), "written": written})
+
+    async def plan(request: Request) -> Response:
+        body = await _body(request)
+        document, catalogues = _edited(state, body)
+        target = str(body.get("target", "numeric"))
+        analysis = analyse(document, name(), catalogues)
+        files = analysis.pddl.get(target)
+        if not files:
+            raise BadRequest(f"the {target} target does not compile: fix the errors first")
+        problem = str(body.get("problem") or "")
+        problem_file = "problem.pddl" if "problem.pddl" in files else f"problem-{problem}.pddl"
+        if problem_file not in files:
+            raise BadRequest(f"no problem '{problem}' in the model (problems: {', '.join(analysis.problems)})")
+        return JSONResponse(_solve(files["domain.pddl"], files[problem_file]))
+
+    routes = [
+        Route("/", index),
+        Route("/api/model", model),
+        Route("/api/check", check, methods=["POST"]),
+        Route("/api/save", save, methods=["POST"]),
+        Route("/api/export", export, methods=["POST"]),
+        Route("/api/plan", plan, methods=["POST"]),
+        Mount("/static", StaticFiles(directory=STATIC), name="static"),
+    ]
+
+    async def bad_request(request: Request, error: Exception) -> Response:
+        return JSONResponse({"error": str(error)}, status_code=400)
+
+    async def failed(request: Request, error: Exception) -> Response:
+        return JSONResponse({"error": f"the editor could not do that: {error}"}, status_code=500)
+
+    return Starlette(routes=routes, middleware=[Middleware(TokenGate, token=state.token)],
+                     exception_handlers={BadRequest: bad_request, EditError: bad_request, OSError: failed})
+
+
+def write_atomically_bytes(path: Path, data: bytes) -> None:
+    """Write the model so that a crash leaves the old file or the new one, never half of one."""
+    with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", delete=False) as staging:
+        staging.write(data)
+    Path(staging.name).replace(path)
+
+
+def _compiled_files(document: ModelDocument, file_name: str, target: str) -> dict[str, str]:
+    from compiler import compile_file
+
+    with tempfile.TemporaryDirectory(prefix="pelea-editor-") as folder:
+        model = Path(folder) / file_name
+        model.write_bytes(document.to_bytes())
+        return compile_file(model, target=target).files
+
+
+def _solve(domain: str, problem: str) -> dict[str, Any]:
+    """The plan for the problem's initial state, by decision support's own planner."""
+    from pelea_py.replanner import Replanner
+
+    with tempfile.TemporaryDirectory(prefix="pelea-editor-") as folder:
+        paths = Path(folder) / "domain.pddl", Path(folder) / "problem.pddl"
+        paths[0].write_text(domain, encoding="utf-8")
+        paths[1].write_text(problem, encoding="utf-8")
+        replanner = Replanner(*paths, timeout=30.0)
+        outcome = replanner.plan(replanner.task.initial_state())
+    steps = [{"action": action, "args": list(args)} for action, args in outcome.steps or ()]
+    return {"solved": outcome.steps is not None, "status": outcome.status, "engine": outcome.engine,
+            "seconds": round(outcome.seconds, 3), "steps": steps}
