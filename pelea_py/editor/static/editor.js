@@ -216,7 +216,7 @@ function flowElements() {
   });
   for (const {node, group} of states()) {
     const id = node.attrs.id;
-    const lines = [(points.has(id) ? '⟲ ' : '') + id];
+    const lines = [(points.has(id) ? '↺ ' : '') + id];
     if (node.attrs.label) lines.push(`“${node.attrs.label}”`);
     lines.push(...kids(node, 'fact').map(factLine), ...loopNote(id));
     const classes = ['state', points.has(id) ? 'rp' : '', id === start ? 'start' : '', flagClass(f, `state:${id}`).trim()];

@@ -1,0 +1,51 @@
+"""``pelea draw`` on every shipped model: a valid picture with every state, island and event in it."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+from lxml import etree
+
+from compiler.reader import read_model
+from pelea_py.preflight import SCENARIOS
+
+SHIPPED = sorted(p.parent.name for p in SCENARIOS.glob("*/model.xml"))
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+def _draw(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "pelea_py.cli", "draw", *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+@pytest.mark.parametrize("scenario", SHIPPED)
+def test_every_state_island_and_event_is_drawn(tmp_path, scenario):
+    model = read_model(SCENARIOS / scenario / "model.xml")
+    out = tmp_path / f"{scenario}.svg"
+    done = _draw(scenario, "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    picture = etree.parse(str(out)).getroot()
+    assert picture.tag == f"{SVG}svg" and float(picture.get("width")) > 100
+    keys = {r.get("data-key") for r in picture.iter(f"{SVG}rect") if r.get("data-key")}
+    assert {f"state:{s}" for s in model.states} <= keys
+    assert {f"event:{e.name}" for e in model.events} <= keys
+    islands = [r for r in picture.iter(f"{SVG}rect") if r.get("class") == "island"]
+    assert len(islands) == len(model.islands)
+    labels = {p.get("data-key", "").split("(")[0] for p in picture.iter(f"{SVG}polyline")}
+    assert {a.name for a in model.actions} <= labels
+    texts = " ".join(t.text or "" for t in picture.iter(f"{SVG}text"))
+    for island in model.islands:
+        assert f"↺ {island.restoration_point}" in texts
+
+
+def test_png_and_bad_output_names(tmp_path):
+    out = tmp_path / "pictures" / "rehabilitation.png"
+    assert _draw("rehabilitation", "-o", str(out)).returncode == 0
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+    wrong = _draw("rehabilitation", "-o", str(tmp_path / "picture.jpg"))
+    assert wrong.returncode == 2 and "writes .svg or .png" in wrong.stderr and "Traceback" not in wrong.stderr
+    missing = _draw(str(tmp_path / "none.xml"), "-o", str(tmp_path / "x.svg"))
+    assert missing.returncode == 2 and "none.xml" in missing.stderr and "Traceback" not in missing.stderr

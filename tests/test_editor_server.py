@@ -1,0 +1,173 @@
+"""The editor's server without a browser: the token, the folder it may touch, bad requests, saving.
+
+Saving must give back the expert's file: a model opened and saved unedited is the
+same bytes, an edit changes exactly its own lines, hand edits (comments, line
+breaks inside tags) survive.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import shutil
+from pathlib import Path
+
+import pytest
+from starlette.testclient import TestClient
+
+from compiler import compile_file
+from pelea_py.editor.server import MAX_BODY, EditorState, create_app
+from pelea_py.preflight import CATALOGUES, SCENARIOS
+
+SHIPPED = sorted(p.parent.name for p in SCENARIOS.glob("*/model.xml"))
+
+
+def _open(folder: Path, scenario: str = "rehabilitation") -> tuple[TestClient, EditorState]:
+    shutil.copy(SCENARIOS / scenario / "model.xml", folder / "model.xml")
+    for catalogue in (CATALOGUES / scenario).glob("*.yaml"):
+        shutil.copy(catalogue, folder / catalogue.name)
+    state = EditorState.open(folder / "model.xml")
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    assert client.get(f"/?token={state.token}", follow_redirects=False).status_code == 303
+    return client, state
+
+
+def _node(tree: dict, *path: tuple[str, str, str]) -> dict:
+    """The element reached by (tag, attribute, value) steps, searching islands too."""
+    node = tree
+    for tag, attribute, value in path:
+        candidates = [c for c in node["children"] if c["tag"] == tag and c["attrs"].get(attribute) == value]
+        candidates += [g for c in node["children"] if c["tag"] == "island" for g in c["children"]
+                       if g["tag"] == tag and g["attrs"].get(attribute) == value]
+        node = candidates[0]
+    return node
+
+
+def _section(tree: dict, tag: str) -> dict:
+    return next(c for c in tree["children"] if c["tag"] == tag)
+
+
+def test_every_request_needs_the_token(tmp_path):
+    state = EditorState.open(_copy_model(tmp_path))
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    assert client.get("/").status_code == 403
+    assert client.get("/api/model").status_code == 403
+    assert client.get("/static/editor.js").status_code == 403
+    assert client.get("/?token=wrong").status_code == 403
+    assert client.post("/api/save", json={"tree": {}}).status_code == 403
+    answer = client.get(f"/?token={state.token}", follow_redirects=False)
+    assert answer.status_code == 303 and "token" not in answer.headers["location"]
+    assert client.get("/api/model").status_code == 200  # the cookie now carries it
+    other = TestClient(create_app(state), base_url="http://127.0.0.1")
+    other.cookies.set("pelea-editor-token", "guess")
+    assert other.get("/api/model").status_code == 403
+
+
+def _copy_model(folder: Path, scenario: str = "rehabilitation") -> Path:
+    shutil.copy(SCENARIOS / scenario / "model.xml", folder / "model.xml")
+    return folder / "model.xml"
+
+
+def test_nothing_outside_the_model_folder_is_read_or_written(tmp_path):
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (tmp_path / "secret.txt").write_text("private")
+    state = EditorState(folder, None)
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    client.get(f"/?token={state.token}")
+    for path in ("/static/../../secret.txt", "/static/%2e%2e/%2e%2e/secret.txt", "/static/..%2fserver.py",
+                 "/../secret.txt"):
+        answer = client.get(path)
+        assert answer.status_code in (400, 404) and "private" not in answer.text and "def " not in answer.text
+    tree = client.get("/api/model").json()["tree"]
+    for name in ("../escaped.xml", "/tmp/escaped.xml", "sub/dir.xml", "..xml", "model.txt", ""):
+        answer = client.post("/api/save", json={"tree": tree, "file_name": name})
+        assert answer.status_code == 400, name
+        assert "not a file name" in answer.json()["error"]
+    assert not (tmp_path / "escaped.xml").exists() and list(folder.iterdir()) == []
+    assert client.post("/api/save", json={"tree": tree, "file_name": "play.xml"}).status_code == 200
+    assert [p.name for p in folder.iterdir()] == ["play.xml"]
+
+
+def test_malformed_requests_get_an_error_and_the_server_goes_on(tmp_path):
+    client, state = _open(tmp_path)
+    before = (tmp_path / "model.xml").read_bytes()
+    bad = [
+        client.post("/api/check", content=b"not json", headers={"content-type": "application/json"}),
+        client.post("/api/check", json=[1, 2]),
+        client.post("/api/check", json={"tree": 5}),
+        client.post("/api/check", json={"tree": {"tag": "use-case", "attrs": {"name": 3}}}),
+        client.post("/api/check", json={"tree": {"tag": "use-case", "children": [{"tag": "no spaces"}]}}),
+        client.post("/api/save", json={"tree": {"tag": "other-root"}}),
+        client.post("/api/check", json={"tree": client.get("/api/model").json()["tree"], "catalogues": {"x": 1}}),
+        client.post("/api/check", content=b"{" + b" " * (MAX_BODY + 10) + b"}",
+                    headers={"content-type": "application/json"}),
+    ]
+    for answer in bad:
+        assert answer.status_code == 400 and answer.json()["error"], answer.text
+    assert (tmp_path / "model.xml").read_bytes() == before
+    assert client.get("/api/model").status_code == 200
+
+
+@pytest.mark.parametrize("scenario", SHIPPED)
+def test_a_shipped_model_saved_unedited_is_the_same_file(tmp_path, scenario):
+    client, state = _open(tmp_path, scenario)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    opened = client.get("/api/model").json()
+    assert not [m for m in opened["analysis"]["messages"] if m["severity"] == "error"]
+    answer = client.post("/api/save", json={"tree": opened["tree"], "catalogues": opened["catalogues"]})
+    assert answer.status_code == 200 and answer.json()["saved"] == ["model.xml"]
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+
+
+def test_an_edit_changes_exactly_its_line_and_hand_edits_survive(tmp_path):
+    model = _copy_model(tmp_path)
+    text = model.read_text().replace(
+        '<predicate name="greeted-patient" kind="internal">',
+        '<!-- a note the therapist wrote by hand -->\n    <predicate name="greeted-patient"\n'
+        '               kind="internal">')
+    model.write_text(text)
+    state = EditorState.open(model)
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    client.get(f"/?token={state.token}")
+    tree = client.get("/api/model").json()["tree"]
+    _node(_section(tree, "predicates"), ("predicate", "name", "pose-executed"))["attrs"]["persistent"] = "true"
+    assert client.post("/api/save", json={"tree": tree}).status_code == 200
+    after = model.read_text()
+    changed = [line for line in difflib.ndiff(text.splitlines(), after.splitlines()) if line[:1] in "+-"]
+    assert changed == ['-     <predicate name="pose-executed" kind="internal">',
+                       '+     <predicate name="pose-executed" kind="internal" persistent="true">']
+    assert "a note the therapist wrote by hand" in after and 'greeted-patient"\n               kind' in after
+    compile_file(model)  # still a model
+
+
+def test_each_message_names_the_element_it_concerns(tmp_path):
+    client, _ = _open(tmp_path)
+    tree = client.get("/api/model").json()["tree"]
+    edited = copy.deepcopy(tree)
+    state = _node(_section(edited, "workflow"), ("state", "id", "greeted"))
+    state["children"].append({"tag": "fact", "attrs": {"predicate": "greeted-patinet", "args": "?r ?p"},
+                              "text": None, "children": []})
+    messages = client.post("/api/check", json={"tree": edited}).json()["messages"]
+    assert len(messages) == 1 and messages[0]["severity"] == "error"
+    assert "greeted-patinet" in messages[0]["text"] and messages[0]["text"].startswith("model.xml:")
+    node = edited
+    for index in messages[0]["path"]:
+        node = node["children"][index]
+    assert node["attrs"].get("predicate") == "greeted-patinet"
+    assert (tmp_path / "model.xml").read_bytes() == (SCENARIOS / "rehabilitation" / "model.xml").read_bytes()
+
+
+def test_pddl_export_and_plan_are_the_compilers_and_the_planners(tmp_path):
+    client, _ = _open(tmp_path)
+    opened = client.get("/api/model").json()
+    for target in ("numeric", "classical"):
+        compiled = compile_file(SCENARIOS / "rehabilitation" / "model.xml", target=target).files
+        assert opened["analysis"]["pddl"][target] == {n: t for n, t in compiled.items() if n.endswith(".pddl")}
+        answer = client.post("/api/export", json={"tree": opened["tree"], "target": target}).json()
+        folder = Path(answer["folder"])
+        assert folder.parent == tmp_path and {p.name: p.read_text() for p in folder.iterdir()} == compiled
+    assert opened["analysis"]["parameters"]["search-patient"] == [["p", "patient"], ["r", "robot"], ["tr", "location"]]
+    plan = client.post("/api/plan", json={"tree": opened["tree"], "problem": "session-1"}).json()
+    assert plan["solved"] and plan["steps"][-1] == {"action": "finish-exercise", "args": ["nao", "p1", "s1", "e1"]}
+    assert [s["action"] for s in plan["steps"]].count("execute-pose") == 3
