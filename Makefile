@@ -6,7 +6,10 @@ PYTHON ?= python3
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: setup demo test soak bench clean
+.PHONY: setup browser demo test soak bench clean
+
+# The editor's browser tests drive Debian's own Chromium (nothing downloads a browser).
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -22,7 +25,13 @@ demo: $(STAMP)
 	$(VENV)/bin/pelea run rehabilitation --set sim_robot.command_duration=0.3 \
 	    --inject-after correct-pose "patient-left p1"
 
-test: $(STAMP)
+browser:
+	@if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then \
+	    echo "installing Debian's chromium and chromium-driver for the editor's browser tests"; \
+	    $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q chromium chromium-driver; \
+	fi
+
+test: $(STAMP) browser
 	$(PY) -m pytest
 
 bench: $(STAMP)
@@ -32,4 +41,4 @@ soak: $(STAMP)
 	$(PY) -m pytest -m soak -o addopts=""
 
 clean:
-	rm -rf out runs .pytest_cache
+	rm -rf out runs .pytest_cache test-output

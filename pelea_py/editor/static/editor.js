@@ -106,6 +106,8 @@ async function runCheck() {
   const seq = ++checkSeq;
   const answer = await api('/api/check', {tree: S.tree, catalogues: S.catalogues});
   if (seq !== checkSeq || !answer) return;
+  // a model that does not compile still shows the parameters it had when it last did
+  if (!Object.keys(answer.parameters).length) answer.parameters = S.analysis.parameters;
   S.analysis = answer;
   render();
   summarize();
@@ -296,9 +298,12 @@ const STYLE = [
   {selector: 'edge.loop-back', style: {'line-style': 'dashed', 'line-color': '#6a3fb5', 'target-arrow-color': '#6a3fb5'}},
   {selector: 'edge.loop-exit', style: {'line-color': '#1d6b3a', 'target-arrow-color': '#1d6b3a'}},
   {selector: 'edge.then', style: {'line-style': 'dotted', 'line-color': '#b35c00', 'target-arrow-color': '#b35c00'}},
-  {selector: '.has-warning', style: {'border-color': '#c77700', 'line-color': '#c77700', 'target-arrow-color': '#c77700', 'border-width': 3}},
-  {selector: '.has-error', style: {'border-color': '#d32f2f', 'line-color': '#d32f2f', 'target-arrow-color': '#d32f2f', 'border-width': 3, width: 3}},
-  {selector: '.plan-current', style: {'background-color': '#ffe082', 'line-color': '#f9a825', 'target-arrow-color': '#f9a825', width: 5, 'border-width': 3}},
+  {selector: 'node.has-warning', style: {'border-color': '#c77700', 'border-width': 3}},
+  {selector: 'edge.has-warning', style: {'line-color': '#c77700', 'target-arrow-color': '#c77700', width: 3}},
+  {selector: 'node.has-error', style: {'border-color': '#d32f2f', 'border-width': 3, 'background-color': '#fdecea'}},
+  {selector: 'edge.has-error', style: {'line-color': '#d32f2f', 'target-arrow-color': '#d32f2f', width: 3}},
+  {selector: 'node.plan-current', style: {'background-color': '#ffe082', 'border-width': 3, 'border-color': '#f9a825'}},
+  {selector: 'edge.plan-current', style: {'line-color': '#f9a825', 'target-arrow-color': '#f9a825', width: 5}},
   {selector: ':selected', style: {'overlay-color': '#2f6fbd', 'overlay-opacity': 0.18, 'overlay-padding': 4}},
 ];
 
@@ -392,9 +397,13 @@ function dropped(node) {
     }
   });
 }
+// A state joins (or leaves) a group with the actions that leave it: an action belongs with its source.
 function moveInto(found, group) {
-  remove(found.parent, found.node);
-  group.children.push(found.node);
+  const leaving = actions().filter(a => a.node.attrs.from === found.node.attrs.id && a.parent === found.parent);
+  for (const each of [found, ...leaving]) {
+    remove(each.parent, each.node);
+    group.children.push(each.node);
+  }
 }
 
 // ---- the side panels ---------------------------------------------------------------------------
@@ -542,7 +551,8 @@ function actionForm(node) {
       params.length ? params.map(p => `?${p[0]} - ${p[1]}`).join('  ') : '(inferred when the model checks)')),
     h('p', {class: 'hint'}, 'The precondition is the state it leaves; list only what the action changes.'),
     h('h4', {}, 'effects'),
-    rows(node, EFFECTS, [{attr: 'predicate', label: 'predicate'}, {attr: 'function', label: 'function'},
+    rows(node, EFFECTS, [{attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate (add, delete)'},
+      {attr: 'function', options: () => ['', ...functionNames()], label: 'function (increase, decrease, assign)'},
       {attr: 'args', label: 'args'}, {attr: 'value', label: 'value', class: 'narrow'}],
     {fresh: () => el('add', {predicate: predicateNames()[0] || '', args: ''}), title: 'effect'})];
 }
@@ -808,10 +818,12 @@ function showPanel(id) {
 function newState() {
   const taken = states().map(s => s.node.attrs.id);
   const id = uniqueName('state', taken);
-  const centre = cy.extent();
+  const placed = cy.nodes('.state');  // right of the rightmost state, so that no two boxes overlap
+  const x = placed.length ? placed.boundingBox().x2 + 160 : 100;
+  const y = placed.length ? (placed.boundingBox().y1 + placed.boundingBox().y2) / 2 : 100;
   edit(() => {
     const island = S.selected && S.selected.startsWith('island:') ? nodeFor(S.selected) : null;
-    const node = el('state', {id, x: String(Math.round((centre.x1 + centre.x2) / 2)), y: String(Math.round((centre.y1 + centre.y2) / 2))});
+    const node = el('state', {id, x: String(Math.round(x)), y: String(Math.round(y))});
     (island || section('workflow')).children.push(node);
     if (!section('workflow').attrs.start) section('workflow').attrs.start = id;
   });

@@ -1,0 +1,364 @@
+"""The editor in a real headless Chromium, driven as the therapist would: open, tick, draw, save, check.
+
+Each case keeps a screenshot in test-output/editor/ (look at them: a page that
+passes its asserts but looks broken is broken).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from selenium import webdriver
+from selenium.common.exceptions import NoAlertPresentException, WebDriverException
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+from selenium.webdriver.support.ui import Select, WebDriverWait
+
+from compiler import compile_file
+from compiler.reader import read_model
+from pelea_py.preflight import CATALOGUES, SCENARIOS
+
+ROOT = Path(__file__).resolve().parents[1]
+SHOTS = ROOT / "test-output" / "editor"
+WAIT = 60  # seconds; generous for a loaded machine, never a timing assertion
+CHROMIUM, DRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if not (Path(CHROMIUM).exists() and Path(DRIVER).exists()):
+        pytest.fail("Debian's chromium and chromium-driver are needed: `make test` installs them (see README)")
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--disable-dev-shm-usage", "--window-size=1600,1000"):
+        options.add_argument(flag)
+    driver = webdriver.Chrome(service=Service(DRIVER), options=options)
+    driver.set_script_timeout(WAIT)
+    yield driver
+    driver.quit()
+
+
+class Editor:
+    """One ``pelea edit`` process (stopped like Ctrl-C at the end) and the page on it."""
+
+    def __init__(self, driver, folder: Path, model: str | None) -> None:
+        self.driver, self.folder = driver, folder
+        command = [sys.executable, "-u", "-m", "pelea_py.cli", "edit", "--no-browser"] + ([model] if model else [])
+        self.process = subprocess.Popen(command, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        url = None
+        deadline = time.monotonic() + WAIT
+        while url is None and time.monotonic() < deadline:
+            line = self.process.stdout.readline()
+            if not line and self.process.poll() is not None:
+                break
+            found = re.search(r"open (http://127\.0\.0\.1:\d+/\?token=\S+)", line)
+            url = found.group(1) if found else None
+        assert url, "pelea edit printed no URL"
+        self.url = url
+        driver.get(url)
+        self.wait_for(lambda d: d.execute_script("return document.body.dataset.ready === 'true'"))
+        self.settle()
+
+    def stop(self) -> None:
+        self.process.send_signal(signal.SIGINT)
+        try:
+            self.process.wait(timeout=WAIT)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+
+    def wait_for(self, condition):
+        return WebDriverWait(self.driver, WAIT, poll_frequency=0.1).until(condition)
+
+    def settle(self) -> None:
+        """Wait until the last edit has been checked by the server."""
+        self.wait_for(lambda d: d.execute_script(
+            "return !document.getElementById('status').textContent.startsWith('checking')"))
+
+    def js(self, script: str, *args):
+        return self.driver.execute_script(script, *args)
+
+    def css(self, selector: str, within=None):
+        return (within or self.driver).find_element(By.CSS_SELECTOR, selector)
+
+    def panel(self, name: str):
+        self.css(f'#side-tabs [data-panel="{name}"]').click()
+        return self.css(f"#{name}")
+
+    def type_into(self, element, text: str) -> None:
+        # select what is there and type over it: clear() would fire a change (a re-render) on its own
+        element.send_keys(Keys.CONTROL, "a")
+        element.send_keys(text + Keys.TAB)  # change fires on leaving the field, as a person would
+        self.settle()
+
+    def tap(self, element_id: str) -> None:
+        """A click on a diagram element, through the page's own handler."""
+        self.js("cy.getElementById(arguments[0]).emit('tap')", element_id)
+        self.settle()
+
+    def shot(self, name: str) -> Path:
+        SHOTS.mkdir(parents=True, exist_ok=True)
+        path = SHOTS / f"{name}.png"
+        self.driver.save_screenshot(str(path))
+        return path
+
+
+@pytest.fixture
+def editor(browser, tmp_path):
+    opened: list[Editor] = []
+
+    def start(model: str | None = "model.xml", scenario: str | None = "rehabilitation") -> Editor:
+        if scenario:
+            shutil.copy(SCENARIOS / scenario / "model.xml", tmp_path / "model.xml")
+            for catalogue in (CATALOGUES / scenario).glob("*.yaml"):
+                shutil.copy(catalogue, tmp_path / catalogue.name)
+        opened.append(Editor(browser, tmp_path, model))
+        return opened[-1]
+
+    yield start
+    for each in opened:
+        each.stop()
+
+
+def test_the_rehabilitation_model_is_all_on_the_diagram(editor):
+    page = editor()
+    model = read_model(SCENARIOS / "rehabilitation" / "model.xml")
+    ids = set(page.js("return cy.elements().map(e => e.id())"))
+    assert {f"state:{s}" for s in model.states} <= ids
+    assert {f"action:{a.name}" for a in model.actions} <= ids
+    assert {"island:greeting", "island:exercise"} <= ids
+    parents = page.js("return cy.nodes('.state').map(n => [n.id(), n.parent().id() || ''])")
+    assert dict(parents)["state:greeted"] == "island:greeting" and dict(parents)["state:pose-shown"] == "island:exercise"
+    assert page.js("return cy.getElementById('state:exercise-ready').hasClass('rp')")
+    label = page.js("return cy.getElementById('action:go-to-training-area').data('label')")
+    assert label == "go-to-training-area(?r ?p ?tr)"  # parameters as the compiler infers them
+    page.shot("rehabilitation-flow")
+    page.css('[data-tab="event:patient-left"]').click()
+    page.settle()
+    shown = set(page.js("return cy.nodes().map(n => n.id())"))
+    assert shown == {"event:patient-left", "corrective:patient-left/search-patient"}
+    assert "− at-training-area ?p ?tr" in page.js("return cy.getElementById('event:patient-left').data('label')")
+    page.shot("rehabilitation-patient-left-tab")
+
+
+def test_ticking_a_category_changes_exactly_that_line(editor, tmp_path):
+    page = editor()
+    before = (tmp_path / "model.xml").read_text()
+    cards = page.panel("predicates")
+    card = page.css('[data-key="predicate:greeted-patient"]', cards)
+    page.css('input[data-attr="persistent"]', card).click()
+    page.settle()
+    page.css("#save").click()
+    page.wait_for(lambda d: "saved" in page.css("#status").text)
+    page.shot("predicate-ticked-and-saved")
+    after = (tmp_path / "model.xml").read_text()
+    changed = [line for line in __import__("difflib").ndiff(before.splitlines(), after.splitlines()) if line[:1] in "+-"]
+    assert changed == ['-     <predicate name="greeted-patient" kind="internal">',
+                       '+     <predicate name="greeted-patient" kind="internal" persistent="true">']
+    assert not [p for p in tmp_path.iterdir() if p.suffix == ".yaml" and p.stat().st_mtime > time.time() + 1]
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "compile", str(tmp_path / "model.xml"), "-o",
+                           str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "(greeted-patient ?r ?p)" in (tmp_path / "out" / "domain.pddl").read_text()
+
+
+def test_an_error_is_shown_on_its_element(editor):
+    page = editor()
+    page.tap("state:greeted")
+    inspector = page.css("#inspector")
+    facts = inspector.find_elements(By.CSS_SELECTOR, '.rows input[data-attr="args"]')
+    page.type_into(facts[0], "?r ?p ?extra")
+    page.wait_for(lambda d: page.js("return cy.getElementById('state:greeted').hasClass('has-error')"))
+    card = page.css("#inspector .card")
+    assert "has-error" in card.get_attribute("class")
+    assert "detected-patient" in card.find_element(By.CSS_SELECTOR, ".message").text
+    assert page.css("#message-count").text == "1"
+    page.shot("error-on-state")
+    page.panel("messages")
+    page.css("#messages .message").click()
+    assert page.js("return S.selected") == "state:greeted"
+    page.css("#undo").click()
+    page.settle()
+    page.wait_for(lambda d: page.css("#message-count").text == "0")
+
+
+@pytest.mark.parametrize("target", ["numeric", "classical"])
+def test_the_pddl_pane_is_what_pelea_compile_writes(editor, target):
+    page = editor()
+    page.css('[data-tab="pddl"]').click()
+    Select(page.css("#pddl-target")).select_by_visible_text(target)
+    files = compile_file(SCENARIOS / "rehabilitation" / "model.xml", target=target).files
+    assert page.js("return document.getElementById('pddl-domain').textContent") == files["domain.pddl"]
+    assert page.js("return document.getElementById('pddl-problem-text').textContent") == files["problem.pddl"]
+    page.shot(f"pddl-{target}")
+
+
+def test_a_plan_is_shown_step_by_step_on_the_diagram(editor):
+    page = editor()
+    page.css("#plan").click()
+    page.wait_for(lambda d: d.find_elements(By.CSS_SELECTOR, "#plan-panel .plan-step"))
+    steps = page.driver.find_elements(By.CSS_SELECTOR, "#plan-panel .plan-step")
+    assert steps[-1].text.endswith("(finish-exercise nao p1 s1 e1)")
+    steps[2].click()
+    assert page.js("return cy.$('.plan-current').map(e => e.id())") == ["action:greet-patient"]
+    page.shot("plan-step-highlighted")
+
+
+def _row_inputs(page: Editor, container, attr: str):
+    return container.find_elements(By.CSS_SELECTOR, f'[data-attr="{attr}"]')
+
+
+def _add_row(page: Editor, container, kind: str) -> None:
+    container.find_elements(By.CSS_SELECTOR, f'button[data-add="{kind}"]')[-1].click()
+    page.settle()
+
+
+def _fill_last(page: Editor, panel_id: str, attr: str, value: str, select: bool = False) -> None:
+    fields = page.driver.find_elements(By.CSS_SELECTOR, f'#{panel_id} [data-attr="{attr}"]')
+    target = fields[-1]
+    if select:
+        Select(target).select_by_value(value)
+        page.settle()
+    else:
+        page.type_into(target, value)
+
+
+def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_path):
+    page = editor(model=None, scenario=None)
+    page.panel("types")
+    for name in ("robot", "child"):
+        _add_row(page, page.css("#types"), "type")
+        _fill_last(page, "types", "name", name)
+    page.panel("predicates")
+    for name, kind, params in (("child-here", "sensed", [("c", "child")]),
+                               ("greeted", "internal", [("r", "robot"), ("c", "child")]),
+                               ("child-gone", "sensed", [("c", "child")])):
+        _add_row(page, page.css("#predicates"), "predicate")
+        card = page.driver.find_elements(By.CSS_SELECTOR, "#predicates .card")[-1]
+        page.type_into(_row_inputs(page, card, "name")[0], name)
+        card = page.driver.find_elements(By.CSS_SELECTOR, "#predicates .card")[-1]
+        card.find_element(By.CSS_SELECTOR, f'input[data-kind="{kind}"]').click()
+        page.settle()
+        for param, kind_ in params:
+            card = page.driver.find_elements(By.CSS_SELECTOR, "#predicates .card")[-1]
+            _add_row(page, card, "param")
+            card = page.driver.find_elements(By.CSS_SELECTOR, "#predicates .card")[-1]
+            page.type_into(_row_inputs(page, card, "name")[-1], param)
+            card = page.driver.find_elements(By.CSS_SELECTOR, "#predicates .card")[-1]
+            Select(_row_inputs(page, card, "type")[-1]).select_by_value(kind_)
+            page.settle()
+    # three states, two actions: waiting -> child-arrived -> child-greeted
+    for _ in range(3):
+        page.css("#new-state").click()
+        page.settle()
+    names = {"state-1": "waiting", "state-2": "child-arrived", "state-3": "child-greeted"}
+    for old, new in names.items():
+        page.tap(f"state:{old}")
+        page.type_into(page.css('#inspector input[data-attr="id"]'), new)
+    for fact_state, predicate, args in (("child-arrived", "child-here", "?c"), ("child-greeted", "greeted", "?r ?c")):
+        page.tap(f"state:{fact_state}")
+        _add_row(page, page.css("#inspector"), "fact")
+        _fill_last(page, "inspector", "predicate", predicate, select=True)
+        _fill_last(page, "inspector", "args", args)
+    for source, target, name, predicate, args in (("waiting", "child-arrived", "see-child", "child-here", "?c"),
+                                                  ("child-arrived", "child-greeted", "greet-child", "greeted", "?r ?c")):
+        page.css("#new-action").click()
+        page.tap(f"state:{source}")
+        page.tap(f"state:{target}")
+        page.type_into(page.css('#inspector input[data-attr="name"]'), name)
+        _add_row(page, page.css("#inspector"), "add")
+        Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="predicate"]')[-1]).select_by_value(predicate)
+        page.settle()
+        _fill_last(page, "inspector", "args", args)
+    # an island from the arrived state, and the greeted state dragged into it (here: chosen in its form)
+    page.tap("state:child-arrived")
+    page.css("#new-island").click()
+    page.settle()
+    page.tap("state:child-greeted")
+    Select(page.css('#inspector select[data-attr="island"]')).select_by_value("island-1")
+    page.settle()
+    page.css('[data-tab="flow"]').click()
+    page.shot("new-use-case-nominal-flow")
+    # the event and its corrective action
+    page.css("#new-event").click()
+    page.settle()
+    page.type_into(page.css('#inspector input[data-attr="name"]'), "child-left")
+    _add_row(page, page.css("#inspector"), "param")
+    _fill_last(page, "inspector", "name", "c")
+    Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="type"]')[-1]).select_by_value("child")
+    page.settle()
+    Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="predicate"]')[0]).select_by_value("child-gone")
+    page.settle()
+    _fill_last(page, "inspector", "args", "?c")
+    _add_row(page, page.css("#inspector"), "add")
+    rows = page.driver.find_elements(By.CSS_SELECTOR, "#inspector .rows")[1]
+    Select(rows.find_elements(By.CSS_SELECTOR, 'select[data-attr="tag"]')[-1]).select_by_value("delete")
+    page.settle()
+    rows = page.driver.find_elements(By.CSS_SELECTOR, "#inspector .rows")[1]
+    Select(rows.find_elements(By.CSS_SELECTOR, 'select[data-attr="predicate"]')[-1]).select_by_value("child-here")
+    page.settle()
+    rows = page.driver.find_elements(By.CSS_SELECTOR, "#inspector .rows")[1]
+    page.type_into(rows.find_elements(By.CSS_SELECTOR, 'input[data-attr="args"]')[-1], "?c")
+    page.tap(page.js("return cy.nodes('.corrective').id()"))
+    page.type_into(page.css('#inspector input[data-attr="name"]'), "call-child")
+    for section, kind, predicate, args in ((0, "fact", "child-gone", "?c"), (1, "add", "child-here", "?c"),
+                                          (1, "add", "child-gone", "?c")):
+        rows = page.driver.find_elements(By.CSS_SELECTOR, "#inspector .rows")[section]
+        _add_row(page, rows, kind)
+        rows = page.driver.find_elements(By.CSS_SELECTOR, "#inspector .rows")[section]
+        Select(rows.find_elements(By.CSS_SELECTOR, 'select[data-attr="predicate"]')[-1]).select_by_value(predicate)
+        page.settle()
+        rows = page.driver.find_elements(By.CSS_SELECTOR, "#inspector .rows")[section]
+        page.type_into(rows.find_elements(By.CSS_SELECTOR, 'input[data-attr="args"]')[-1], args)
+    rows = page.driver.find_elements(By.CSS_SELECTOR, "#inspector .rows")[1]
+    Select(rows.find_elements(By.CSS_SELECTOR, 'select[data-attr="tag"]')[-1]).select_by_value("delete")
+    page.settle()
+    page.shot("new-use-case-event-tab")
+    # the problem: one robot, one child, the child greeted
+    page.panel("problems")
+    _add_row(page, page.css("#problems"), "problem")
+    for name, kind in (("nao", "robot"), ("ana", "child")):
+        _add_row(page, page.css("#problems"), "object")
+        _fill_last(page, "problems", "name", name)
+        _fill_last(page, "problems", "type", kind, select=True)
+    _add_row(page, page.css("#problems"), "fact")  # the last 'fact' button: the goals
+    _fill_last(page, "problems", "predicate", "greeted", select=True)
+    _fill_last(page, "problems", "args", "nao ana")
+    page.wait_for(lambda d: page.css("#status").text.startswith("no errors"))
+    page.shot("new-use-case-flow-and-problem")
+    page.css("#save").click()
+    alert = page.wait_for(lambda d: _alert(d))
+    alert.send_keys("greeting.xml")
+    alert.accept()
+    page.wait_for(lambda d: "saved" in page.css("#status").text)
+    model = tmp_path / "greeting.xml"
+    use_case = read_model(model)
+    assert [s for s in use_case.states] == ["waiting", "child-arrived", "child-greeted"]
+    assert [i.restoration_point for i in use_case.islands] == ["child-arrived"]
+    assert [e.name for e in use_case.events] == ["child-left"]
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "compile", str(model), "-o", str(tmp_path / "out")],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    from pelea_py.pddl_input import load_task
+    from pelea_py.planning import solve
+
+    outcome = solve(load_task(tmp_path / "out" / "domain.pddl", tmp_path / "out" / "problem.pddl").problem)
+    assert outcome.solved and [a for a, _ in outcome.steps] == ["see-child", "greet-child"]
+
+
+def _alert(driver):
+    try:
+        return driver.switch_to.alert
+    except (NoAlertPresentException, WebDriverException):
+        return False
