@@ -280,7 +280,7 @@ def _draw(args: argparse.Namespace) -> int:
     from pelea_py.preflight import PreflightError, model_path
 
     try:
-        written = draw_file(model_path(args.model), Path(args.output))
+        written = draw_file(model_path(args.model), Path(args.output), args.panel)
     except (DrawError, PreflightError, ModelError) as error:
         return _fail(str(error))
     except OSError as error:
@@ -352,6 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
     draw = commands.add_parser("draw", help="draw a model's diagram into an .svg or .png file")
     draw.add_argument("model", help="the model .xml or a shipped scenario's name")
     draw.add_argument("-o", "--output", required=True, help="the picture file (.svg or .png)")
+    draw.add_argument("--panel", metavar="NAME", help="only one panel: flow (the nominal flow) or an event's name")
     draw.set_defaults(handler=_draw)
 
     for sub in (inject, status, echo):

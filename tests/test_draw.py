@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from lxml import etree
@@ -49,3 +50,22 @@ def test_png_and_bad_output_names(tmp_path):
     assert wrong.returncode == 2 and "writes .svg or .png" in wrong.stderr and "Traceback" not in wrong.stderr
     missing = _draw(str(tmp_path / "none.xml"), "-o", str(tmp_path / "x.svg"))
     assert missing.returncode == 2 and "none.xml" in missing.stderr and "Traceback" not in missing.stderr
+
+
+def test_the_documentation_pictures_are_current(tmp_path):
+    """docs/model-format.md shows what pelea draw draws today (scripts/docs-pictures.sh redraws them)."""
+    docs = SCENARIOS.parent / "docs"
+    script = (SCENARIOS.parent / "scripts" / "docs-pictures.sh").read_text()
+    drawn = 0
+    for line in script.splitlines():
+        if not line.startswith("$pelea draw "):
+            continue
+        words = line.split()[2:]
+        picture = Path(words[words.index("-o") + 1])
+        words[words.index("-o") + 1] = str(tmp_path / picture.name)
+        assert _draw(*words).returncode == 0
+        assert (tmp_path / picture.name).read_text() == (SCENARIOS.parent / picture).read_text(), (
+            f"{picture} is stale: run scripts/docs-pictures.sh")
+        assert f"images/{picture.name}" in (docs / "model-format.md").read_text()
+        drawn += 1
+    assert drawn >= 4

@@ -6,7 +6,6 @@ passes its asserts but looks broken is broken).
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import signal
@@ -16,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 from selenium import webdriver
 from selenium.common.exceptions import NoAlertPresentException, WebDriverException
 from selenium.webdriver.chrome.service import Service
@@ -362,3 +362,96 @@ def _alert(driver):
         return driver.switch_to.alert
     except (NoAlertPresentException, WebDriverException):
         return False
+
+
+def _drag(page: Editor, node_id: str, x: float, y: float) -> None:
+    """Move a box and let go of it, through the page's own drop handler."""
+    page.js("const n = cy.getElementById(arguments[0]); n.position({x: arguments[1], y: arguments[2]});"
+            "n.emit('dragfree')", node_id, x, y)
+    page.settle()
+
+
+def test_a_state_dragged_into_an_island_joins_it_and_dragged_out_leaves(editor, tmp_path):
+    page = editor()
+    inside = page.js("return cy.getElementById('state:greeted').position()")
+    _drag(page, "state:detected", inside["x"], inside["y"] + 5)
+    assert page.js("return cy.getElementById('state:detected').parent().id()") == "island:greeting"
+    page.shot("state-dragged-into-island")
+    far = page.js("return cy.getElementById('island:exercise').boundingBox()")
+    _drag(page, "state:detected", far["x1"] - 600, far["y2"] + 600)
+    assert page.js("return cy.getElementById('state:detected').parent().length") == 0
+    page.css("#undo").click()
+    page.settle()
+    assert page.js("return cy.getElementById('state:detected').parent().id()") == "island:greeting"
+    page.css("#redo").click()
+    page.settle()
+    assert page.js("return cy.getElementById('state:detected').parent().length") == 0
+    page.css("#save").click()
+    page.wait_for(lambda d: "saved" in page.css("#status").text)
+    model = read_model(tmp_path / "model.xml")
+    assert model.states["detected"].island is None and model.states["greeted"].island == 1
+    leaving = {a.name: a.island for a in model.actions}  # an action goes with the state it leaves
+    assert leaving["identify-patient"] is None and leaving["greet-patient"] == 1
+    compile_file(tmp_path / "model.xml")
+
+
+def test_a_command_added_in_the_catalogue_table_is_saved_and_checked(editor, tmp_path):
+    page = editor()
+    catalogue = page.panel("catalogue")
+    box = page.css('[data-action="greet-patient"]', catalogue)
+    box.find_element(By.CSS_SELECTOR, 'button[data-add="command"]').click()
+    page.settle()
+    box = page.css('#catalogue [data-action="greet-patient"]')
+    page.type_into(box.find_elements(By.CSS_SELECTOR, 'input[data-attr="command"]')[-1], "smile")
+    box = page.css('#catalogue [data-action="greet-patient"]')
+    page.type_into(box.find_elements(By.CSS_SELECTOR, 'textarea[data-attr="args"]')[-1], "at {p}")
+    page.shot("catalogue-command-added")
+    page.css("#save").click()
+    page.wait_for(lambda d: "saved" in page.css("#status").text)
+
+
+    saved = yaml.safe_load((tmp_path / "high_to_low.yaml").read_text())
+    assert saved["actions"]["greet-patient"]["commands"][-1] == {"command": "smile", "args": ["at {p}"]}
+    assert (tmp_path / "low_to_high.yaml").read_bytes() == (CATALOGUES / "rehabilitation" / "low_to_high.yaml").read_bytes()
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "check", str(tmp_path / "model.xml")],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    box = page.css('#catalogue [data-action="greet-patient"]')
+    page.type_into(box.find_elements(By.CSS_SELECTOR, 'textarea[data-attr="args"]')[-1], "at {patient}")
+    page.wait_for(lambda d: page.css("#message-count").text == "1")
+    assert "{patient}" in page.css("#catalogue .message").text
+
+
+@pytest.mark.parametrize("scenario", sorted(p.parent.name for p in SCENARIOS.glob("*/model.xml")))
+def test_every_shipped_model_saved_unedited_in_the_page_is_the_same_file(editor, tmp_path, scenario):
+    page = editor(scenario=scenario)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    tabs = [t.get_attribute("data-tab") for t in page.driver.find_elements(By.CSS_SELECTOR, "#canvas-tabs button")]
+    for tab in tabs:  # looking at every tab and table changes nothing
+        page.css(f'[data-tab="{tab}"]').click()
+    for panel in ("types", "predicates", "functions", "problems", "catalogue", "inspector"):
+        page.panel(panel)
+    page.css('[data-tab="flow"]').click()
+    page.shot(f"shipped-{scenario}")
+    page.css("#save").click()
+    page.wait_for(lambda d: "saved" in page.css("#status").text)
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+
+
+def test_a_model_without_positions_is_laid_out_and_saved_unchanged(editor, tmp_path):
+    text = (SCENARIOS / "blocksworld" / "model.xml").read_text()
+    bare = re.sub(r' (x|y)="[-0-9.]+"', "", text)
+    page = editor(scenario="blocksworld")
+    (tmp_path / "model.xml").write_text(bare)
+    page.driver.refresh()
+    page.stop()
+    page = editor(scenario=None)
+    boxes = page.js("return cy.nodes('.state').map(n => n.boundingBox())")
+    assert len(boxes) == len(read_model(tmp_path / "model.xml").states)
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert a["x2"] <= b["x1"] or b["x2"] <= a["x1"] or a["y2"] <= b["y1"] or b["y2"] <= a["y1"]
+    page.shot("automatic-layout")
+    page.css("#save").click()
+    page.wait_for(lambda d: "saved" in page.css("#status").text)
+    assert (tmp_path / "model.xml").read_text() == bare

@@ -171,3 +171,14 @@ def test_pddl_export_and_plan_are_the_compilers_and_the_planners(tmp_path):
     plan = client.post("/api/plan", json={"tree": opened["tree"], "problem": "session-1"}).json()
     assert plan["solved"] and plan["steps"][-1] == {"action": "finish-exercise", "args": ["nao", "p1", "s1", "e1"]}
     assert [s["action"] for s in plan["steps"]].count("execute-pose") == 3
+
+
+def test_a_model_the_editor_cannot_read_is_one_line(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "broken.xml").write_text('<use-case name="x" format="1">\n  <types>\n</use-case>\n')
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "edit", str(tmp_path / "broken.xml"), "--no-browser"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert done.stderr.strip().count("\n") == 0 and "broken.xml:3: malformed XML" in done.stderr

@@ -91,7 +91,8 @@ def _check(analysis: Analysis, model: Path, target: str, catalogues: Catalogues,
     try:
         checked = check_model(model, target, None, catalogues)
     except (ModelError, PreflightError) as error:
-        return [_located("error", str(error), target, root)]
+        text = str(error).removesuffix(f" ({target} target)")  # the page says which target, once for both
+        return [_located("error", text, target, root)]
     analysis.pddl[target] = {name: text for name, text in checked.compiled.files.items() if name.endswith(".pddl")}
     if target == "numeric":
         domain = Formalizer(checked.compiled.model).domain()

@@ -22,6 +22,7 @@ from pelea_py.editor.document import ModelDocument, Tree
 
 CHAR_W, LINE_H, PAD = 6.6, 15.0, 10.0
 GAP_X, GAP_Y = 110.0, 40.0
+STUB = 100.0  # an action with no next state: an arrow this long, to the right
 EFFECTS = ("add", "delete", "increase", "decrease", "assign")
 
 
@@ -89,11 +90,12 @@ def _effect(node: Tree) -> str:
     return " ".join(f"{node['tag']} {a.get('function', '')} {a.get('args', '')} {a.get('value', '')}".split())
 
 
-def _flow(node: Tree, group: Tree | None = None):
+def _flow(node: Tree, groups: tuple[Tree, ...] = ()):
+    """Every workflow element with the groups (islands, enabling groups) it is inside, outermost first."""
     for c in node["children"]:
-        yield c, group
+        yield c, groups
         if c["tag"] in ("island", "enabling"):
-            yield from _flow(c, c if c["tag"] == "island" else group)
+            yield from _flow(c, (*groups, c))
 
 
 def panels(model: Path) -> list[Panel]:
@@ -120,7 +122,7 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str]) -> Panel:
     points = {n["attrs"].get("restoration-point") for n, _ in items if n["tag"] == "island"}
     loops = [n for n, _ in items if n["tag"] in ("for-loop", "while-loop")]
     members: dict[int, list[str]] = {}
-    for node, group in items:
+    for node, groups in items:
         if node["tag"] != "state":
             continue
         sid = node["attrs"]["id"]
@@ -133,11 +135,14 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str]) -> Panel:
         if "x" in node["attrs"] and "y" in node["attrs"]:
             box.x, box.y = float(node["attrs"]["x"]), float(node["attrs"]["y"])
         panel.boxes[box.key] = box
-        if group is not None:
+        for group in groups:
             members.setdefault(id(group), []).append(box.key)
     for node, _ in items:
         if node["tag"] == "island":
             panel.groups.append((f"island {node['attrs'].get('name', '')}".strip(), members.get(id(node), [])))
+        elif node["tag"] == "enabling":
+            fact = f"{node['attrs'].get('predicate', '')} {node['attrs'].get('args', '')}".strip()
+            panel.groups.append((f"enabled by {fact}", members.get(id(node), [])))
     last = {loop["attrs"].get("last") for loop in loops if loop["tag"] == "for-loop"}
     exits = {loop["attrs"].get("exit") for loop in loops}
     for node, _ in items:
@@ -215,11 +220,16 @@ def _layered(panel: Panel, start: str | None) -> None:
 def _spread(panel: Panel) -> None:
     """The editor's rule: scale the arrangement up until no two boxes overlap."""
     boxes = list(panel.boxes.values())
+    labels: dict[frozenset, float] = {}  # two boxes an arrow joins: room for its label between them
+    for arrow in panel.arrows:
+        pair = frozenset((arrow.source, arrow.target))
+        labels[pair] = max(labels.get(pair, 0.0), len(arrow.label) * 6.0 + 24)
     scale = 1.0
     for i, a in enumerate(boxes):
         for b in boxes[i + 1:]:
             dx, dy = abs(a.x - b.x), abs(a.y - b.y)
-            need_x, need_y = (a.w + b.w) / 2 + GAP_X, (a.h + b.h) / 2 + 30
+            gap = max(GAP_X, labels.get(frozenset((a.key, b.key)), 0.0))
+            need_x, need_y = (a.w + b.w) / 2 + gap, (a.h + b.h) / 2 + 30
             if dx >= need_x or dy >= need_y:
                 continue
             scale = max(scale, min(need_x / dx if dx else float("inf"), need_y / dy if dy else float("inf")))
@@ -254,7 +264,7 @@ class Shape:
 
 def shapes(panels_: list[Panel]) -> tuple[float, float, list[Shape]]:
     """The picture's size and its shapes, panel after panel."""
-    width = max((p.bounds()[2] - min(0, p.bounds()[0]) for p in panels_), default=200) + 80
+    width = max((p.bounds()[2] - min(0, p.bounds()[0]) for p in panels_), default=200) + 80 + STUB
     height = max((p.top + p.bounds()[3] for p in panels_), default=100) + 40
     out: list[Shape] = []
     for panel in panels_:
@@ -267,16 +277,20 @@ def _panel_shapes(panel: Panel) -> list[Shape]:
     x1, y1 = panel.bounds()[:2]
     out = [Shape("text", (x0 + x1 - 20, y0 + y1 - 44), text=panel.title, bold=True, size=14, css="panel-title",
                  start=True)]
-    for title, members in panel.groups:
+    for title, members in sorted(panel.groups, key=lambda g: -len(g[1])):  # the outer group first
         boxes = [panel.boxes[k] for k in members if k in panel.boxes]
         if boxes:
-            left = min(b.x - b.w / 2 for b in boxes) - 18 + x0
-            top = min(b.y - b.h / 2 for b in boxes) - 26 + y0
-            right = max(b.x + b.w / 2 for b in boxes) + 18 + x0
-            bottom = max(b.y + b.h / 2 for b in boxes) + 18 + y0
-            out.append(Shape("rect", (left, top, right - left, bottom - top), "#e4f1fe", "#6d9bd1", dashed=True,
-                             css="island", key=title))
-            out.append(Shape("text", ((left + right) / 2, top + 15), fill="#1f4f8a", text=title, bold=True))
+            island = title.startswith("island")
+            margin = 18 if island else 30
+            left = min(b.x - b.w / 2 for b in boxes) - margin + x0
+            top = min(b.y - b.h / 2 for b in boxes) - margin - 8 + y0
+            right = max(b.x + b.w / 2 for b in boxes) + margin + x0
+            bottom = max(b.y + b.h / 2 for b in boxes) + margin + y0
+            fill, stroke = ("#e4f1fe", "#6d9bd1") if island else ("#f6f0df", "#a08a4a")
+            out.append(Shape("rect", (left, top, right - left, bottom - top), fill, stroke, dashed=True,
+                             css="island" if island else "enabling", key=title))
+            out.append(Shape("text", ((left + right) / 2, top + 15), fill="#1f4f8a" if island else "#6b5a22",
+                             text=title, bold=True))
     for arrow in panel.arrows:
         out += _arrow_shapes(panel, arrow, x0, y0)
     for box in panel.boxes.values():
@@ -298,7 +312,7 @@ def _arrow_shapes(panel: Panel, arrow: Arrow, x0: float, y0: float) -> list[Shap
         points = (source.x + x0 - 15, top, source.x + x0 - 25, top - 35, source.x + x0 + 25, top - 35,
                   source.x + x0 + 15, top)
     elif target is None:  # an open end: a short stub to the right
-        points = (source.x + source.w / 2 + x0, source.y + y0, source.x + source.w / 2 + x0 + 40, source.y + y0)
+        points = (source.x + source.w / 2 + x0, source.y + y0, source.x + source.w / 2 + x0 + STUB, source.y + y0)
     else:
         (x1, y1), (x2, y2) = _edge_point(source, target.x, target.y), _edge_point(target, source.x, source.y)
         nx, ny = _offset(panel, arrow)
@@ -363,12 +377,22 @@ def _svg_shape(shape: Shape) -> str:
             f'stroke="#ffffff" stroke-width="3" paint-order="stroke">{escape(shape.text)}</text>')
 
 
-def draw_file(model: Path, output: Path) -> Path:
-    """Write the picture; the file type follows the name (.svg or .png)."""
+def draw_file(model: Path, output: Path, only: str | None = None) -> Path:
+    """Write the picture; the file type follows the name (.svg or .png).
+
+    ``only``: one panel, ``flow`` (the nominal flow) or an event's name (its tab).
+    """
     suffix = output.suffix.lower()
     if suffix not in (".svg", ".png"):
         raise DrawError(f"{output}: draw writes .svg or .png files")
     drawn = panels(model)
+    if only is not None:
+        titles = {"flow": drawn[0], **{p.title.removeprefix("exogenous event "): p for p in drawn[1:]}}
+        if only not in titles:
+            raise DrawError(f"--panel {only}: choose flow or an event of the model ({', '.join(titles)})")
+        drawn = [titles[only]]
+        x1, y1, x2, y2 = drawn[0].bounds()
+        drawn[0].top = -y1 + 70
     if suffix == ".svg":
         _write(output, svg(drawn).encode())
     else:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hmac
 import json
+import os
 import re
 import secrets
 import tempfile
@@ -236,10 +237,24 @@ def create_app(state: EditorState) -> Starlette:
 
 
 def write_atomically_bytes(path: Path, data: bytes) -> None:
-    """Write the model so that a crash leaves the old file or the new one, never half of one."""
+    """Write the model so that a crash leaves the old file or the new one, never half of one.
+
+    The file keeps its permissions (a new one gets the usual ones, not the staging file's 0600).
+    """
+    if path.exists():
+        mode = path.stat().st_mode & 0o7777
+    else:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
     with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", delete=False) as staging:
         staging.write(data)
-    Path(staging.name).replace(path)
+    try:
+        os.chmod(staging.name, mode)
+        Path(staging.name).replace(path)
+    except OSError:
+        Path(staging.name).unlink(missing_ok=True)
+        raise
 
 
 def _compiled_files(document: ModelDocument, file_name: str, target: str) -> dict[str, str]:

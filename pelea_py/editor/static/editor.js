@@ -230,12 +230,16 @@ function flowElements() {
   const known = new Set(states().map(s => s.node.attrs.id));
   const loopLast = new Set(loops().filter(l => l.node.tag === 'for-loop').map(l => l.node.attrs.last));
   const loopExit = new Set(loops().map(l => l.node.attrs.exit));
+  const byId = Object.fromEntries(out.filter(e => e.group === 'nodes').map(e => [e.data.id, e]));
   for (const {node} of actions()) {
     const name = node.attrs.name;
     let target = node.attrs.to;
-    if (!target || !known.has(target)) {
+    if (!target || !known.has(target)) {  // an open end: a dot to the right of the state it leaves
       target = `end:${name}`;
-      out.push({group: 'nodes', data: {id: target, label: node.attrs.to ? `? ${node.attrs.to}` : '', w: 14, h: 14}, classes: 'end'});
+      const end = {group: 'nodes', data: {id: target, label: node.attrs.to ? `? ${node.attrs.to}` : '', w: 14, h: 14}, classes: 'end'};
+      const from = byId[`state:${node.attrs.from}`];
+      if (from && from.position) end.position = {x: from.position.x + from.data.w / 2 + 150, y: from.position.y};
+      out.push(end);
     } else target = `state:${target}`;
     let source = `state:${node.attrs.from}`;
     if (!known.has(node.attrs.from)) {
@@ -322,12 +326,18 @@ function drawCanvas(fit = false) {
 // two boxes overlap; moving a box then keeps every box's position as drawn.
 function spread(elements) {
   const boxes = elements.filter(e => e.group === 'nodes' && e.position);
+  const labels = {};  // two boxes an arrow joins: room for its label between them
+  for (const e of elements.filter(x => x.group === 'edges')) {
+    const pair = [e.data.source, e.data.target].sort().join('|');
+    labels[pair] = Math.max(labels[pair] || 0, e.data.label.length * 6 + 24);
+  }
   let scale = 1;
   for (let i = 0; i < boxes.length; i += 1) {
     for (let j = i + 1; j < boxes.length; j += 1) {
       const a = boxes[i], b = boxes[j];
       const dx = Math.abs(a.position.x - b.position.x), dy = Math.abs(a.position.y - b.position.y);
-      const needX = (a.data.w + b.data.w) / 2 + 110, needY = (a.data.h + b.data.h) / 2 + 30;
+      const gap = Math.max(110, labels[[a.data.id, b.data.id].sort().join('|')] || 0);
+      const needX = (a.data.w + b.data.w) / 2 + gap, needY = (a.data.h + b.data.h) / 2 + 30;
       if (dx >= needX || dy >= needY) continue;
       scale = Math.max(scale, Math.min(dx ? needX / dx : Infinity, dy ? needY / dy : Infinity));
     }
