@@ -455,3 +455,21 @@ def test_a_model_without_positions_is_laid_out_and_saved_unchanged(editor, tmp_p
     page.css("#save").click()
     page.wait_for(lambda d: "saved" in page.css("#status").text)
     assert (tmp_path / "model.xml").read_text() == bare
+
+
+def test_delete_removes_the_selected_action_and_undo_brings_it_back(editor):
+    page = editor()
+    page.tap("action:greet-patient")
+    page.css("#cy").click()  # the diagram has the focus, not a field
+    page.tap("action:greet-patient")
+    page.css("#delete").click()
+    page.settle()
+    assert not page.js("return cy.getElementById('action:greet-patient').length")
+    page.wait_for(lambda d: page.css("#message-count").text != "0")  # nothing leaves the restoration point now
+    assert "patient-known" in page.css("#messages .message").get_attribute("textContent")
+    assert page.js("return cy.getElementById('island:greeting').hasClass('has-error')")
+    page.shot("action-deleted")
+    page.driver.find_element(By.TAG_NAME, "body").send_keys(Keys.CONTROL, "z")
+    page.settle()
+    assert page.js("return cy.getElementById('action:greet-patient').length") == 1
+    page.wait_for(lambda d: page.css("#message-count").text == "0")
