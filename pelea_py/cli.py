@@ -289,6 +289,32 @@ def _draw(args: argparse.Namespace) -> int:
     return 0
 
 
+def _report(args: argparse.Namespace) -> int:
+    """A finished (or running) session as a self-contained page or a timeline picture."""
+    from pelea_py.editor.server import write_atomically_bytes
+    from pelea_py.editor.story import read_trace, report_html, tell, timeline_svg
+
+    run_dir, output = Path(args.run_dir), Path(args.output)
+    if output.suffix.lower() not in (".html", ".svg"):
+        return _fail(f"{output}: report writes .html (the whole session) or .svg (its timeline)")
+    try:
+        story = tell(read_trace(run_dir / "trace.jsonl"))
+    except (FileNotFoundError, OSError) as error:
+        return _fail(f"pelea report: {error}")
+    if story.start is None:
+        return _fail(f"pelea report: {run_dir / 'trace.jsonl'} has no message of the run's session")
+    text = report_html(run_dir, story) if output.suffix.lower() == ".html" else timeline_svg(story)
+    try:
+        output.parent.mkdir(parents=True, exist_ok=True)
+        write_atomically_bytes(output, text.encode())
+    except OSError as error:
+        return _fail(f"{output}: cannot write the report: {error.strerror}")
+    outcome = story.outcome[1] if story.outcome else "no outcome"
+    print(f"{run_dir}: {len(story.spans)} steps, {len(story.events)} event(s), {len(story.replans)} replan(s), "
+          f"{outcome} -> {output}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pelea", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -354,6 +380,11 @@ def build_parser() -> argparse.ArgumentParser:
     draw.add_argument("-o", "--output", required=True, help="the picture file (.svg or .png)")
     draw.add_argument("--panel", metavar="NAME", help="only one panel: flow (the nominal flow) or an event's name")
     draw.set_defaults(handler=_draw)
+
+    report = commands.add_parser("report", help="a run folder's session as a self-contained .html page or an .svg timeline")
+    report.add_argument("run_dir", help="the run folder (runs/<run>/, with its trace.jsonl)")
+    report.add_argument("-o", "--output", required=True, help="the report file (.html or .svg)")
+    report.set_defaults(handler=_report)
 
     for sub in (inject, status, echo):
         sub.add_argument("--runs-dir", help="where the running session's folder is (default ./runs)")
