@@ -262,13 +262,15 @@ def _echo(args: argparse.Namespace) -> int:
 def _edit(args: argparse.Namespace) -> int:
     """Serve the editor for one model (a new use case without one) on 127.0.0.1 until Ctrl-C."""
     from pelea_py.editor.document import EditError
+    from pelea_py.editor.live import LiveError
     from pelea_py.editor.serve import serve
     from pelea_py.preflight import PreflightError, model_path
 
     try:
         model = model_path(args.model) if args.model else None
-        return serve(model, args.port, open_browser=not args.no_browser)
-    except (EditError, PreflightError, ModelError) as error:
+        runs_root = Path(args.runs_dir) if args.runs_dir else None
+        return serve(model, args.port, open_browser=not args.no_browser, attach=args.attach, runs_root=runs_root)
+    except (EditError, PreflightError, ModelError, LiveError) as error:
         return _fail(str(error))
     except OSError as error:
         return _fail(f"cannot serve the editor on port {args.port}: {error.strerror}")
@@ -373,6 +375,9 @@ def build_parser() -> argparse.ArgumentParser:
     edit.add_argument("model", nargs="?", help="the model .xml (or a shipped scenario's name); none: a new use case")
     edit.add_argument("--port", type=int, default=0, help="the port to serve on (default: a free one)")
     edit.add_argument("--no-browser", action="store_true", help="only print the URL; do not open a browser")
+    edit.add_argument("--attach", action="store_true",
+                      help="follow the session running in the runs folder (and edit its model if none is given)")
+    edit.add_argument("--runs-dir", help="where sessions run from the editor go (default ./runs or $PELEA_RUNS_DIR)")
     edit.set_defaults(handler=_edit)
 
     draw = commands.add_parser("draw", help="draw a model's diagram into an .svg or .png file")

@@ -58,6 +58,7 @@ class RunConfig:
     low_to_high: Path | None = None
     settings: dict[str, dict] = field(default_factory=dict)
     objects: dict[str, list[str]] = field(default_factory=dict)  # each object's types, for pelea inject
+    model: Path | None = None  # the use-case model it was compiled from, for pelea edit --attach
 
     @property
     def memory_dir(self) -> Path:
@@ -119,6 +120,7 @@ def scenario_config(checked: CheckedModel, runs_root: Path) -> RunConfig:
         high_to_low=catalogues.high_to_low or out / "high_to_low.yaml",
         low_to_high=catalogues.low_to_high or out / "low_to_high.yaml",
         objects=object_types(checked.compiled.model, checked.problem),
+        model=Path(checked.compiled.model.file).resolve(),
     )
 
 
@@ -237,6 +239,7 @@ class Launcher:
             "run_dir": str(self.config.run_dir),
             "usecase": str(self.config.usecase) if self.config.usecase else None,
             "objects": objects,  # each object's type and the types above it, for pelea inject
+            "model": str(self.config.model) if self.config.model else None,  # for pelea edit --attach
         }
         return self.update_current_run()
 

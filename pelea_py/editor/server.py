@@ -10,6 +10,7 @@ for the page, never a server crash.
 
 from __future__ import annotations
 
+import asyncio
 import hmac
 import json
 import os
@@ -24,15 +25,19 @@ from typing import Any
 import yaml
 from starlette.applications import Starlette
 from starlette.middleware import Middleware
+from starlette.concurrency import run_in_threadpool
 from starlette.requests import Request
 from starlette.responses import FileResponse, JSONResponse, RedirectResponse, Response
-from starlette.routing import Mount, Route
+from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp, Receive, Scope, Send
+from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from compiler.output import write_outputs
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
 from pelea_py.editor.document import EditError, ModelDocument
+from pelea_py.editor.live import LiveError, RunControl, current_run
+from pelea_py.editor.story import read_trace, tell, timeline_svg
 from pelea_py.memory import write_atomically
 from pelea_py.preflight import find_catalogues
 
@@ -56,6 +61,11 @@ class EditorState:
     token: str = field(default_factory=lambda: secrets.token_urlsafe(24))
     document: ModelDocument = field(default_factory=ModelDocument.new)
     catalogues: dict[str, Any] = field(default_factory=dict)
+    runs_root: Path = field(default_factory=lambda: Path(os.environ.get("PELEA_RUNS_DIR", "runs")).resolve())
+    control: RunControl = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.control = RunControl(self.runs_root)
 
     @classmethod
     def open(cls, model: Path) -> EditorState:
@@ -102,6 +112,9 @@ class TokenGate:
         self.app, self.token = app, token
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] == "websocket":
+            await self._websocket(scope, receive, send)
+            return
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
@@ -115,6 +128,16 @@ class TokenGate:
         cookie = request.cookies.get(COOKIE, "")
         if not hmac.compare_digest(cookie, self.token):
             await Response("forbidden: open the editor with the URL pelea edit printed", 403)(scope, receive, send)
+            return
+        await self.app(scope, receive, send)
+
+    async def _websocket(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """A websocket needs the token's cookie and must come from the editor's own page."""
+        socket = WebSocket(scope, receive, send)
+        host = socket.headers.get("host", "")
+        origin_ok = socket.headers.get("origin") == f"http://{host}"
+        if not (origin_ok and hmac.compare_digest(socket.cookies.get(COOKIE, ""), self.token)):
+            await socket.close(code=1008)
             return
         await self.app(scope, receive, send)
 
@@ -216,8 +239,116 @@ def create_app(state: EditorState) -> Starlette:
             raise BadRequest(f"no problem '{problem}' in the model (problems: {', '.join(analysis.problems)})")
         return JSONResponse(_solve(files["domain.pddl"], files[problem_file]))
 
+    async def runs(request: Request) -> Response:
+        """What the Run panel shows: the running session (attached or not) and the finished runs."""
+        running = current_run(state.runs_root)
+        link = state.control.link
+        folders = sorted((p for p in state.runs_root.glob("*/trace.jsonl")), key=lambda p: p.parent.name, reverse=True)
+        return JSONResponse({"runs_root": str(state.runs_root), "running": running and running.get("session"),
+                             "attached": link.session if link else None,
+                             "runs": [p.parent.name for p in folders][:50]})
+
+    async def run_start(request: Request) -> Response:
+        body = await _body(request)
+        if state.model is None or not state.model.exists():
+            raise BadRequest("save the use case first: a session runs the saved model")
+        settings = body.get("settings") or []
+        if not isinstance(settings, list) or not all(isinstance(x, str) and "=" in x for x in settings):
+            raise BadRequest("node settings are lines of NODE.PARAMETER=VALUE")
+        target = str(body.get("target", "numeric"))
+        problem = str(body.get("problem") or "") or None
+        run = await run_in_threadpool(state.control.start, state.model, problem, target, settings,
+                                      float(body.get("timeout", 600)))
+        return JSONResponse({"session": run["session"], "run_dir": run["run_dir"]})
+
+    async def run_attach(request: Request) -> Response:
+        run = await run_in_threadpool(state.control.attach)
+        return JSONResponse({"session": run["session"], "run_dir": run["run_dir"], "model": run.get("model")})
+
+    async def run_stop(request: Request) -> Response:
+        return JSONResponse({"message": await run_in_threadpool(state.control.stop)})
+
+    async def run_inject(request: Request) -> Response:
+        body = await _body(request)
+        link = state.control.link
+        if link is None:
+            raise BadRequest("no session attached: start or attach one first")
+        event, args = str(body.get("event", "")), body.get("args") or []
+        if not isinstance(args, list) or not all(isinstance(a, str) for a in args):
+            raise BadRequest("the event's arguments must be a list of object names")
+        return JSONResponse({"message": link.inject(event, args)})
+
+    def records_of(name: str | None) -> list[dict]:
+        if not name:
+            return list(state.control.link.records) if state.control.link else []
+        if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9._-]{0,200}", name) or name.startswith(".."):
+            raise BadRequest(f"'{name}' is not a run folder of {state.runs_root}")
+        return read_trace(state.runs_root / name / "trace.jsonl")
+
+    async def trace(request: Request) -> Response:
+        try:
+            return JSONResponse({"records": records_of(request.query_params.get("run"))})
+        except FileNotFoundError as error:
+            raise BadRequest(str(error).replace(str(state.runs_root) + "/", "")) from None
+
+    async def timeline(request: Request) -> Response:
+        records = records_of(request.query_params.get("run"))
+        upto, width = request.query_params.get("upto", ""), request.query_params.get("width", "1000")
+        if upto.isdigit():
+            records = records[: int(upto)]
+        width_px = min(4000, max(400, int(width))) if width.isdigit() else 1000
+        return Response(timeline_svg(tell(records), width=width_px), media_type="image/svg+xml",
+                        headers={"Cache-Control": "no-store"})
+
+    async def live(socket: WebSocket) -> None:
+        """Every record of the attached session, first those already seen, then as they come."""
+        await socket.accept()
+        loop = asyncio.get_running_loop()
+        queue: asyncio.Queue = asyncio.Queue()
+        link = None
+
+        def listener(record: dict) -> None:
+            loop.call_soon_threadsafe(queue.put_nowait, record)
+
+        async def until_closed() -> None:  # the page sends nothing; its leaving must still be noticed
+            try:
+                while (await socket.receive())["type"] != "websocket.disconnect":
+                    pass
+            except RuntimeError:
+                pass
+
+        closed = asyncio.create_task(until_closed())
+        try:
+            while not closed.done():
+                if state.control.link is not link:
+                    if link is not None:
+                        link.unsubscribe(listener)
+                    link = state.control.link
+                    backlog = link.subscribe(listener) if link else []
+                    await socket.send_json({"kind": "attached", "session": link.session if link else None,
+                                            "records": backlog})
+                try:
+                    record = await asyncio.wait_for(queue.get(), timeout=0.5)
+                except asyncio.TimeoutError:
+                    continue
+                await socket.send_json({"kind": "record", "record": record})
+        except (WebSocketDisconnect, RuntimeError):
+            pass
+        finally:
+            closed.cancel()
+            if link is not None:
+                link.unsubscribe(listener)
+
     routes = [
         Route("/", index),
+        Route("/api/runs", runs),
+        Route("/api/run/start", run_start, methods=["POST"]),
+        Route("/api/run/attach", run_attach, methods=["POST"]),
+        Route("/api/run/stop", run_stop, methods=["POST"]),
+        Route("/api/run/inject", run_inject, methods=["POST"]),
+        Route("/api/trace", trace),
+        Route("/api/timeline", timeline),
+        WebSocketRoute("/ws", live),
         Route("/api/model", model),
         Route("/api/check", check, methods=["POST"]),
         Route("/api/save", save, methods=["POST"]),
@@ -233,7 +364,8 @@ def create_app(state: EditorState) -> Starlette:
         return JSONResponse({"error": f"the editor could not do that: {error}"}, status_code=500)
 
     return Starlette(routes=routes, middleware=[Middleware(TokenGate, token=state.token)],
-                     exception_handlers={BadRequest: bad_request, EditError: bad_request, OSError: failed})
+                     exception_handlers={BadRequest: bad_request, EditError: bad_request, LiveError: bad_request,
+                                         OSError: failed})
 
 
 def write_atomically_bytes(path: Path, data: bytes) -> None:

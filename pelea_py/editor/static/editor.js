@@ -10,6 +10,7 @@ const S = {
   tree: null, catalogues: {}, analysis: {messages: [], parameters: {}, pddl: {}, problems: []},
   file: null, selected: null, tab: 'flow', undo: [], redo: [], saved: '', connectFrom: null,
   plan: null, planStep: null,
+  live: {records: [], session: null, view: null, replay: null, socket: null},
 };
 let cy = null;
 
@@ -308,6 +309,13 @@ const STYLE = [
   {selector: 'edge.has-error', style: {'line-color': '#d32f2f', 'target-arrow-color': '#d32f2f', width: 3}},
   {selector: 'node.plan-current', style: {'background-color': '#ffe082', 'border-width': 3, 'border-color': '#f9a825'}},
   {selector: 'edge.plan-current', style: {'line-color': '#f9a825', 'target-arrow-color': '#f9a825', width: 5}},
+  {selector: 'edge.live-done', style: {'line-color': '#4f8f4f', 'target-arrow-color': '#4f8f4f', width: 3}},
+  {selector: 'node.live-done', style: {'border-color': '#4f8f4f', 'border-width': 3}},
+  {selector: 'edge.live-running', style: {'line-color': '#f9a825', 'target-arrow-color': '#f9a825', width: 6}},
+  {selector: 'node.live-running', style: {'background-color': '#ffe082', 'border-color': '#f9a825', 'border-width': 4}},
+  {selector: 'node.live-state', style: {'background-color': '#c8e6c9', 'border-color': '#2e7d32', 'border-width': 4}},
+  {selector: 'node.island.live-island', style: {'background-color': '#b9dcff', 'border-style': 'solid', 'border-width': 3}},
+  {selector: 'node.event.live-event', style: {'background-color': '#ffb74d'}},
   {selector: ':selected', style: {'overlay-color': '#2f6fbd', 'overlay-opacity': 0.18, 'overlay-padding': 4}},
 ];
 
@@ -321,6 +329,7 @@ function drawCanvas(fit = false) {
   cy.batch(() => { cy.elements().remove(); cy.add(elements); });
   if (layoutAll || positioned === 0) runLayout(); else if (fit) fitView(); else { cy.zoom(zoom); cy.pan(pan); }
   if (S.selected) cy.getElementById(S.selected).select();
+  paintLive();
 }
 // A layout written by hand for small boxes is spread out (same arrangement, larger scale) until no
 // two boxes overlap; moving a box then keeps every box's position as drawn.
@@ -788,7 +797,9 @@ function renderTabs() {
   const nav = document.getElementById('canvas-tabs');
   const tab = (id, label, cls = '') => h('button', {class: `${cls}${S.tab === id ? ' active' : ''}`, 'data-tab': id,
     onclick: () => { S.tab = id; S.selected = null; render(true); }}, label);
-  nav.replaceChildren(tab('flow', 'Nominal flow'), ...events().map(e => tab(`event:${e.attrs.name}`, `⚡ ${e.attrs.name}`, 'event-tab')),
+  const sensed = S.live.view && S.live.view.event ? S.live.view.event.split(' ')[0] : null;
+  nav.replaceChildren(tab('flow', 'Nominal flow'), ...events().map(e => tab(`event:${e.attrs.name}`, `⚡ ${e.attrs.name}`,
+    `event-tab${sensed === e.attrs.name ? ' live-event' : ''}`)),
     tab('pddl', 'PDDL'));
 }
 function renderPddl() {
@@ -812,7 +823,7 @@ function render(fit = false) {
   document.getElementById('pddl-view').hidden = !pddl;
   if (pddl) renderPddl(); else { cy.resize(); drawCanvas(fit); }
   renderInspector(); renderTypes(); renderPredicates(); renderFunctions(); renderProblems(); renderCatalogue();
-  renderMessages(); renderPlan();
+  renderMessages(); renderPlan(); renderRun();
   const problem = document.getElementById('problem');
   const chosen = problem.value;
   problem.replaceChildren(...kids(child(S.tree, 'problems'), 'problem').map(p => h('option', {selected: p.attrs.name === chosen}, p.attrs.name)));
@@ -820,6 +831,7 @@ function render(fit = false) {
   document.getElementById('redo').disabled = !S.redo.length;
 }
 function showPanel(id) {
+  if (id === 'run-panel') refreshRuns();
   for (const b of document.querySelectorAll('#side-tabs button')) b.classList.toggle('active', b.dataset.panel === id);
   for (const p of document.querySelectorAll('#side .panel')) p.hidden = p.id !== id;
 }
@@ -922,6 +934,176 @@ async function exportPddl() {
   if (answer) document.getElementById('export-status').textContent = `written to ${answer.folder}: ${answer.written.join(', ')}`;
 }
 
+// ---- a running session on the diagram -------------------------------------------------------------
+// The session as its records tell it: the plan, what is done, the action in flight, the state reached.
+function sessionView(records) {
+  const session = S.live.session || (records.find(r => r.topic === '/pelea/status' && r.message) || {message: {}}).message.session;
+  const v = {plan: [], planId: null, done: new Set(), doneSteps: new Set(), running: null, runningIndex: null, state: null,
+    event: null, replan: null, phase: '', message: '', outcome: null, failed: null};
+  const workflow = child(S.tree, 'workflow');
+  v.state = workflow ? workflow.attrs.start || null : null;
+  const islandList = islands();
+  for (const r of records) {
+    const m = r.message;
+    if (!m || m.session !== session || !m.body) continue;
+    const b = m.body;
+    if (r.topic === '/pelea/plan') { v.plan = b.steps || []; v.planId = b.plan_id; v.doneSteps = new Set(); }
+    else if (r.topic === '/pelea/action_dispatch') { v.running = b.step.name; v.runningIndex = b.index; }
+    else if (r.topic === '/pelea/action_result') {
+      if (v.running === b.step.name) { v.running = null; }
+      if (b.status === 'succeeded') {
+        v.done.add(b.step.name);
+        if (b.plan_id === v.planId) v.doneSteps.add(b.index);
+        const action = findAction(b.step.name);
+        const restorer = /^restore-island-(\d+)$/.exec(b.step.name);
+        if (action && action.node.attrs.to) v.state = action.node.attrs.to;
+        else if (restorer && islandList[+restorer[1] - 1]) v.state = islandList[+restorer[1] - 1].node.attrs['restoration-point'];
+      } else v.failed = `${b.step.name}: ${b.status}`;
+    } else if (r.topic === '/robot/events') v.event = [b.name, ...(b.args || [])].join(' ');
+    else if (r.topic === '/pelea/status') {
+      v.phase = b.phase; v.message = b.message || '';
+      if (b.phase === 'planning' && b.replans > 0) v.replan = b.message;
+      if (b.phase === 'finished') v.outcome = b.outcome;
+    }
+  }
+  return v;
+}
+function paintLive() {
+  const v = S.live.view;
+  if (!v || !cy) return;
+  cy.batch(() => {
+    cy.elements().removeClass('live-done live-running live-state live-island live-event');
+    for (const name of v.done) {
+      cy.getElementById(`action:${name}`).addClass('live-done');
+      cy.$(`node.corrective[id $= "/${name}"]`).addClass('live-done');
+    }
+    if (v.running) {
+      cy.getElementById(`action:${v.running}`).addClass('live-running');
+      cy.$(`node.corrective[id $= "/${v.running}"]`).addClass('live-running');
+    }
+    if (v.state) {
+      cy.getElementById(`state:${v.state}`).addClass('live-state');
+      const found = findState(v.state);
+      if (found && found.group && found.group.tag === 'island') cy.getElementById(`island:${islandKey(found.group)}`).addClass('live-island');
+    }
+    if (v.event) cy.getElementById(`event:${v.event.split(' ')[0]}`).addClass('live-event');
+  });
+}
+function liveChanged() {
+  const records = S.live.replay ? S.live.replay.records.slice(0, S.live.replay.at) : S.live.records;
+  const ended = S.live.view && S.live.view.outcome;
+  S.live.view = sessionView(records);
+  if (S.live.view.outcome && !ended && !S.live.replay) refreshRuns();  // the finished run can be replayed now
+  paintLive();
+  renderTabs();
+  renderRun();
+  scheduleTimeline();
+}
+let timelineTimer = null;
+function scheduleTimeline() {
+  clearTimeout(timelineTimer);
+  timelineTimer = setTimeout(async () => {
+    const replay = S.live.replay;
+    const box = document.getElementById('timeline');
+    const width = Math.max(600, Math.round(document.getElementById('canvas-area').clientWidth) - 20);
+    const query = replay ? `run=${encodeURIComponent(replay.run)}&upto=${replay.at}&` : '';
+    const response = await fetch(`/api/timeline?${query}width=${width}`).catch(() => null);
+    if (!response || !response.ok) return;
+    box.innerHTML = await response.text();
+    box.hidden = false;
+    cy.resize();
+  }, 300);
+}
+function connectLive() {
+  if (S.live.socket) return;
+  const socket = new WebSocket(`ws://${location.host}/ws`);
+  S.live.socket = socket;
+  socket.onmessage = e => {
+    const data = JSON.parse(e.data);
+    if (data.kind === 'attached') { S.live.session = data.session; S.live.records = data.records; S.live.replay = null; }
+    else S.live.records.push(data.record);
+    if (!S.live.replay) liveChanged();
+  };
+  socket.onclose = () => { S.live.socket = null; setTimeout(connectLive, 2000); };
+}
+function objectsOfType(type) {
+  const problem = kids(child(S.tree, 'problems'), 'problem').find(p => p.attrs.name === document.getElementById('problem').value)
+    || kids(child(S.tree, 'problems'), 'problem')[0];
+  const parents = Object.fromEntries(kids(child(S.tree, 'types'), 'type').map(t => [t.attrs.name, t.attrs.parent]));
+  const isA = (kind) => { for (let k = kind, n = 0; k && n < 50; k = parents[k], n += 1) if (k === type) return true; return !type; };
+  return problem ? kids(child(problem, 'objects'), 'object').filter(o => isA(o.attrs.type)).map(o => o.attrs.name) : [];
+}
+function renderRun() {
+  const v = S.live.view;
+  const status = document.getElementById('run-status');
+  if (S.live.replay) {
+    status.textContent = `replaying ${S.live.replay.run}: record ${S.live.replay.at} of ${S.live.replay.records.length}`;
+    status.className = 'live';
+  } else if (S.live.session) {
+    const outcome = v && v.outcome ? ` — ${v.outcome}` : '';
+    status.textContent = `session ${S.live.session}: ${v ? v.phase || 'starting' : 'starting'}${outcome}` +
+      (v && v.replan ? `\nlast replan: ${v.replan}` : '') + (v && v.failed ? `\nfailed: ${v.failed}` : '');
+    status.className = v && v.outcome ? (v.outcome === 'goal-reached' ? 'goal' : 'failed') : 'live';
+  }
+  const eventsBox = document.getElementById('run-events');
+  eventsBox.replaceChildren(...events().map(e => {
+    const selects = kids(e, 'param').map(p => h('select', {'data-param': p.attrs.name},
+      ...objectsOfType(p.attrs.type).map(o => h('option', {value: o}, o))));
+    return h('div', {class: 'event-row row'}, h('button', {'data-inject': e.attrs.name, onclick: () => inject(e.attrs.name, selects)},
+      `⚡ ${e.attrs.name}`), ...selects);
+  }));
+  const planBox = document.getElementById('run-plan');
+  if (!v || !v.plan.length) { planBox.replaceChildren(h('p', {class: 'hint'}, 'no plan yet')); return; }
+  planBox.replaceChildren(...v.plan.map((step, i) => h('div', {class: `plan-step${v.doneSteps.has(i) ? ' done' : ''}${v.running === step.name && v.runningIndex === i ? ' running' : ''}`},
+    `${i + 1}. (${[step.name, ...(step.args || [])].join(' ')})`)));
+}
+async function inject(name, selects) {
+  const answer = await api('/api/run/inject', {event: name, args: selects.map(s => s.value)});
+  if (answer) setStatus(answer.message);
+}
+async function runStart() {
+  if (snapshot() !== S.saved) { setStatus('save the use case first: the session runs the saved model', true); return; }
+  setStatus('starting the session…');
+  const settings = document.getElementById('run-settings').value.split('\n').map(x => x.trim()).filter(Boolean);
+  const answer = await api('/api/run/start', {problem: document.getElementById('problem').value,
+    target: document.getElementById('run-target').value, settings});
+  if (answer) { setStatus(`session ${answer.session} started`); connectLive(); }
+}
+async function runAttach() {
+  const answer = await api('/api/run/attach', {});
+  if (answer) { setStatus(`attached to ${answer.session}`); connectLive(); }
+}
+async function runStop() {
+  const answer = await api('/api/run/stop', {});
+  if (answer) setStatus(answer.message);
+}
+async function refreshRuns() {
+  const answer = await api('/api/runs');
+  if (!answer) return;
+  const select = document.getElementById('replay-run');
+  select.replaceChildren(...answer.runs.map(r => h('option', {value: r}, r)));
+  if (answer.attached) connectLive();
+}
+async function replayLoad() {
+  const run = document.getElementById('replay-run').value;
+  if (!run) return;
+  const answer = await api(`/api/trace?run=${encodeURIComponent(run)}`);
+  if (!answer) return;
+  const slider = document.getElementById('replay-slider');
+  S.live.replay = {run, records: answer.records, at: answer.records.length};
+  S.live.session = null;
+  slider.max = String(answer.records.length); slider.value = slider.max; slider.disabled = false;
+  liveChanged();
+}
+function replayMove() {
+  if (!S.live.replay) return;
+  S.live.replay.at = +document.getElementById('replay-slider').value;
+  const record = S.live.replay.records[S.live.replay.at - 1];
+  const start = S.live.replay.records.length ? S.live.replay.records[0].t : 0;
+  document.getElementById('replay-at').textContent = record ? `${(record.t - start).toFixed(2)} s` : '';
+  liveChanged();
+}
+
 async function start() {
   cy = cytoscape({container: document.getElementById('cy'), style: STYLE, maxZoom: 2.5, minZoom: 0.1, boxSelectionEnabled: false});
   cy.on('tap', 'node, edge', e => {
@@ -951,6 +1133,11 @@ async function start() {
   document.getElementById('save').onclick = save;
   document.getElementById('plan').onclick = plan;
   document.getElementById('export').onclick = exportPddl;
+  document.getElementById('run-start').onclick = runStart;
+  document.getElementById('run-attach').onclick = runAttach;
+  document.getElementById('run-stop').onclick = runStop;
+  document.getElementById('replay-load').onclick = replayLoad;
+  document.getElementById('replay-slider').oninput = replayMove;
   document.getElementById('pddl-target').onchange = renderPddl;
   document.getElementById('pddl-problem').onchange = renderPddl;
   for (const b of document.querySelectorAll('#side-tabs button')) b.onclick = () => showPanel(b.dataset.panel);
@@ -967,6 +1154,7 @@ async function start() {
   S.saved = snapshot();
   render(true);
   summarize();
+  await refreshRuns();
   document.body.dataset.ready = 'true';
 }
 start();

@@ -1,0 +1,248 @@
+"""The editor inside a running session: its own rclpy node on the session's domain, no rosbridge.
+
+A run is found by its ``current-run.json`` (the file ``pelea inject`` and
+``pelea status`` read): domain id, session, run folder, the launcher's pid.
+The editor's node listens to every topic of that run as raw text, like the
+run's own observer, and hands each record to the page over a websocket; it
+publishes an exogenous event exactly as ``pelea inject`` does, after the same
+check of the event's arguments. Records are kept from the run's trace first
+(what happened before the editor attached), then from the node; a record seen
+both ways is given once.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from pelea_py.editor.story import read_trace
+
+Listener = Callable[[dict[str, Any]], None]
+
+
+class LiveError(Exception):
+    """Something the Run panel cannot do now; the message is for the page."""
+
+
+def current_run(runs_root: Path) -> dict[str, Any] | None:
+    """The running session of a runs folder, or None (no file, a stale one, a corrupt one)."""
+    path = runs_root / "current-run.json"
+    try:
+        run = json.loads(path.read_text())
+        pid = int(run["pid"])
+        os.kill(pid, 0)
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return run if isinstance(run, dict) else None
+
+
+def _key(record: dict[str, Any]) -> str:
+    return json.dumps([record.get("topic"), record.get("message")], sort_keys=True)
+
+
+class SessionLink:
+    """The editor's node in one session: every record of its topics, and the event publisher."""
+
+    def __init__(self, run: dict[str, Any]) -> None:
+        from pelea_py.ros import ros_environment
+
+        self.run = run
+        self.session = str(run["session"])
+        self.records: list[dict[str, Any]] = []
+        self._seen: set[str] = set()
+        self._lock = threading.Lock()
+        self.listeners: list[Listener] = []
+        self._sequence = 0
+        trace = Path(run["run_dir"]) / "trace.jsonl"
+        for record in read_trace(trace) if trace.is_file() else []:
+            self._add(record)
+        os.environ.update(ros_environment(int(run["domain_id"])))  # read by the middleware at init
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        from std_msgs.msg import String
+
+        from pelea_py.messages import TOPICS
+        from pelea_py.ros import qos_for
+
+        self._string = String
+        from rclpy.signals import SignalHandlerOptions
+
+        self.context = Context()  # the server's Ctrl-C stays the server's: rclpy installs no handler
+        rclpy.init(context=self.context, domain_id=int(run["domain_id"]), signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node("pelea_editor", context=self.context, start_parameter_services=False,
+                                      enable_rosout=False)
+        self._subscriptions = [self.node.create_subscription(String, topic, self._receiver(topic), qos_for(topic))
+                               for topic in TOPICS]
+        self.events = self.node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._running = True
+        self.thread = threading.Thread(target=self._spin, name="pelea-editor-ros", daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        while self._running and self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.05)
+            except Exception:  # a shutdown racing the spin: the link is closing
+                if self._running:
+                    time.sleep(0.05)
+
+    def _receiver(self, topic: str):
+        def receive(message) -> None:
+            try:
+                envelope = json.loads(message.data)
+            except (ValueError, RecursionError):
+                envelope = None
+            record: dict[str, Any] = {"t": round(time.time(), 6), "topic": topic}
+            if isinstance(envelope, dict):
+                record["message"] = envelope
+            else:
+                record["malformed"] = message.data[:500]
+            self._add(record)
+
+        return receive
+
+    def _add(self, record: dict[str, Any]) -> None:
+        key = _key(record)
+        with self._lock:
+            if key in self._seen:
+                return
+            self._seen.add(key)
+            self.records.append(record)
+            listeners = list(self.listeners)
+        for listener in listeners:
+            listener(record)
+
+    def subscribe(self, listener: Listener) -> list[dict[str, Any]]:
+        """Start telling ``listener`` every new record; returns those before it."""
+        with self._lock:
+            self.listeners.append(listener)
+            return list(self.records)
+
+    def unsubscribe(self, listener: Listener) -> None:
+        with self._lock:
+            if listener in self.listeners:
+                self.listeners.remove(listener)
+
+    def inject(self, event: str, args: list[str]) -> str:
+        """Publish an exogenous event as ``pelea inject`` does, after its checks."""
+        from pelea_py.messages import RobotEvent, encode
+        from pelea_py.usecase import UnknownEventError, UseCaseInfo
+
+        info = UseCaseInfo.load(self.run["usecase"]) if self.run.get("usecase") else UseCaseInfo.plain("pddl")
+        try:
+            info.event(event).check_objects(args, self.run.get("objects", {}))
+        except UnknownEventError as error:
+            raise LiveError(f"{error}; nothing published") from None
+        if self.events.get_subscription_count() < 1:
+            raise LiveError("the simulated robot is not listening on /robot/events; nothing published")
+        self._sequence += 1
+        self.events.publish(self._string(data=encode(RobotEvent(event, list(args)), self.session, self._sequence)))
+        return f"published {' '.join([event, *args])} to /robot/events"
+
+    def close(self) -> None:
+        self._running = False
+        self.thread.join(timeout=5)
+        try:
+            self.executor.shutdown(timeout_sec=1)
+            self.node.destroy_node()
+        finally:
+            self.context.try_shutdown()
+
+
+class RunControl:
+    """The Run panel's session: started by the editor (as ``pelea run`` does) or attached to."""
+
+    def __init__(self, runs_root: Path) -> None:
+        self.runs_root = runs_root
+        self.process: subprocess.Popen | None = None
+        self.log: Path | None = None
+        self.link: SessionLink | None = None
+
+    def start(self, model: Path, problem: str | None, target: str, settings: list[str], timeout: float) -> dict:
+        """``pelea run MODEL`` in its own process group; attached once its run is announced."""
+        if self.process is not None and self.process.poll() is None:
+            raise LiveError("a session started here is still running: stop it first")
+        if current_run(self.runs_root) is not None:
+            raise LiveError(f"a session is already running in {self.runs_root}: attach to it or stop it")
+        self.detach()
+        self.runs_root.mkdir(parents=True, exist_ok=True)
+        command = [sys.executable, "-m", "pelea_py.cli", "run", str(model), "--target", target,
+                   "--runs-dir", str(self.runs_root), "--timeout", str(timeout)]
+        command += ["--problem", problem] if problem else []
+        for setting in settings:
+            command += ["--set", setting]
+        self.log = self.runs_root / "editor-run.log"
+        with self.log.open("w") as log:
+            self.process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            if self.process.poll() is not None:
+                raise LiveError(f"the session did not start: {self._log_tail()}")
+            run = current_run(self.runs_root)
+            if run is not None and run.get("pid") == self.process.pid:
+                return self.attach(run)
+            time.sleep(0.1)
+        raise LiveError("the session was not announced within 60 s")
+
+    def attach(self, run: dict | None = None) -> dict:
+        run = run or current_run(self.runs_root)
+        if run is None:
+            raise LiveError(f"no running session in {self.runs_root} (start one, or pelea run in this folder)")
+        self.detach()
+        self.link = SessionLink(run)
+        return run
+
+    def stop(self) -> str:
+        """End the session the way Ctrl-C does: SIGINT to its launcher, which stops every node."""
+        run = self.link.run if self.link else current_run(self.runs_root)
+        if run is None:
+            raise LiveError("no running session to stop")
+        pid = int(run["pid"])
+        if not _is_pelea_run(pid):
+            raise LiveError(f"process {pid} is not a pelea run; nothing stopped")
+        os.kill(pid, signal.SIGINT)
+        if self.process is not None and self.process.pid == pid:
+            try:
+                self.process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                pass
+        return f"stopped the session {run['session']}"
+
+    def detach(self) -> None:
+        if self.link is not None:
+            self.link.close()
+            self.link = None
+
+    def close(self) -> None:
+        """The editor stops: its own session stops with it."""
+        self.detach()
+        if self.process is not None and self.process.poll() is None:
+            os.kill(self.process.pid, signal.SIGINT)
+            try:
+                self.process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.process.pid, signal.SIGKILL)
+                self.process.wait()
+
+    def _log_tail(self) -> str:
+        lines = self.log.read_text(errors="replace").strip().splitlines() if self.log else []
+        return " / ".join(lines[-3:]) or "no output"
+
+
+def _is_pelea_run(pid: int) -> bool:
+    try:
+        command = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+    except OSError:
+        return False
+    return b"run" in command and any(b"pelea" in part for part in command)
