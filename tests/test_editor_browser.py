@@ -52,9 +52,9 @@ def browser():
 class Editor:
     """One ``pelea edit`` process (stopped like Ctrl-C at the end) and the page on it."""
 
-    def __init__(self, driver, folder: Path, model: str | None) -> None:
+    def __init__(self, driver, folder: Path, model: str | None, extra: tuple[str, ...] = ()) -> None:
         self.driver, self.folder = driver, folder
-        command = [sys.executable, "-u", "-m", "pelea_py.cli", "edit", "--no-browser"] + ([model] if model else [])
+        command = [sys.executable, "-u", "-m", "pelea_py.cli", "edit", "--no-browser", *extra] + ([model] if model else [])
         self.process = subprocess.Popen(command, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         url = None
         deadline = time.monotonic() + WAIT
@@ -118,12 +118,12 @@ class Editor:
 def editor(browser, tmp_path):
     opened: list[Editor] = []
 
-    def start(model: str | None = "model.xml", scenario: str | None = "rehabilitation") -> Editor:
+    def start(model: str | None = "model.xml", scenario: str | None = "rehabilitation", extra: tuple[str, ...] = ()) -> Editor:
         if scenario:
             shutil.copy(SCENARIOS / scenario / "model.xml", tmp_path / "model.xml")
             for catalogue in (CATALOGUES / scenario).glob("*.yaml"):
                 shutil.copy(catalogue, tmp_path / catalogue.name)
-        opened.append(Editor(browser, tmp_path, model))
+        opened.append(Editor(browser, tmp_path, model, extra))
         return opened[-1]
 
     yield start

@@ -1,0 +1,176 @@
+"""Watching and steering a session in the editor: live on the diagram, events by button, attach, replay.
+
+Real sessions (the six nodes over DDS on a private, localhost-only domain, started
+by ``pelea run``) and the real page in headless Chromium. The page's view of the
+session is compared with the run's own trace, read here with an independent rule:
+the state reached is the target of the last nominal action that succeeded, or the
+restoration point of the island a restorer restarted.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from selenium.webdriver.common.by import By
+
+from compiler.reader import read_model
+from pelea_py.editor.story import read_trace
+from pelea_py.preflight import SCENARIOS
+from tests.test_editor_browser import WAIT, browser, editor  # noqa: F401  (fixtures)
+
+REHAB = read_model(SCENARIOS / "rehabilitation" / "model.xml")
+SLOW = "sim_robot.command_duration=0.4"
+
+
+def expected_state(records: list[dict], session: str) -> str | None:
+    targets = {a.name: a.target for a in REHAB.actions}
+    state = REHAB.start
+    for record in records:
+        message = record.get("message") or {}
+        if record["topic"] != "/pelea/action_result" or message.get("session") != session:
+            continue
+        body = message["body"]
+        if body["status"] != "succeeded":
+            continue
+        name = body["step"]["name"]
+        if targets.get(name):
+            state = targets[name]
+        elif name.startswith("restore-island-"):
+            state = REHAB.islands[int(name.rsplit("-", 1)[1]) - 1].restoration_point
+    return state
+
+
+def _normal(value):
+    """JSON as the browser gives it back: 3.0 is 3."""
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    if isinstance(value, dict):
+        return {k: _normal(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_normal(v) for v in value]
+    return value
+
+
+def _keys(records: list[dict], session: str) -> set[str]:
+    return {json.dumps(_normal([r["topic"], r["message"]]), sort_keys=True) for r in records
+            if isinstance(r.get("message"), dict) and r["message"].get("session") == session}
+
+
+def _stop(process: subprocess.Popen) -> None:
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(timeout=WAIT)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+
+
+def test_a_session_run_from_the_page_is_followed_steered_and_recovers(editor, tmp_path):
+    page = editor()
+    page.panel("run-panel")
+    page.css("#run-settings").send_keys(SLOW)
+    page.css("#run-start").click()
+    page.wait_for(lambda d: page.js("return S.live.session"))
+    session = page.js("return S.live.session")
+    samples = []
+    page.wait_for(lambda d: samples.append(page.js(
+        "return [S.live.records.length, S.live.view && S.live.view.state, S.live.view && S.live.view.running]"))
+        or samples[-1][2] in ("execute-pose", "correct-pose"))
+    page.shot("live-exercise-loop")
+    page.css('[data-inject="patient-left"]').click()
+    page.wait_for(lambda d: "published patient-left p1" in page.css("#status").text)
+    page.wait_for(lambda d: page.js("return S.live.view && S.live.view.outcome"))
+    page.settle()
+    assert page.js("return S.live.view.outcome") == "goal-reached"
+    assert "goal-reached" in page.css("#run-status").text
+    done = page.js("return [...S.live.view.done]")
+    assert {"search-patient", "restore-island-2", "finish-exercise"} <= set(done)
+    assert page.js("return S.live.view.state") == "exercise-done"
+    page.css('[data-tab="event:patient-left"]').click()
+    assert page.js("return cy.getElementById('corrective:patient-left/search-patient').hasClass('live-done')")
+    page.shot("live-recovered")
+    page.css('[data-tab="flow"]').click()
+    page.wait_for(lambda d: page.css("#timeline").get_attribute("hidden") is None)
+    assert page.css("#timeline svg .event").get_attribute("textContent").strip().startswith("⚡ patient-left p1")
+    # what the page saw is the run's trace, and its highlighted state followed it
+    run_dir = next((tmp_path / "runs").glob(f"{session}"))
+    trace = read_trace(run_dir / "trace.jsonl")
+    page_records = page.js("return S.live.records")
+    assert _keys(page_records, session) == _keys(trace, session)
+    for count, shown, _ in samples:
+        assert shown == expected_state(page_records[:count], session)
+    dispatched = [r["message"]["body"]["step"]["name"] for r in trace if r["topic"] == "/pelea/action_dispatch"]
+    assert "search-patient" in dispatched and "restore-island-2" in dispatched
+    events = [r for r in trace if r["topic"] == "/robot/events"]
+    assert [e["message"]["body"] for e in events] == [{"name": "patient-left", "args": ["p1"]}]
+
+
+def test_the_page_attaches_to_a_session_started_by_pelea_run(editor, tmp_path):
+    runs = tmp_path / "runs"
+    run = subprocess.Popen([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set", SLOW,
+                            "--runs-dir", str(runs)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.monotonic() + WAIT
+        while not (runs / "current-run.json").exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        session = json.loads((runs / "current-run.json").read_text())["session"]
+        page = editor(model=None, scenario=None, extra=("--attach", "--runs-dir", str(runs)))
+        assert page.css("#title").text.startswith("rehabilitation — model.xml")
+        page.wait_for(lambda d: page.js("return S.live.session") == session)
+        page.wait_for(lambda d: page.js("return S.live.view && S.live.view.outcome"))
+        assert page.js("return S.live.view.outcome") == "goal-reached"
+        assert page.js("return S.live.view.state") == "exercise-done"
+        page.panel("run-panel")
+        page.shot("attached-session")
+        assert run.wait(timeout=WAIT) == 0
+    finally:
+        _stop(run)
+
+
+def test_a_finished_run_replayed_to_its_middle_shows_that_moment(editor, tmp_path):
+    runs = tmp_path / "runs"
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set",
+                           "sim_robot.command_duration=0.2", "--inject-after", "correct-pose", "patient-left p1",
+                           "--runs-dir", str(runs)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-2000:]
+    (run_dir,) = [p.parent for p in runs.glob("*/trace.jsonl")]
+    trace = read_trace(run_dir / "trace.jsonl")
+    session = next(r["message"]["session"] for r in trace if r["topic"] == "/pelea/status")
+    page = editor(extra=("--runs-dir", str(runs)))
+    page.panel("run-panel")
+    page.wait_for(lambda d: run_dir.name in page.css("#replay-run").get_attribute("innerHTML"))
+    page.css("#replay-load").click()
+    page.wait_for(lambda d: page.js("return S.live.replay && S.live.replay.records.length") == len(trace))
+    results = [i for i, r in enumerate(trace) if r["topic"] == "/pelea/action_result"]
+    middle = results[len(results) // 2] + 1  # just after the middle step's result
+    page.js("const s = document.getElementById('replay-slider'); s.value = arguments[0];"
+            "s.dispatchEvent(new Event('input'))", middle)
+    page.settle()
+    expected = expected_state(trace[:middle], session)
+    assert expected not in (REHAB.start, "exercise-done")
+    assert page.js("return S.live.view.state") == expected
+    assert page.js(f"return cy.getElementById('state:{expected}').hasClass('live-state')")
+    page.wait_for(lambda d: page.css("#timeline").get_attribute("hidden") is None)
+    page.shot("replay-middle")
+    report = tmp_path / "report.html"
+    made = subprocess.run([sys.executable, "-m", "pelea_py.cli", "report", str(run_dir), "-o", str(report)],
+                          capture_output=True, text=True, timeout=120)
+    assert made.returncode == 0, made.stderr
+    html = report.read_text()
+    assert "goal-reached" in html and "⚡ patient-left p1" in html and "search-patient" in html
+    assert "<script" not in html and "http" not in html.replace('xmlns="http://www.w3.org/2000/svg"', "")
+    picture = tmp_path / "timeline.svg"
+    assert subprocess.run([sys.executable, "-m", "pelea_py.cli", "report", str(run_dir), "-o", str(picture)],
+                          timeout=120).returncode == 0
+    from lxml import etree
+
+    spans = etree.parse(str(picture)).getroot().findall(".//{http://www.w3.org/2000/svg}rect[@class='span succeeded']")
+    dispatches = {r["message"]["body"]["dispatch_id"] for r in trace if r["topic"] == "/pelea/action_dispatch"}
+    assert len(spans) == len(dispatches)
