@@ -8,6 +8,7 @@ breaks inside tags) survive.
 from __future__ import annotations
 
 import copy
+import json
 import difflib
 import shutil
 from pathlib import Path
@@ -182,3 +183,56 @@ def test_a_model_the_editor_cannot_read_is_one_line(tmp_path):
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert done.stderr.strip().count("\n") == 0 and "broken.xml:3: malformed XML" in done.stderr
+
+
+def test_a_hand_edit_made_while_the_editor_is_open_is_not_overwritten(tmp_path):
+    client, _ = _open(tmp_path)
+    tree = client.get("/api/model").json()["tree"]
+    model = tmp_path / "model.xml"
+    model.write_text(model.read_text().replace("<types>", "<!-- added by hand meanwhile -->\n  <types>"))
+    answer = client.post("/api/save", json={"tree": tree})
+    assert answer.status_code == 409 and "changed outside the editor" in answer.json()["error"]
+    assert "added by hand meanwhile" in model.read_text()
+    reloaded = client.get("/api/model").json()["tree"]  # a reload reads the file as it is now
+    assert client.post("/api/save", json={"tree": reloaded}).status_code == 200
+    assert "added by hand meanwhile" in model.read_text()
+    assert client.post("/api/save", json={"tree": tree, "force": True}).status_code == 200
+
+
+def test_a_form_from_another_local_page_cannot_post(tmp_path):
+    client, _ = _open(tmp_path)
+    tree = json.dumps({"tree": client.get("/api/model").json()["tree"]})
+    as_form = client.post("/api/save", content=tree, headers={"content-type": "text/plain"})
+    other_origin = client.post("/api/save", content=tree, headers={"content-type": "application/json",
+                                                                   "origin": "http://127.0.0.1:9"})
+    assert as_form.status_code == 403 and other_origin.status_code == 403
+    assert (tmp_path / "model.xml").read_bytes() == (SCENARIOS / "rehabilitation" / "model.xml").read_bytes()
+
+
+def test_a_new_use_case_never_overwrites_a_catalogue_it_did_not_read(tmp_path):
+    (tmp_path / "high_to_low.yaml").write_text("# someone's own catalogue\nformat: 1\n")
+    state = EditorState(tmp_path, None)
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    client.get(f"/?token={state.token}")
+    tree = client.get("/api/model").json()["tree"]
+    catalogues = {"high_to_low": {"format": 1, "default": "identity", "actions": {}}}
+    answer = client.post("/api/save", json={"tree": tree, "catalogues": catalogues, "file_name": "mine.xml"})
+    assert answer.status_code == 400 and "not the catalogue the editor read" in answer.json()["error"]
+    assert (tmp_path / "high_to_low.yaml").read_text().startswith("# someone's own catalogue")
+    assert not (tmp_path / "mine.xml").exists()
+
+
+def test_a_linked_model_is_saved_where_the_link_points(tmp_path):
+    (tmp_path / "shared").mkdir()
+    (tmp_path / "project").mkdir()
+    target = tmp_path / "shared" / "use-case.xml"
+    shutil.copy(SCENARIOS / "rehabilitation" / "model.xml", target)
+    (tmp_path / "project" / "model.xml").symlink_to(target)
+    state = EditorState.open(tmp_path / "project" / "model.xml")
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    client.get(f"/?token={state.token}")
+    tree = client.get("/api/model").json()["tree"]
+    tree["attrs"]["name"] = "renamed"
+    assert client.post("/api/save", json={"tree": tree}).status_code == 200
+    assert 'name="renamed"' in target.read_text() and (tmp_path / "project" / "model.xml").is_symlink()
+    assert sorted(p.name for p in (tmp_path / "shared").iterdir()) == ["use-case.xml"]

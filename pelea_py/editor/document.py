@@ -18,6 +18,7 @@ from __future__ import annotations
 import copy
 import difflib
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 from lxml import etree
@@ -46,16 +47,22 @@ class ModelDocument:
     epilogue: bytes  # whatever follows the root element (usually one newline)
     original: bytes = b""
     base: bytes = b""
+    indent: str = INDENT  # the file's own indentation step, for the lines an edit adds
+    crlf: bool = False  # the file's lines end in CR LF (lxml reads and writes LF)
 
     @classmethod
     def parse(cls, data: bytes, file: str = "model.xml") -> ModelDocument:
         parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_blank_text=False)
         try:
             root = etree.fromstring(data, parser)
-        except etree.XMLSyntaxError as error:
-            raise EditError(f"{file}:{error.lineno or 1}: malformed XML: {error.msg}") from None
-        end = data.rstrip().rfind(b">") + 1
-        document = cls(data[:_root_start(data)], root.getroottree(), data[end:], data)
+        except (etree.XMLSyntaxError, ValueError) as error:
+            line = getattr(error, "lineno", None) or 1
+            raise EditError(f"{file}:{line}: malformed XML: {getattr(error, 'msg', error)}") from None
+        crlf = b"\r\n" in data
+        lines = data.replace(b"\r\n", b"\n") if crlf else data
+        end = lines.rstrip().rfind(b">") + 1
+        document = cls(lines[:_root_start(lines)], root.getroottree(), lines[end:], data, crlf=crlf)
+        document.indent = _indent_of(root)
         document.base = document.normal_form()
         return document
 
@@ -67,14 +74,17 @@ class ModelDocument:
         return cls.parse(text.encode())
 
     def normal_form(self) -> bytes:
-        body = etree.tostring(self.tree.getroot(), encoding="UTF-8", xml_declaration=False, with_tail=False)
+        encoding = self.tree.docinfo.encoding or "UTF-8"  # the file's own (ISO-8859-1 stays ISO-8859-1)
+        body = etree.tostring(self.tree.getroot(), encoding=encoding, xml_declaration=False, with_tail=False)
         return self.prologue + body + self.epilogue
 
     def to_bytes(self) -> bytes:
         edited = self.normal_form()
         if edited == self.base:
             return self.original
-        return _splice(self.original, self.base, edited)
+        original = self.original.replace(b"\r\n", b"\n") if self.crlf else self.original
+        spliced = _splice(original, self.base, edited)
+        return spliced.replace(b"\n", b"\r\n") if self.crlf else spliced
 
     def page_tree(self) -> Tree:
         return to_tree(self.tree.getroot())
@@ -85,8 +95,9 @@ class ModelDocument:
         root = copy.deepcopy(self.tree.getroot())
         if wanted.tag != root.tag:
             raise EditError(f"the model's root must stay <{root.tag}>, got <{wanted.tag}>")
-        reconcile(root, wanted, depth=0)
-        return ModelDocument(self.prologue, root.getroottree(), self.epilogue, self.original, self.base)
+        reconcile(root, wanted, depth=0, indent=self.indent)
+        return ModelDocument(self.prologue, root.getroottree(), self.epilogue, self.original, self.base,
+                             self.indent, self.crlf)
 
 
 def _splice(original: bytes, base: bytes, edited: bytes) -> bytes:
@@ -96,9 +107,31 @@ def _splice(original: bytes, base: bytes, edited: bytes) -> bytes:
     *unit*: the original lines it stands for (a start tag written over three lines
     is one unit). A run of lines the edit kept gives back whole units as written.
     """
-    old, normal, new = (text.splitlines(keepends=True) for text in (original, base, edited))
+    old, normal, units, first, size = _units(original, base)
+    new = edited.splitlines(keepends=True)
+    out: list[bytes] = []
+    for op, i1, i2, j1, j2 in _opcodes(normal, new):
+        if op != "equal":
+            out += new[j1:j2]
+            continue
+        j = i1
+        while j < i2:
+            unit = units[j]
+            if first[id(unit)] == j and j + size[id(unit)] <= i2:  # the whole unit kept: as written
+                out += old[unit[0]:unit[1]]
+                j += size[id(unit)]
+            else:
+                out.append(normal[j])
+                j += 1
+    return b"".join(out)
+
+
+@lru_cache(maxsize=4)
+def _units(original: bytes, base: bytes) -> tuple[list[bytes], list[bytes], list[list[int]], dict, dict]:
+    """Which original lines each normal line stands for; the same for every edit of one file."""
+    old, normal = original.splitlines(keepends=True), base.splitlines(keepends=True)
     units: list[list[int]] = [[0, 0] for _ in normal]  # each normal line -> [first, end) original lines
-    for op, i1, i2, j1, j2 in difflib.SequenceMatcher(None, old, normal, autojunk=False).get_opcodes():
+    for op, i1, i2, j1, j2 in _opcodes(old, normal):
         if op == "equal":
             for k in range(i2 - i1):
                 units[j1 + k] = [i1 + k, i1 + k + 1]
@@ -109,27 +142,40 @@ def _splice(original: bytes, base: bytes, edited: bytes) -> bytes:
         elif normal:  # original lines lxml does not write: they go with the line before them
             owner = units[j1 - 1] if j1 > 0 else units[0]
             owner[0], owner[1] = min(owner[0], i1), max(owner[1], i2)
-    out: list[bytes] = []
-    for op, i1, i2, j1, j2 in difflib.SequenceMatcher(None, normal, new, autojunk=False).get_opcodes():
-        if op != "equal":
-            out += new[j1:j2]
-            continue
-        j = i1
-        while j < i2:
-            unit = units[j]
-            span = [k for k in range(i1, i2) if units[k] is unit]
-            if span and span[0] == j and len(span) == sum(1 for u in units if u is unit):
-                out += old[unit[0]:unit[1]]
-                j = span[-1] + 1
-            else:
-                out.append(normal[j])
-                j += 1
-    return b"".join(out)
+    first: dict[int, int] = {}  # each unit's first normal line and how many it has (units are contiguous)
+    size: dict[int, int] = {}
+    for j, unit in enumerate(units):
+        first.setdefault(id(unit), j)
+        size[id(unit)] = size.get(id(unit), 0) + 1
+    return old, normal, units, first, size
+
+
+def _opcodes(a: list[bytes], b: list[bytes]) -> list[tuple[str, int, int, int, int]]:
+    """difflib's opcodes, with the common head and tail taken off first (an edit is local)."""
+    head = 0
+    while head < len(a) and head < len(b) and a[head] == b[head]:
+        head += 1
+    tail = 0
+    while tail < len(a) - head and tail < len(b) - head and a[-1 - tail] == b[-1 - tail]:
+        tail += 1
+    middle = difflib.SequenceMatcher(None, a[head:len(a) - tail], b[head:len(b) - tail], autojunk=False)
+    ops = [("equal", 0, head, 0, head)] if head else []
+    ops += [(op, i1 + head, i2 + head, j1 + head, j2 + head) for op, i1, i2, j1, j2 in middle.get_opcodes()]
+    if tail:
+        ops.append(("equal", len(a) - tail, len(a), len(b) - tail, len(b)))
+    return ops
+
+
+def _indent_of(root: etree._Element) -> str:
+    """The indentation step the file uses (two spaces, four, a tab), read off its first child."""
+    text = root.text or ""
+    step = text.rsplit("\n", 1)[-1] if "\n" in text else ""
+    return step if step and not step.strip() else INDENT
 
 
 def _root_start(data: bytes) -> int:
     """Where the root element's start tag begins, after the declaration, comments and doctype."""
-    at = 0
+    at = 3 if data.startswith(b"\xef\xbb\xbf") else 0  # a byte-order mark stays with the prologue
     while True:
         at = len(data) - len(data[at:].lstrip()) if data[at:].strip() else len(data)
         for opening, closing in ((b"<?", b"?>"), (b"<!--", b"-->"), (b"<!", b">")):
@@ -163,7 +209,10 @@ def from_tree(tree: Any, where: str = "model") -> etree._Element:
             element.set(key, value)
     except (ValueError, TypeError) as error:
         raise EditError(f"{where}/{tag}: {error}") from None
-    element.text = text
+    try:
+        element.text = text
+    except ValueError as error:  # control characters XML cannot hold
+        raise EditError(f"{where}/{tag}: {error}") from None
     for index, child in enumerate(children):
         element.append(from_tree(child, f"{where}/{tag}[{index}]"))
     return element
@@ -174,7 +223,7 @@ def _key(element: etree._Element) -> tuple:
     return element.tag, identity, element.get("args")
 
 
-def reconcile(old: etree._Element, new: etree._Element, depth: int) -> None:
+def reconcile(old: etree._Element, new: etree._Element, depth: int, indent: str = INDENT) -> None:
     """Make ``old`` say what ``new`` says, touching only what differs."""
     for key in [k for k in old.attrib if k not in new.attrib]:
         del old.attrib[key]
@@ -197,7 +246,7 @@ def reconcile(old: etree._Element, new: etree._Element, depth: int) -> None:
                 pairs = []
         kept = {id(k) for k, _ in pairs}
         for k, w in pairs:
-            reconcile(k, w, depth + 1)
+            reconcile(k, w, depth + 1, indent)
         for k in kids[i1:i2]:
             if id(k) not in kept:
                 _remove(k)
@@ -206,34 +255,35 @@ def reconcile(old: etree._Element, new: etree._Element, depth: int) -> None:
         for w in wanted[j1:j2]:
             if id(w) not in done:
                 inserts.append((anchor, w))
-    _insert_all(old, inserts, depth)
+    _insert_all(old, inserts, depth, indent)
 
 
-def _insert_all(parent: etree._Element, inserts: list, depth: int) -> None:
+def _insert_all(parent: etree._Element, inserts: list, depth: int, indent: str) -> None:
     """Insert new elements after their anchors (None: first), in the page's order."""
     last_after: dict[int, etree._Element] = {}
     for anchor, element in inserts:
         placed = copy.deepcopy(element)
-        etree.indent(placed, space=INDENT, level=depth + 1)
+        etree.indent(placed, space=indent, level=depth + 1)
         after = last_after.get(id(anchor), anchor)
         if after is not None and after.getparent() is not parent:
             after = None
-        _place(parent, after, placed, depth)
+        _place(parent, after, placed, depth, indent)
         last_after[id(anchor)] = placed
 
 
-def _place(parent: etree._Element, after: etree._Element | None, element: etree._Element, depth: int) -> None:
-    inner = "\n" + INDENT * (depth + 1)
+def _place(parent: etree._Element, after: etree._Element | None, element: etree._Element, depth: int,
+           indent: str) -> None:
+    inner = "\n" + indent * (depth + 1)
     if len(parent) == 0:
         parent.text = inner
-        element.tail = "\n" + INDENT * depth
+        element.tail = "\n" + indent * depth
         parent.append(element)
     elif after is None:
         element.tail = parent.text if parent.text and not parent.text.strip() else inner
         parent.text = inner
         parent.insert(0, element)
     else:
-        element.tail = after.tail if after.tail and not after.tail.strip() else "\n" + INDENT * depth
+        element.tail = after.tail if after.tail and not after.tail.strip() else "\n" + indent * depth
         after.tail = inner
         after.addnext(element)
 

@@ -60,7 +60,7 @@ class Panel:
     title: str
     boxes: dict[str, Box] = field(default_factory=dict)
     arrows: list[Arrow] = field(default_factory=list)
-    groups: list[tuple[str, list[str]]] = field(default_factory=list)  # (title, member box keys)
+    groups: list[tuple[str, list[str], int]] = field(default_factory=list)  # (title, member keys, nesting depth)
     top: float = 0.0
 
     def bounds(self) -> tuple[float, float, float, float]:
@@ -137,12 +137,13 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str]) -> Panel:
         panel.boxes[box.key] = box
         for group in groups:
             members.setdefault(id(group), []).append(box.key)
-    for node, _ in items:
+    for node, groups in items:
         if node["tag"] == "island":
-            panel.groups.append((f"island {node['attrs'].get('name', '')}".strip(), members.get(id(node), [])))
+            panel.groups.append((f"island {node['attrs'].get('name', '')}".strip(), members.get(id(node), []),
+                                 len(groups)))
         elif node["tag"] == "enabling":
             fact = f"{node['attrs'].get('predicate', '')} {node['attrs'].get('args', '')}".strip()
-            panel.groups.append((f"enabled by {fact}", members.get(id(node), [])))
+            panel.groups.append((f"enabled by {fact}", members.get(id(node), []), len(groups)))
     last = {loop["attrs"].get("last") for loop in loops if loop["tag"] == "for-loop"}
     exits = {loop["attrs"].get("exit") for loop in loops}
     for node, _ in items:
@@ -152,7 +153,7 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str]) -> Panel:
             target = node["attrs"].get("to")
             panel.arrows.append(Arrow(f"state:{node['attrs']['from']}", f"state:{target}" if target else "",
                                       f"{name}({parameters.get(name, '')})", kind))
-    if not all("x" in n["attrs"] for n, _ in items if n["tag"] == "state"):
+    if not all("x" in n["attrs"] and "y" in n["attrs"] for n, _ in items if n["tag"] == "state"):
         _layered(panel, workflow["attrs"].get("start"))
     _spread(panel)
     return panel
@@ -277,11 +278,12 @@ def _panel_shapes(panel: Panel) -> list[Shape]:
     x1, y1 = panel.bounds()[:2]
     out = [Shape("text", (x0 + x1 - 20, y0 + y1 - 44), text=panel.title, bold=True, size=14, css="panel-title",
                  start=True)]
-    for title, members in sorted(panel.groups, key=lambda g: -len(g[1])):  # the outer group first
+    deepest = max((depth for *_, depth in panel.groups), default=0)
+    for title, members, depth in sorted(panel.groups, key=lambda g: g[2]):  # the outer group first, larger
         boxes = [panel.boxes[k] for k in members if k in panel.boxes]
         if boxes:
             island = title.startswith("island")
-            margin = 18 if island else 30
+            margin = 18 + 24 * (deepest - depth)
             left = min(b.x - b.w / 2 for b in boxes) - margin + x0
             top = min(b.y - b.h / 2 for b in boxes) - margin - 8 + y0
             right = max(b.x + b.w / 2 for b in boxes) + margin + x0
@@ -311,8 +313,10 @@ def _arrow_shapes(panel: Panel, arrow: Arrow, x0: float, y0: float) -> list[Shap
         top = source.y - source.h / 2 + y0
         points = (source.x + x0 - 15, top, source.x + x0 - 25, top - 35, source.x + x0 + 25, top - 35,
                   source.x + x0 + 15, top)
-    elif target is None:  # an open end: a short stub to the right
-        points = (source.x + source.w / 2 + x0, source.y + y0, source.x + source.w / 2 + x0 + STUB, source.y + y0)
+    elif target is None:  # an open end: a short stub to the right, one below the other
+        ends = [a for a in panel.arrows if a.source == arrow.source and a.target not in panel.boxes]
+        y = source.y + y0 + (ends.index(arrow) - (len(ends) - 1) / 2) * 16
+        points = (source.x + source.w / 2 + x0, y, source.x + source.w / 2 + x0 + STUB, y)
     else:
         (x1, y1), (x2, y2) = _edge_point(source, target.x, target.y), _edge_point(target, source.x, source.y)
         nx, ny = _offset(panel, arrow)

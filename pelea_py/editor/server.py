@@ -61,6 +61,7 @@ class EditorState:
     token: str = field(default_factory=lambda: secrets.token_urlsafe(24))
     document: ModelDocument = field(default_factory=ModelDocument.new)
     catalogues: dict[str, Any] = field(default_factory=dict)
+    catalogue_files: dict[str, Path] = field(default_factory=dict)  # where each catalogue was read from
     runs_root: Path = field(default_factory=lambda: Path(os.environ.get("PELEA_RUNS_DIR", "runs")).resolve())
     control: RunControl = field(init=False)
 
@@ -70,7 +71,8 @@ class EditorState:
     @classmethod
     def open(cls, model: Path) -> EditorState:
         """The model's file (a new use case if it does not exist yet) and its catalogues."""
-        state = cls(model.resolve().parent, model.name)
+        model = model.resolve()  # a link is followed: the file it points to is the one saved
+        state = cls(model.parent, model.name)
         if not model.exists():
             return state
         state.document = ModelDocument.parse(_read(model, MAX_MODEL), model.name)
@@ -79,7 +81,19 @@ class EditorState:
         for key, path in (("high_to_low", found.high_to_low), ("low_to_high", found.low_to_high)):
             if path is not None:
                 state.catalogues[key] = _yaml(path)
+                state.catalogue_files[key] = path.resolve()
         return state
+
+    def reread(self) -> None:
+        """The file as it is on disk now, if it was changed outside the editor."""
+        if self.model is not None and self.model.is_file():
+            data = _read(self.model, MAX_MODEL)
+            if data != self.document.original:
+                self.document = ModelDocument.parse(data, self.model.name)
+
+    def changed_on_disk(self) -> bool:
+        return (self.model is not None and self.model.is_file()
+                and _read(self.model, MAX_MODEL) != self.document.original)
 
     @property
     def model(self) -> Path | None:
@@ -111,6 +125,12 @@ class TokenGate:
     def __init__(self, app: ASGIApp, token: str) -> None:
         self.app, self.token = app, token
 
+    @staticmethod
+    def cookie(scope: Scope) -> str:
+        """One cookie per port: browsers share cookies across ports, and two editors may be open."""
+        server = scope.get("server") or ("", 0)
+        return f"{COOKIE}-{server[1]}"
+
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] == "websocket":
             await self._websocket(scope, receive, send)
@@ -122,21 +142,31 @@ class TokenGate:
         given = request.query_params.get("token")
         if given is not None and hmac.compare_digest(given, self.token):
             response: Response = RedirectResponse(request.url.path, status_code=303)
-            response.set_cookie(COOKIE, self.token, httponly=True, samesite="strict")
+            response.set_cookie(self.cookie(scope), self.token, httponly=True, samesite="strict")
             await response(scope, receive, send)
             return
-        cookie = request.cookies.get(COOKIE, "")
+        cookie = request.cookies.get(self.cookie(scope), "")
         if not hmac.compare_digest(cookie, self.token):
             await Response("forbidden: open the editor with the URL pelea edit printed", 403)(scope, receive, send)
             return
+        if request.method == "POST" and not self._same_page(request):
+            await Response("forbidden: requests come from the editor's own page, as JSON", 403)(scope, receive, send)
+            return
         await self.app(scope, receive, send)
+
+    @staticmethod
+    def _same_page(request: Request) -> bool:
+        """A form posted by another local page (another port is the same site) is not the editor."""
+        origin = request.headers.get("origin")
+        json_body = request.headers.get("content-type", "").split(";")[0].strip() == "application/json"
+        return json_body and (origin is None or origin == f"http://{request.headers.get('host', '')}")
 
     async def _websocket(self, scope: Scope, receive: Receive, send: Send) -> None:
         """A websocket needs the token's cookie and must come from the editor's own page."""
         socket = WebSocket(scope, receive, send)
         host = socket.headers.get("host", "")
         origin_ok = socket.headers.get("origin") == f"http://{host}"
-        if not (origin_ok and hmac.compare_digest(socket.cookies.get(COOKIE, ""), self.token)):
+        if not (origin_ok and hmac.compare_digest(socket.cookies.get(self.cookie(scope), ""), self.token)):
             await socket.close(code=1008)
             return
         await self.app(scope, receive, send)
@@ -154,8 +184,8 @@ async def _body(request: Request) -> dict[str, Any]:
         chunks.append(chunk)
     try:
         body = json.loads(b"".join(chunks) or b"{}")
-    except (ValueError, UnicodeDecodeError):
-        raise BadRequest("the request is not JSON") from None
+    except (ValueError, UnicodeDecodeError, RecursionError):
+        raise BadRequest("the request is not JSON (or nested too deeply)") from None
     if not isinstance(body, dict):
         raise BadRequest("the request must be a JSON object")
     return body
@@ -183,61 +213,29 @@ def create_app(state: EditorState) -> Starlette:
         return FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-store"})
 
     async def model(request: Request) -> Response:
-        analysis = analyse(state.document, name(), state.catalogues)
+        state.reread()  # a reload shows the file as it is now, hand edits included
+        analysis = await run_in_threadpool(analyse, state.document, name(), state.catalogues)
         return JSONResponse({"file": state.file_name, "folder": str(state.folder),
                              "tree": state.document.page_tree(), "catalogues": state.catalogues,
                              "analysis": analysis.as_json()})
 
     async def check(request: Request) -> Response:
         document, catalogues = _edited(state, await _body(request))
-        return JSONResponse(analyse(document, name(), catalogues).as_json())
+        return JSONResponse((await run_in_threadpool(analyse, document, name(), catalogues)).as_json())
 
     async def save(request: Request) -> Response:
         body = await _body(request)
-        document, catalogues = _edited(state, body)
-        if state.file_name is None:
-            wanted = str(body.get("file_name", ""))
-            if not _FILE_NAME.match(wanted):
-                raise BadRequest(f"'{wanted}' is not a file name for the model: letters, digits, - _ . and .xml")
-            if (state.folder / wanted).exists():
-                raise BadRequest(f"{wanted} already exists in {state.folder}; choose another name")
-            state.file_name = wanted
-        saved = [state.file_name]
-        write_atomically_bytes(state.folder / state.file_name, document.to_bytes())
-        for file, text in catalogue_texts(catalogues).items():
-            key = next(k for k, f in CATALOGUE_FILES.items() if f == file)
-            if catalogues.get(key) != state.catalogues.get(key):
-                write_atomically(state.folder / file, text)
-                saved.append(file)
-        state.document = ModelDocument.parse(document.to_bytes(), state.file_name)
-        state.catalogues = catalogues
-        return JSONResponse({"saved": saved, "folder": str(state.folder), "file": state.file_name,
-                             "analysis": analyse(state.document, name(), catalogues).as_json()})
+        if state.changed_on_disk() and body.get("force") is not True:
+            return JSONResponse({"error": f"{state.file_name} was changed outside the editor since it was opened: "
+                                 "reload to see those changes (your edits here are then lost), or save anyway "
+                                 "(the changes on disk are then lost)", "conflict": True}, status_code=409)
+        return JSONResponse(await run_in_threadpool(_save, state, body))
 
     async def export(request: Request) -> Response:
-        body = await _body(request)
-        document, catalogues = _edited(state, body)
-        target = str(body.get("target", "numeric"))
-        analysis = analyse(document, name(), catalogues)
-        if target not in analysis.pddl:
-            raise BadRequest(f"the {target} target does not compile: fix the errors first")
-        folder = state.folder / f"pddl-{target}"
-        written = write_outputs(folder, _compiled_files(document, name(), target))
-        return JSONResponse({"folder": str(folder), "written": written})
+        return JSONResponse(await run_in_threadpool(_export, state, await _body(request)))
 
     async def plan(request: Request) -> Response:
-        body = await _body(request)
-        document, catalogues = _edited(state, body)
-        target = str(body.get("target", "numeric"))
-        analysis = analyse(document, name(), catalogues)
-        files = analysis.pddl.get(target)
-        if not files:
-            raise BadRequest(f"the {target} target does not compile: fix the errors first")
-        problem = str(body.get("problem") or "")
-        problem_file = "problem.pddl" if "problem.pddl" in files else f"problem-{problem}.pddl"
-        if problem_file not in files:
-            raise BadRequest(f"no problem '{problem}' in the model (problems: {', '.join(analysis.problems)})")
-        return JSONResponse(_solve(files["domain.pddl"], files[problem_file]))
+        return JSONResponse(await run_in_threadpool(_plan, state, await _body(request)))
 
     async def runs(request: Request) -> Response:
         """What the Run panel shows: the running session (attached or not) and the finished runs."""
@@ -257,8 +255,10 @@ def create_app(state: EditorState) -> Starlette:
             raise BadRequest("node settings are lines of NODE.PARAMETER=VALUE")
         target = str(body.get("target", "numeric"))
         problem = str(body.get("problem") or "") or None
-        run = await run_in_threadpool(state.control.start, state.model, problem, target, settings,
-                                      float(body.get("timeout", 600)))
+        timeout = body.get("timeout", 600)
+        if not isinstance(timeout, (int, float)) or not 0 < timeout <= 86400:
+            raise BadRequest("timeout must be a number of seconds")
+        run = await run_in_threadpool(state.control.start, state.model, problem, target, settings, float(timeout))
         return JSONResponse({"session": run["session"], "run_dir": run["run_dir"]})
 
     async def run_attach(request: Request) -> Response:
@@ -366,6 +366,71 @@ def create_app(state: EditorState) -> Starlette:
     return Starlette(routes=routes, middleware=[Middleware(TokenGate, token=state.token)],
                      exception_handlers={BadRequest: bad_request, EditError: bad_request, LiveError: bad_request,
                                          OSError: failed})
+
+
+def _save(state: EditorState, body: dict[str, Any]) -> dict[str, Any]:
+    """Write the model (and each catalogue the page changed) next to where it was read."""
+    document, catalogues = _edited(state, body)
+    file_name = state.file_name
+    if file_name is None:
+        file_name = str(body.get("file_name", ""))
+        if not _FILE_NAME.match(file_name):
+            raise BadRequest(f"'{file_name}' is not a file name for the model: letters, digits, - _ . and .xml")
+        if (state.folder / file_name).exists():
+            raise BadRequest(f"{file_name} already exists in {state.folder}; choose another name")
+    changed = _catalogue_changes(state, catalogues)
+    for key in changed:
+        target = state.folder / CATALOGUE_FILES[key]
+        if target.exists() and state.catalogue_files.get(key) != target.resolve():
+            raise BadRequest(f"{target.name} already exists in {state.folder} and is not the catalogue the editor "
+                             "read: move it away or edit it by hand; nothing saved")
+    state.file_name = file_name
+    saved = [file_name]
+    data = document.to_bytes()
+    write_atomically_bytes(state.folder / file_name, data)
+    for key, text in changed.items():
+        write_atomically(state.folder / CATALOGUE_FILES[key], text)
+        state.catalogue_files[key] = (state.folder / CATALOGUE_FILES[key]).resolve()
+        saved.append(CATALOGUE_FILES[key])
+    state.document = ModelDocument.parse(data, file_name)
+    state.catalogues = catalogues
+    return {"saved": saved, "folder": str(state.folder), "file": file_name,
+            "analysis": analyse(state.document, file_name, catalogues).as_json()}
+
+
+def _catalogue_changes(state: EditorState, catalogues: dict[str, Any]) -> dict[str, str]:
+    """The catalogues the page changed, as the text to write (a table left empty is not written)."""
+    texts = catalogue_texts(catalogues)
+    return {key: texts[file] for key, file in CATALOGUE_FILES.items()
+            if file in texts and catalogues.get(key) != state.catalogues.get(key)}
+
+
+def _export(state: EditorState, body: dict[str, Any]) -> dict[str, Any]:
+    """The PDDL of one target written as ``pelea compile`` writes it, into ``pddl-TARGET/`` of the folder."""
+    document, catalogues = _edited(state, body)
+    target = str(body.get("target", "numeric"))
+    name = state.file_name or "model.xml"
+    analysis = analyse(document, name, catalogues)
+    if target not in analysis.pddl:
+        raise BadRequest(f"the {target} target does not compile: fix the errors first")
+    folder = state.folder / f"pddl-{target}"
+    written = write_outputs(folder, _compiled_files(document, name, target))
+    return {"folder": str(folder), "written": written}
+
+
+def _plan(state: EditorState, body: dict[str, Any]) -> dict[str, Any]:
+    """The chosen problem solved by decision support's own planner."""
+    document, catalogues = _edited(state, body)
+    target = str(body.get("target", "numeric"))
+    analysis = analyse(document, state.file_name or "model.xml", catalogues)
+    files = analysis.pddl.get(target)
+    if not files:
+        raise BadRequest(f"the {target} target does not compile: fix the errors first")
+    problem = str(body.get("problem") or "")
+    problem_file = "problem.pddl" if "problem.pddl" in files else f"problem-{problem}.pddl"
+    if problem_file not in files:
+        raise BadRequest(f"no problem '{problem}' in the model (problems: {', '.join(analysis.problems)})")
+    return _solve(files["domain.pddl"], files[problem_file])
 
 
 def write_atomically_bytes(path: Path, data: bytes) -> None:

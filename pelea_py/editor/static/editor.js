@@ -64,6 +64,13 @@ const actions = () => flow().filter(f => f.node.tag === 'action');
 const islands = () => flow().filter(f => f.node.tag === 'island');
 const loops = () => flow().filter(f => f.node.tag === 'for-loop' || f.node.tag === 'while-loop');
 const events = () => kids(child(S.tree, 'events'), 'event');
+// The island a workflow element is in, through any enabling group between them.
+function islandOf(found) {
+  for (let group = found.group; group; group = (flow().find(f => f.node === group) || {}).group) {
+    if (group.tag === 'island') return group;
+  }
+  return null;
+}
 const islandKey = (island) => island.attrs.name || `#${islands().findIndex(f => f.node === island) + 1}`;
 const findState = id => states().find(f => f.node.attrs.id === id);
 const findAction = name => actions().find(f => f.node.attrs.name === name);
@@ -100,6 +107,7 @@ function redo() { if (S.redo.length) { S.undo.push(snapshot()); restore(S.redo.p
 let checkTimer = null, checkSeq = 0;
 function scheduleCheck() {
   clearTimeout(checkTimer);
+  checkSeq += 1;  // a check still in flight describes an older tree: its answer is dropped
   setStatus('checking…');
   checkTimer = setTimeout(runCheck, 300);
 }
@@ -135,6 +143,7 @@ async function api(path, body) {
     return null;
   }
   const answer = await response.json().catch(() => ({error: `answer ${response.status}`}));
+  if (response.status === 409 && answer.conflict) return answer;
   if (!response.ok) { setStatus(answer.error || `error ${response.status}`, true); return null; }
   return answer;
 }
@@ -395,13 +404,14 @@ function dropped(node) {
   if (!found) return;
   const p = node.position();
   const others = cy.nodes('.state').not(node);
+  const home = islandOf(found);
   const target = islands().find(({node: island}) => {
     const box_ = cy.getElementById(`island:${islandKey(island)}`);
-    if (!box_.length || found.group === island) return false;
+    if (!box_.length || home === island) return false;
     const bb = box_.boundingBox();
     return p.x > bb.x1 && p.x < bb.x2 && p.y > bb.y1 && p.y < bb.y2;
   });
-  const current = found.group && found.group.tag === 'island' ? cy.getElementById(`island:${islandKey(found.group)}`) : null;
+  const current = home ? cy.getElementById(`island:${islandKey(home)}`) : null;
   edit(() => {
     found.node.attrs.x = String(Math.round(p.x)); found.node.attrs.y = String(Math.round(p.y));
     others.forEach(n => {  // the diagram as drawn (spread out, perhaps) becomes the layout
@@ -460,6 +470,7 @@ function rows(parent, tags, columns, {order = null, fresh = null, title = null} 
         {title: col.label}));
       else if (col.check) cells.push(h('label', {}, h('input', {type: 'checkbox', 'data-attr': col.attr, checked: item.attrs[col.attr] === 'true',
         onchange: e => edit(() => { if (e.target.checked) item.attrs[col.attr] = 'true'; else delete item.attrs[col.attr]; })}), col.label));
+      else if (col.rename) cells.push(nameInput(item, col.rename));
       else cells.push(attrInput(item, col.attr, {placeholder: col.label, class: col.class || ''}));
     }
     cells.push(h('button', {class: 'small', title: 'remove', onclick: () => edit(() => remove(parent, item))}, '×'));
@@ -511,6 +522,29 @@ function workflowForm() {
     h('p', {class: 'hint'}, 'Select a state, an action (an arrow), an island or an event box to edit it. ',
       'New action: click it, then the state it starts from and the state it leads to.')];
 }
+// Every use of a name, so that renaming a predicate, function or type keeps the model saying the same.
+const USES = {
+  predicate: [['fact', 'predicate'], ['add', 'predicate'], ['delete', 'predicate'], ['enabling', 'predicate'],
+    ['while-loop', 'until']],
+  function: [['increase', 'function'], ['decrease', 'function'], ['assign', 'function'], ['value', 'function'],
+    ['for-loop', 'counter'], ['for-loop', 'bound']],
+  type: [['type', 'parent'], ['param', 'type'], ['object', 'type']],
+};
+function renameUses(kind, old, value) {
+  const walk = node => {
+    for (const [tag, attr] of USES[kind]) if (node.tag === tag && node.attrs[attr] === old) node.attrs[attr] = value;
+    node.children.forEach(walk);
+  };
+  walk(S.tree);
+}
+function nameInput(node, kind) {
+  return h('input', {type: 'text', value: node.attrs.name || '', 'data-attr': 'name', placeholder: 'name', onchange: e => edit(() => {
+    const value = e.target.value.trim(), old = node.attrs.name;
+    if (!value) return;
+    node.attrs.name = value;
+    if (old) renameUses(kind, old, value);
+  })});
+}
 function renameState(node, value) {
   const old = node.attrs.id;
   if (!value || value === old) return;
@@ -525,7 +559,7 @@ function renameState(node, value) {
 function stateForm(node) {
   const found = findState(node.attrs.id);
   const islandOptions = ['', ...islands().map(i => islandKey(i.node))];
-  const current = found.group && found.group.tag === 'island' ? islandKey(found.group) : '';
+  const current = islandOf(found) ? islandKey(islandOf(found)) : '';
   const loop = loops().find(l => l.node.attrs.state === node.attrs.id);
   return [h('h3', {}, 'State'),
     field('id', h('input', {type: 'text', value: node.attrs.id, 'data-attr': 'id',
@@ -533,6 +567,7 @@ function stateForm(node) {
     field('label', attrInput(node, 'label', {class: 'wide'})),
     field('island', h('select', {'data-attr': 'island', onchange: e => edit(() => {
       const target = islands().find(i => islandKey(i.node) === e.target.value);
+      if ((target ? target.node : null) === islandOf(found)) return;
       moveInto(found, target ? target.node : child(S.tree, 'workflow'));
     })}, ...islandOptions.map(o => h('option', {value: o, selected: o === current}, o || '— (nominal flow)')))),
     h('h4', {}, 'facts that hold in this state'),
@@ -562,6 +597,8 @@ function actionForm(node) {
     field('name', h('input', {type: 'text', value: node.attrs.name, 'data-attr': 'name', onchange: e => edit(() => {
       const value = e.target.value.trim(); if (!value) return;
       for (const {node: l} of loops()) { for (const a of ['last', 'exit']) if (l.attrs[a] === node.attrs.name) l.attrs[a] = value; }
+      const catalogue = S.catalogues.high_to_low && S.catalogues.high_to_low.actions;
+      if (catalogue && catalogue[node.attrs.name]) { catalogue[value] = catalogue[node.attrs.name]; delete catalogue[node.attrs.name]; }
       node.attrs.name = value; S.selected = `action:${value}`;
     })})),
     field('from', attrSelect(node, 'from', ids)),
@@ -645,13 +682,13 @@ function renderTypes() {
     t.attrs.name, childrenOf(t.attrs.name).length ? branch(t.attrs.name) : null)));
   tree.append(branch(''));
   panel.replaceChildren(h('h3', {}, 'Types'), tree, h('h4', {}, 'edit'),
-    rows(types, ['type'], [{attr: 'name', label: 'name'}, {attr: 'parent', options: () => ['', ...typeNames()], label: 'parent'}]));
+    rows(types, ['type'], [{attr: 'name', label: 'name', rename: 'type'}, {attr: 'parent', options: () => ['', ...typeNames()], label: 'parent'}]));
 }
 function signatureCards(sectionTag, tag, kinds) {
   const parent = ghost(S.tree, sectionTag, ROOT_ORDER);
   const f = flags();
   const cards = kids(parent, tag).map(p => h('div', {class: `card${flagClass(f, `${tag}:${p.attrs.name}`)}`, 'data-key': `${tag}:${p.attrs.name}`},
-    h('div', {class: 'row'}, attrInput(p, 'name', {placeholder: 'name'}),
+    h('div', {class: 'row'}, nameInput(p, tag),
       ...kinds.map(k => h('label', {}, h('input', {type: 'radio', name: `${tag}-${p.attrs.name}`, value: k, 'data-kind': k,
         checked: p.attrs.kind === k, onchange: () => edit(() => { p.attrs.kind = k; })}), k)),
       h('label', {}, h('input', {type: 'checkbox', 'data-attr': 'persistent', checked: p.attrs.persistent === 'true',
@@ -854,8 +891,8 @@ function newState() {
 function connect(fromId, toId) {
   const name = uniqueName('action', allActionNames());
   edit(() => {
-    const from = findState(fromId);
-    (from.group && from.group.tag === 'island' ? from.group : section('workflow')).children.push(el('action', {name, from: fromId, to: toId}));
+    const from = findState(fromId);  // an action goes where the state it leaves is (island, enabling group)
+    from.parent.children.push(el('action', {name, from: fromId, to: toId}));
   });
   S.connectFrom = null;
   select(`action:${name}`);
@@ -890,6 +927,8 @@ function deleteSelected() {
     if (!node) return;
     const owner = (n) => [S.tree, ...flow().map(f => f.node), ...events()].find(p => p.children.includes(n)) || section('workflow');
     if (kind === 'state') {
+      const workflow = section('workflow');
+      if (workflow.attrs.start === node.attrs.id) delete workflow.attrs.start;
       for (const {node: a, parent} of actions()) if (a.attrs.from === node.attrs.id || a.attrs.to === node.attrs.id) remove(parent, a);
       for (const {node: l, parent} of loops()) if (l.attrs.state === node.attrs.id) remove(parent, l);
     }
@@ -911,9 +950,17 @@ async function save() {
     fileName = prompt('File name for the new use case (saved in the folder pelea edit was started in):', `${S.tree.attrs.name || 'use-case'}.xml`);
     if (!fileName) return;
   }
-  const answer = await api('/api/save', {tree: S.tree, catalogues: S.catalogues, file_name: fileName});
+  const sent = snapshot();  // what is saved: an edit made while the answer comes stays unsaved
+  let answer = await api('/api/save', {tree: S.tree, catalogues: S.catalogues, file_name: fileName});
+  if (answer && answer.conflict) {
+    if (!confirm(`${answer.error}\n\nOK: save anyway. Cancel: keep the file; reload the page to see it.`)) {
+      setStatus(answer.error, true);
+      return;
+    }
+    answer = await api('/api/save', {tree: JSON.parse(sent).tree, catalogues: S.catalogues, file_name: fileName, force: true});
+  }
   if (!answer) return;
-  S.file = answer.file; S.analysis = answer.analysis; S.saved = snapshot();
+  S.file = answer.file; S.analysis = answer.analysis; S.saved = sent;
   render();
   summarize();
   setStatus(`saved ${answer.saved.join(', ')} in ${answer.folder}` + (S.analysis.messages.some(m => m.severity === 'error') ? ' (with errors: see Checks)' : ''));
@@ -984,7 +1031,8 @@ function paintLive() {
     if (v.state) {
       cy.getElementById(`state:${v.state}`).addClass('live-state');
       const found = findState(v.state);
-      if (found && found.group && found.group.tag === 'island') cy.getElementById(`island:${islandKey(found.group)}`).addClass('live-island');
+      const island = found ? islandOf(found) : null;
+      if (island) cy.getElementById(`island:${islandKey(island)}`).addClass('live-island');
     }
     if (v.event) cy.getElementById(`event:${v.event.split(' ')[0]}`).addClass('live-event');
   });
