@@ -174,3 +174,21 @@ def test_a_finished_run_replayed_to_its_middle_shows_that_moment(editor, tmp_pat
     spans = etree.parse(str(picture)).getroot().findall(".//{http://www.w3.org/2000/svg}rect[@class='span succeeded']")
     dispatches = {r["message"]["body"]["dispatch_id"] for r in trace if r["topic"] == "/pelea/action_dispatch"}
     assert len(spans) == len(dispatches)
+
+
+def test_stop_ends_the_session_like_ctrl_c_and_leaves_nothing_running(editor, tmp_path):
+    page = editor()
+    page.panel("run-panel")
+    page.css("#run-settings").send_keys("sim_robot.command_duration=2")
+    page.css("#run-start").click()
+    page.wait_for(lambda d: page.js("return S.live.view && S.live.view.running"))
+    run = json.loads((tmp_path / "runs" / "current-run.json").read_text())
+    pids = [run["pid"], *run["nodes"].values()]
+    page.css("#run-stop").click()
+    page.wait_for(lambda d: "stopped the session" in page.css("#status").text)
+    assert not (tmp_path / "runs" / "current-run.json").exists()
+    log = (tmp_path / "runs" / "editor-run.log").read_text()
+    assert "interrupted: stopping every node" in log
+    for pid in pids:
+        assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text().lower()
+    assert page.js("return S.live.view.outcome") is None  # stopped, not reached: the page does not say goal

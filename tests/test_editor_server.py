@@ -236,3 +236,21 @@ def test_a_linked_model_is_saved_where_the_link_points(tmp_path):
     assert client.post("/api/save", json={"tree": tree}).status_code == 200
     assert 'name="renamed"' in target.read_text() and (tmp_path / "project" / "model.xml").is_symlink()
     assert sorted(p.name for p in (tmp_path / "shared").iterdir()) == ["use-case.xml"]
+
+
+def test_the_live_socket_needs_the_token_and_the_page_origin(tmp_path):
+    from starlette.websockets import WebSocketDisconnect
+
+    client, state = _open(tmp_path)
+    cookie = f"pelea-editor-token-80={state.token}"  # the test client's websockets go to host "testserver"
+    with client.websocket_connect("/ws", headers={"origin": "http://testserver", "cookie": cookie}) as socket:
+        assert socket.receive_json() == {"kind": "attached", "session": None, "records": []}
+    for headers in ({"origin": "http://evil.example", "cookie": cookie}, {"cookie": cookie},
+                    {"origin": "http://testserver", "cookie": "pelea-editor-token-80=guess"},
+                    {"origin": "http://testserver"}):
+        with pytest.raises(WebSocketDisconnect):
+            with client.websocket_connect("/ws", headers=headers) as socket:
+                socket.receive_json()
+    stranger = TestClient(client.app, base_url="http://127.0.0.1")
+    assert client.post("/api/run/inject", json={"event": "patient-left", "args": ["p1"]}).status_code == 400
+    assert stranger.post("/api/run/stop", json={}).status_code == 403

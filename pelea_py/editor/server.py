@@ -128,8 +128,9 @@ class TokenGate:
     @staticmethod
     def cookie(scope: Scope) -> str:
         """One cookie per port: browsers share cookies across ports, and two editors may be open."""
-        server = scope.get("server") or ("", 0)
-        return f"{COOKIE}-{server[1]}"
+        host = dict(scope.get("headers") or []).get(b"host", b"").decode("latin-1")
+        port = host.rpartition(":")[2] if ":" in host else "80"
+        return f"{COOKIE}-{port if port.isdigit() else '80'}"
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] == "websocket":
@@ -305,7 +306,7 @@ def create_app(state: EditorState) -> Starlette:
         await socket.accept()
         loop = asyncio.get_running_loop()
         queue: asyncio.Queue = asyncio.Queue()
-        link = None
+        link: Any = queue  # anything that is no link: the first turn always tells the page what is attached
 
         def listener(record: dict) -> None:
             loop.call_soon_threadsafe(queue.put_nowait, record)
@@ -321,7 +322,7 @@ def create_app(state: EditorState) -> Starlette:
         try:
             while not closed.done():
                 if state.control.link is not link:
-                    if link is not None:
+                    if link is not queue and link is not None:
                         link.unsubscribe(listener)
                     link = state.control.link
                     backlog = link.subscribe(listener) if link else []
@@ -336,7 +337,7 @@ def create_app(state: EditorState) -> Starlette:
             pass
         finally:
             closed.cancel()
-            if link is not None:
+            if link is not queue and link is not None:
                 link.unsubscribe(listener)
 
     routes = [
