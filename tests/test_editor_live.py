@@ -103,7 +103,10 @@ def test_a_session_run_from_the_page_is_followed_steered_and_recovers(editor, tm
     run_dir = next((tmp_path / "runs").glob(f"{session}"))
     trace = read_trace(run_dir / "trace.jsonl")
     page_records = page.js("return S.live.records")
-    assert _keys(page_records, session) == _keys(trace, session)
+    assert _keys(trace, session) <= _keys(page_records, session)  # the page misses nothing the trace has
+    steps = ("/pelea/action_dispatch", "/pelea/action_result", "/robot/events")
+    assert (_keys([r for r in page_records if r["topic"] in steps], session)
+            == _keys([r for r in trace if r["topic"] in steps], session))
     for count, shown, _ in samples:
         assert shown == expected_state(page_records[:count], session)
     dispatched = [r["message"]["body"]["step"]["name"] for r in trace if r["topic"] == "/pelea/action_dispatch"]

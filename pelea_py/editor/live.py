@@ -80,7 +80,7 @@ class SessionLink:
         rclpy.init(context=self.context, domain_id=int(run["domain_id"]), signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("pelea_editor", context=self.context, start_parameter_services=False,
                                       enable_rosout=False)
-        self._subscriptions = [self.node.create_subscription(String, topic, self._receiver(topic), qos_for(topic))
+        self._subscriptions = [self.node.create_subscription(String, topic, self._receiver(topic), _reading(qos_for(topic)))
                                for topic in TOPICS]
         self.events = self.node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -158,6 +158,15 @@ class SessionLink:
             self.node.destroy_node()
         finally:
             self.context.try_shutdown()
+
+
+def _reading(qos):
+    """The writer's QoS with a deep reader queue: two states published back to back are both seen
+    (a depth-1 reader keeps only the newer one; matching does not depend on the depth)."""
+    from rclpy.qos import QoSProfile
+
+    return QoSProfile(reliability=qos.reliability, durability=qos.durability, history=qos.history,
+                      depth=max(qos.depth, 100))
 
 
 class RunControl:

@@ -860,7 +860,7 @@ function render(fit = false) {
   document.getElementById('pddl-view').hidden = !pddl;
   if (pddl) renderPddl(); else { cy.resize(); drawCanvas(fit); }
   renderInspector(); renderTypes(); renderPredicates(); renderFunctions(); renderProblems(); renderCatalogue();
-  renderMessages(); renderPlan(); renderRun();
+  renderMessages(); renderPlan(); renderRun(); renderEventButtons();
   const problem = document.getElementById('problem');
   const chosen = problem.value;
   problem.replaceChildren(...kids(child(S.tree, 'problems'), 'problem').map(p => h('option', {selected: p.attrs.name === chosen}, p.attrs.name)));
@@ -1043,7 +1043,10 @@ function liveChanged() {
   S.live.view = sessionView(records);
   if (S.live.view.outcome && !ended && !S.live.replay) refreshRuns();  // the finished run can be replayed now
   paintLive();
-  renderTabs();
+  const sensed = S.live.view.event ? S.live.view.event.split(' ')[0] : null;  // the tabs stay, only marked
+  for (const tab of document.querySelectorAll('#canvas-tabs button')) {
+    tab.classList.toggle('live-event', tab.dataset.tab === `event:${sensed}`);
+  }
   renderRun();
   scheduleTimeline();
 }
@@ -1093,6 +1096,14 @@ function renderRun() {
       (v && v.replan ? `\nlast replan: ${v.replan}` : '') + (v && v.failed ? `\nfailed: ${v.failed}` : '');
     status.className = v && v.outcome ? (v.outcome === 'goal-reached' ? 'goal' : 'failed') : 'live';
   }
+  const planBox = document.getElementById('run-plan');
+  if (!v || !v.plan.length) { planBox.replaceChildren(h('p', {class: 'hint'}, 'no plan yet')); return; }
+  planBox.replaceChildren(...v.plan.map((step, i) => h('div', {class: `plan-step${v.doneSteps.has(i) ? ' done' : ''}${v.running === step.name && v.runningIndex === i ? ' running' : ''}`},
+    `${i + 1}. (${[step.name, ...(step.args || [])].join(' ')})`)));
+}
+// The event buttons change with the model, not with each message: a button pressed while the
+// session talks stays the same button, with the objects chosen for it.
+function renderEventButtons() {
   const eventsBox = document.getElementById('run-events');
   eventsBox.replaceChildren(...events().map(e => {
     const selects = kids(e, 'param').map(p => h('select', {'data-param': p.attrs.name},
@@ -1100,10 +1111,6 @@ function renderRun() {
     return h('div', {class: 'event-row row'}, h('button', {'data-inject': e.attrs.name, onclick: () => inject(e.attrs.name, selects)},
       `⚡ ${e.attrs.name}`), ...selects);
   }));
-  const planBox = document.getElementById('run-plan');
-  if (!v || !v.plan.length) { planBox.replaceChildren(h('p', {class: 'hint'}, 'no plan yet')); return; }
-  planBox.replaceChildren(...v.plan.map((step, i) => h('div', {class: `plan-step${v.doneSteps.has(i) ? ' done' : ''}${v.running === step.name && v.runningIndex === i ? ' running' : ''}`},
-    `${i + 1}. (${[step.name, ...(step.args || [])].join(' ')})`)));
 }
 async function inject(name, selects) {
   const answer = await api('/api/run/inject', {event: name, args: selects.map(s => s.value)});
