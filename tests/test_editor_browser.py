@@ -473,3 +473,27 @@ def test_delete_removes_the_selected_action_and_undo_brings_it_back(editor):
     page.settle()
     assert page.js("return cy.getElementById('action:greet-patient').length") == 1
     page.wait_for(lambda d: page.css("#message-count").text == "0")
+
+
+def _readable_bad_models() -> list[str]:
+    from tests.test_bad_models import BAD, EXPECTED
+
+    unreadable = {"empty", "truncated", "unclosed-element", "not-a-model"}  # pelea edit refuses these in one line
+    return sorted(name for name in EXPECTED if name not in unreadable and (BAD / f"{name}.xml").exists())
+
+
+@pytest.mark.parametrize("name", _readable_bad_models())
+def test_every_bad_model_opens_and_shows_its_message(editor, tmp_path, name):
+    from tests.test_bad_models import BAD, EXPECTED
+
+    shutil.copy(BAD / f"{name}.xml", tmp_path / f"{name}.xml")
+    page = editor(model=f"{name}.xml", scenario=None)
+    line, text = EXPECTED[name]
+    messages = page.js("return S.analysis.messages.map(m => m.text)")
+    assert f"{name}.xml:{line}: {text}" in messages
+    errors = [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE"]
+    assert errors == [], errors
+    page.panel("messages")
+    page.css("#messages .message").click()  # goes to the element, whatever it is
+    page.settle()
+    assert [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE"] == []

@@ -254,3 +254,16 @@ def test_the_live_socket_needs_the_token_and_the_page_origin(tmp_path):
     stranger = TestClient(client.app, base_url="http://127.0.0.1")
     assert client.post("/api/run/inject", json={"event": "patient-left", "args": ["p1"]}).status_code == 400
     assert stranger.post("/api/run/stop", json={}).status_code == 403
+
+
+@pytest.mark.parametrize("name", ["empty", "truncated", "not-a-model"])
+def test_a_file_that_is_no_model_is_refused_in_one_line(name):
+    import subprocess
+    import sys
+
+    from tests.test_bad_models import BAD
+
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "edit", str(BAD / f"{name}.xml"), "--no-browser"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and "Traceback" not in done.stderr and done.stderr.count("\n") == 1
+    assert f"{name}.xml:" in done.stderr

@@ -76,7 +76,11 @@ class EditorState:
         if not model.exists():
             return state
         state.document = ModelDocument.parse(_read(model, MAX_MODEL), model.name)
-        name = state.document.tree.getroot().get("name", "")
+        root = state.document.tree.getroot()
+        if root.tag != "use-case":
+            raise EditError(f"{model}:{root.sourceline or 1}: <{root.tag}> is not a use-case model: the root element "
+                            'must be <use-case name=... format="1">')
+        name = root.get("name", "")
         found = find_catalogues(model, name, None, {})  # a shipped scenario's own pair is read, never written
         for key, path in (("high_to_low", found.high_to_low), ("low_to_high", found.low_to_high)):
             if path is not None:
