@@ -17,22 +17,56 @@ EDITABLE = frozenset({"high_to_low.yaml", "low_to_high.yaml"})
 
 
 def write_outputs(outdir: Path, files: dict[str, str]) -> list[str]:
-    """Write ``files`` into ``outdir``; return the names actually written."""
+    """Write ``files`` into ``outdir``; return the names actually written.
+
+    A new folder appears whole; an existing one is swapped for the new one in two
+    renames (your edited catalogues carried over), so a reader never sees half of
+    each. The staging folder is made on the output's own file system — inside the
+    output when that is a mount point of its own — and one left by a killed run is
+    removed the next time.
+    """
     outdir = outdir.resolve()
     outdir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{outdir.name}-", dir=outdir.parent))
+    _remove_leftovers(outdir)
+    if outdir.is_dir() and os.path.ismount(outdir):
+        return _write_in_place(outdir, files)
+    staging = Path(tempfile.mkdtemp(prefix=f".{outdir.name}-staging-", dir=outdir.parent))
     try:
+        kept = [n for n in files if n in EDITABLE and (outdir / n).exists()]
         for name, text in files.items():
-            (staging / name).write_text(text, encoding="utf-8")
+            if name not in kept:
+                (staging / name).write_text(text, encoding="utf-8")
         if not outdir.exists():
             os.replace(staging, outdir)
             return sorted(files)
+        for name in os.listdir(outdir):  # what the folder had besides (and the kept catalogues) stays
+            if not (staging / name).exists():
+                os.replace(outdir / name, staging / name)
+        old = outdir.with_name(f".{outdir.name}-staging-old")
+        os.replace(outdir, old)
+        os.replace(staging, outdir)
+        shutil.rmtree(old, ignore_errors=True)
+        return sorted(n for n in files if n not in kept)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def _write_in_place(outdir: Path, files: dict[str, str]) -> list[str]:
+    """A mount point cannot be renamed: each file is replaced atomically from inside it."""
+    staging = Path(tempfile.mkdtemp(prefix=".staging-", dir=outdir))
+    try:
         written = []
-        for name in files:
+        for name, text in files.items():
             if name in EDITABLE and (outdir / name).exists():
                 continue
+            (staging / name).write_text(text, encoding="utf-8")
             os.replace(staging / name, outdir / name)
             written.append(name)
         return sorted(written)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def _remove_leftovers(outdir: Path) -> None:
+    for leftover in outdir.parent.glob(f".{outdir.name}-staging-*"):
+        shutil.rmtree(leftover, ignore_errors=True)

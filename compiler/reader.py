@@ -14,6 +14,7 @@ from pathlib import Path
 from lxml import etree
 
 from compiler.errors import ModelError, SourceRef
+from compiler.inputs import InputError, read_regular
 from compiler.model import (
     Action,
     CorrectiveAction,
@@ -54,9 +55,9 @@ def read_model(path: str | Path) -> UseCase:
 
 def _parse_xml(file: str) -> etree._Element:
     try:
-        data = Path(file).read_bytes()
-    except OSError as exc:
-        raise ModelError(SourceRef(file, 1), f"cannot read the model: {exc.strerror}") from None
+        data = read_regular(file, "model")
+    except InputError as error:
+        raise ModelError(SourceRef(file, 1), str(error).removeprefix(f"{file}: ")) from None
     parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False)
     try:
         return etree.fromstring(data, parser)

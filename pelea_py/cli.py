@@ -41,6 +41,8 @@ def _warn(warnings: list[str]) -> None:
 def _compile(args: argparse.Namespace) -> int:
     from pelea_py.preflight import Catalogues, PreflightError, check_model, find_catalogues, model_path
 
+    if not args.output.strip():
+        return _fail("pelea compile: -o needs a folder name (it is not written into the current folder)")
     try:
         model = model_path(args.model)
         catalogues = Catalogues()

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import yaml
 
+from compiler.inputs import InputError, read_regular
 from compiler.output import write_outputs
 from pelea_py.catalogue import CatalogueError, check_catalogues
 from pelea_py.memory import write_atomically
@@ -92,7 +93,7 @@ class RunConfig:
 
 def new_run_dir(runs_root: Path, name: str) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    run_dir = runs_root / f"{stamp}-{name}-{os.getpid()}"
+    run_dir = runs_root / f"{stamp}-{name[:60]}-{os.getpid()}"  # a long use-case name still makes a folder name
     (run_dir / "logs").mkdir(parents=True)
     return run_dir
 
@@ -132,6 +133,11 @@ def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalo
     """
     from pelea_py.pddl_input import load_task  # unified-planning: only for a PDDL pair, to check it
 
+    for path, what in ((domain, "PDDL domain"), (problem, "PDDL problem")):
+        try:
+            read_regular(path, what)
+        except InputError as error:
+            raise LaunchError(str(error)) from None
     task = load_task(domain, problem)
     info = UseCaseInfo.of_task(pddl_domain_name(domain), task)
     try:
