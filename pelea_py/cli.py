@@ -152,16 +152,16 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _current_run(args: argparse.Namespace) -> dict | None:
-    path = _runs_root(args) / "current-run.json"
-    if not path.is_file():
-        return None
-    return json.loads(path.read_text())
+    """The live run (a stale or corrupt current-run.json is no run)."""
+    from pelea_py.runs import current_run
+
+    return current_run(_runs_root(args))
 
 
 def _ros_context(run: dict):
     from pelea_py.ros import ros_environment
 
-    os.environ.update(ros_environment(int(run["domain_id"])))
+    os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log"))
     import rclpy
 
     rclpy.init()

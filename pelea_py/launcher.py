@@ -29,6 +29,7 @@ from pelea_py.memory import write_atomically
 from pelea_py.preflight import Catalogues, CheckedModel, check_scenario, object_types, pddl_domain_name
 from pelea_py.processes import become_subreaper, children_of, stop_children
 from pelea_py.ros import ros_environment
+from pelea_py.runs import prune_runs
 from pelea_py.usecase import UseCaseInfo
 
 #: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
@@ -95,6 +96,7 @@ def new_run_dir(runs_root: Path, name: str) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     run_dir = runs_root / f"{stamp}-{name[:60]}-{os.getpid()}"  # a long use-case name still makes a folder name
     (run_dir / "logs").mkdir(parents=True)
+    prune_runs(runs_root, spare=run_dir)
     return run_dir
 
 
@@ -172,7 +174,7 @@ class Launcher:
         self.max_restarts = max_restarts
         self.restarts: dict[str, int] = {}
         self.domain_id = domain_id
-        self.env = ros_environment(domain_id)
+        self.env = ros_environment(domain_id, log_dir=config.run_dir / "ros-log")
         # A planner killed mid-call leaves its temporary folder behind: keep them in the run folder.
         self.tmp = config.run_dir / "tmp"
         self.env["TMPDIR"] = str(self.tmp)

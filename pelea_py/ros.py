@@ -15,6 +15,7 @@ import traceback
 import uuid
 from collections.abc import Callable
 from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import rclpy
@@ -62,9 +63,12 @@ def qos_for(topic: str) -> QoSProfile:
     return REDELIVERED if topic in REDELIVERED_TOPICS else RELIABLE_QUEUE
 
 
-def ros_environment(domain_id: int, base: dict[str, str] | None = None) -> dict[str, str]:
-    """The environment every pelea process runs in: localhost discovery, a private domain."""
+def ros_environment(domain_id: int, base: dict[str, str] | None = None, log_dir: Path | None = None) -> dict[str, str]:
+    """The environment every pelea process runs in: localhost discovery, a private domain, and ROS's
+    own log files in the run folder (``log_dir``), never in ``~/.ros/log``."""
     env = dict(os.environ if base is None else base)  # keeps LD_LIBRARY_PATH, or rclpy fails to import
+    if log_dir is not None:
+        env["ROS_LOG_DIR"] = str(log_dir)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(resources.files("pelea_py") / "fastdds_profile.xml"))

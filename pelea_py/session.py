@@ -34,7 +34,7 @@ def run_session(
     echo: Callable[[str], None] = print,
 ) -> int:
     domain_id = choose_domain_id()
-    os.environ.update(ros_environment(domain_id))  # before rclpy reads it
+    os.environ.update(ros_environment(domain_id, log_dir=config.run_dir / "ros-log"))  # before rclpy reads it
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions

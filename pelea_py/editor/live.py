@@ -24,24 +24,13 @@ from pathlib import Path
 from typing import Any
 
 from pelea_py.editor.story import read_trace
+from pelea_py.runs import current_run
 
 Listener = Callable[[dict[str, Any]], None]
 
 
 class LiveError(Exception):
     """Something the Run panel cannot do now; the message is for the page."""
-
-
-def current_run(runs_root: Path) -> dict[str, Any] | None:
-    """The running session of a runs folder, or None (no file, a stale one, a corrupt one)."""
-    path = runs_root / "current-run.json"
-    try:
-        run = json.loads(path.read_text())
-        pid = int(run["pid"])
-        os.kill(pid, 0)
-    except (OSError, ValueError, KeyError, TypeError):
-        return None
-    return run if isinstance(run, dict) else None
 
 
 def _key(record: dict[str, Any]) -> str:
@@ -64,7 +53,7 @@ class SessionLink:
         trace = Path(run["run_dir"]) / "trace.jsonl"
         for record in read_trace(trace) if trace.is_file() else []:
             self._add(record)
-        os.environ.update(ros_environment(int(run["domain_id"])))  # read by the middleware at init
+        os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log"))
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import uvicorn
 
-from pelea_py.editor.live import LiveError, RunControl, current_run
+from pelea_py.editor.live import LiveError, RunControl
+from pelea_py.runs import current_run
 from pelea_py.editor.server import EditorState, create_app
 
 

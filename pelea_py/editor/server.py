@@ -36,7 +36,8 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 from compiler.output import write_outputs
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
 from pelea_py.editor.document import EditError, ModelDocument
-from pelea_py.editor.live import LiveError, RunControl, current_run
+from pelea_py.editor.live import LiveError, RunControl
+from pelea_py.runs import current_run
 from pelea_py.editor.story import read_trace, tell, timeline_svg
 from pelea_py.memory import write_atomically
 from pelea_py.preflight import find_catalogues
