@@ -19,8 +19,9 @@ from typing import Any
 from pelea_py.state import GroundAtom, WorldState
 
 SCHEMA_VERSION = 1
-#: Larger payloads are refused before parsing: no plan or state of ours comes near it.
-MAX_BYTES = 4 * 1024 * 1024
+#: Larger payloads are refused before parsing, in one short log line: the largest message of a
+#: session (a state or plan of an IPC problem of size 12) is a few tens of kilobytes.
+MAX_BYTES = 512 * 1024
 
 
 class MessageError(ValueError):

@@ -18,8 +18,12 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from pelea_py.injection import Injector
-from pelea_py.messages import TOPICS, RobotEvent, encode
+from pelea_py.messages import MAX_BYTES, TOPICS, RobotEvent, encode
 from pelea_py.ros import qos_for
+
+
+#: The trace of one run stops growing here (a flood of garbage for hours would fill the disk).
+TRACE_CAP = 256 * 1024 * 1024
 
 
 class Observer(Node):
@@ -28,6 +32,7 @@ class Observer(Node):
         super().__init__("pelea_observer")
         self.session = session
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
+        self.trace_bytes, self.trace_full = 0, False
         self.echo = echo
         self.started = time.monotonic()
         self.outcome: dict | None = None
@@ -48,11 +53,15 @@ class Observer(Node):
 
     def _receiver(self, topic: str):
         def receive(message: String) -> None:
+            record = {"t": round(time.time(), 6), "topic": topic}
+            if len(message.data) > MAX_BYTES:  # traced by its size only: never repeated in full
+                record["oversized"] = len(message.data)
+                self._write(record)
+                return
             try:
                 envelope = json.loads(message.data)
             except (json.JSONDecodeError, RecursionError):
                 envelope = None
-            record = {"t": round(time.time(), 6), "topic": topic}
             if isinstance(envelope, dict):
                 record["message"] = envelope
             else:
@@ -76,7 +85,16 @@ class Observer(Node):
         self.say(f"NODE {node} {cause}: restarted ({count})")
 
     def _write(self, record: dict) -> None:
-        self.trace.write(json.dumps(record) + "\n")
+        line = json.dumps(record) + "\n"
+        if self.trace_bytes + len(line) > TRACE_CAP:  # a flood must not fill the disk: say so once, then count
+            if not self.trace_full:
+                self.trace_full = True
+                self.trace.write(json.dumps({"t": record["t"], "topic": "observer", "trace_full": TRACE_CAP}) + "\n")
+                self.trace.flush()
+                self.say(f"the trace reached {TRACE_CAP // (1024 * 1024)} MB: later messages are not traced")
+            return
+        self.trace_bytes += len(line)
+        self.trace.write(line)
         self.trace.flush()
 
     def say(self, text: str) -> None:

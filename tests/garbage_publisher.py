@@ -26,8 +26,9 @@ def garbage(topic: str, session: str) -> list[str]:
         json.dumps({"v": 99, "type": kind, "session": session, "seq": 1, "body": {}}),
         wrong_types,
         json.dumps([1, 2, 3]),
-        "x" * (2 * 1024 * 1024),  # huge, under the size limit: parsed and refused
+        "x" * (2 * 1024 * 1024),  # huge, over the size limit: refused unread
         "{" * 200000,  # deep nesting
+        json.dumps({"v": 1, "type": kind, "session": session, "seq": 2, "body": {"pad": "y" * (1024 * 1024)}}),  # big
         encode(ActionDispatch("999:0", 999, 0, Step("fly-to-the-moon", ["nao"])), "another-session", 1),
     ]
 

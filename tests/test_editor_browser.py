@@ -66,6 +66,8 @@ class Editor:
             url = found.group(1) if found else None
         assert url, "pelea edit printed no URL"
         self.url = url
+        driver.get("about:blank")  # the previous test's page stops asking its (stopped) server
+        driver.get_log("browser")
         driver.get(url)
         self.wait_for(lambda d: d.execute_script("return document.body.dataset.ready === 'true'"))
         self.settle()
@@ -491,9 +493,10 @@ def test_every_bad_model_opens_and_shows_its_message(editor, tmp_path, name):
     line, text = EXPECTED[name]
     messages = page.js("return S.analysis.messages.map(m => m.text)")
     assert f"{name}.xml:{line}: {text}" in messages
-    errors = [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE"]
+    origin = page.url.split("/?")[0]
+    errors = [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE" and origin in e["message"]]
     assert errors == [], errors
     page.panel("messages")
     page.css("#messages .message").click()  # goes to the element, whatever it is
     page.settle()
-    assert [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE"] == []
+    assert [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE" and origin in e["message"]] == []

@@ -32,3 +32,8 @@ def test_garbage_on_every_topic_is_dropped_and_the_session_reaches_its_goal(sess
     refused = [f for f in session.bodies("/robot/feedback") if f["step"]["name"] == "fly-to-the-moon"]
     assert refused and {f["status"] for f in refused} == {"failed"}
     assert any(r.get("malformed") for r in session.records())  # and the trace kept what it saw
+    # a message over the size limit is one short line in a log and its size in the trace, never its payload
+    assert any(r.get("oversized", 0) > 1024 * 1024 for r in session.records())
+    for node, text in logs.items():
+        assert max(map(len, text.splitlines())) < 4000, node
+    assert max(map(len, session.trace_path().read_text().splitlines())) < 600 * 1024

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from pelea_py.editor.story import read_trace
+from pelea_py.messages import MAX_BYTES
 from pelea_py.runs import current_run
 
 Listener = Callable[[dict[str, Any]], None]
@@ -34,7 +35,9 @@ class LiveError(Exception):
 
 
 def _key(record: dict[str, Any]) -> str:
-    return json.dumps([record.get("topic"), record.get("message")], sort_keys=True)
+    """A message is the same seen twice (trace and node); garbage is told apart by its time."""
+    message = record.get("message")
+    return json.dumps([record.get("topic"), message if message is not None else record.get("t")], sort_keys=True)
 
 
 class SessionLink:
@@ -88,11 +91,15 @@ class SessionLink:
 
     def _receiver(self, topic: str):
         def receive(message) -> None:
+            record: dict[str, Any] = {"t": round(time.time(), 6), "topic": topic}
+            if len(message.data) > MAX_BYTES:  # shown by its size only, as the trace keeps it
+                record["oversized"] = len(message.data)
+                self._add(record)
+                return
             try:
                 envelope = json.loads(message.data)
             except (ValueError, RecursionError):
                 envelope = None
-            record: dict[str, Any] = {"t": round(time.time(), 6), "topic": topic}
             if isinstance(envelope, dict):
                 record["message"] = envelope
             else:
