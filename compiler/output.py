@@ -31,6 +31,7 @@ def write_outputs(outdir: Path, files: dict[str, str]) -> list[str]:
     if outdir.is_dir() and os.path.ismount(outdir):
         return _write_in_place(outdir, files)
     staging = Path(tempfile.mkdtemp(prefix=f".{outdir.name}-staging-", dir=outdir.parent))
+    os.chmod(staging, outdir.stat().st_mode & 0o7777 if outdir.is_dir() else 0o777 & ~_umask())  # not mkdtemp's 0700
     try:
         kept = [n for n in files if n in EDITABLE and (outdir / n).exists()]
         for name, text in files.items():
@@ -65,6 +66,17 @@ def _write_in_place(outdir: Path, files: dict[str, str]) -> list[str]:
         return sorted(written)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def _umask() -> int:
+    """The process's umask, read without setting it (os.umask would change it for every thread)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    return 0o022
 
 
 def _remove_leftovers(outdir: Path) -> None:

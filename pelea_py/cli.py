@@ -295,7 +295,7 @@ def _draw(args: argparse.Namespace) -> int:
 
 def _report(args: argparse.Namespace) -> int:
     """A finished (or running) session as a self-contained page or a timeline picture."""
-    from pelea_py.editor.server import write_atomically_bytes
+    from pelea_py.memory import write_atomically
     from pelea_py.editor.story import read_trace, report_html, tell, timeline_svg
 
     run_dir, output = Path(args.run_dir), Path(args.output)
@@ -310,7 +310,7 @@ def _report(args: argparse.Namespace) -> int:
     text = report_html(run_dir, story) if output.suffix.lower() == ".html" else timeline_svg(story)
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
-        write_atomically_bytes(output, text.encode())
+        write_atomically(output, text)
     except OSError as error:
         return _fail(f"{output}: cannot write the report: {error.strerror}")
     outcome = story.outcome[1] if story.outcome else "no outcome"

@@ -41,11 +41,20 @@ class NodeMemory:
             write_atomically(self.path, json.dumps(data, separators=(",", ":")))
 
 
-def write_atomically(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that a reader (or a restart) sees the old file or the new one."""
+def write_atomically(path: Path, content: str | bytes) -> None:
+    """Write ``content`` to ``path`` so that a reader (or a restart) sees the old file or the new one.
+
+    A file that exists keeps its permissions; a failed write leaves no staging file behind.
+    """
     staging = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    staging.write_text(text, encoding="utf-8")
-    os.replace(staging, path)
+    try:
+        staging.write_bytes(content.encode("utf-8") if isinstance(content, str) else content)
+        if path.exists():
+            os.chmod(staging, path.stat().st_mode & 0o7777)
+        os.replace(staging, path)
+    except OSError:
+        staging.unlink(missing_ok=True)
+        raise
 
 
 class UnreadableMemory(Exception):

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.output import write_outputs
+from compiler.output import _umask, write_outputs
 from pelea_py.launcher import new_run_dir
 
 
@@ -56,3 +56,4 @@ def test_an_existing_output_folder_is_replaced_whole(tmp_path):
     assert {p.name: p.read_text() for p in out.iterdir()} == {
         "domain.pddl": "new", "problem.pddl": "p", "high_to_low.yaml": "edited by hand", "notes.txt": "mine"}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+    assert out.stat().st_mode & 0o777 == 0o777 & ~_umask()  # the usual permissions, not a temp folder's 0700

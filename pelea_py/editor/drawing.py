@@ -407,7 +407,7 @@ def draw_file(model: Path, output: Path, only: str | None = None) -> Path:
 
 
 def _write(path: Path, data: bytes) -> None:
-    from pelea_py.editor.server import write_atomically_bytes
+    from pelea_py.memory import write_atomically
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomically_bytes(path, data)
+    write_atomically(path, data)

@@ -393,7 +393,7 @@ def _save(state: EditorState, body: dict[str, Any]) -> dict[str, Any]:
     state.file_name = file_name
     saved = [file_name]
     data = document.to_bytes()
-    write_atomically_bytes(state.folder / file_name, data)
+    write_atomically(state.folder / file_name, data)
     for key, text in changed.items():
         write_atomically(state.folder / CATALOGUE_FILES[key], text)
         state.catalogue_files[key] = (state.folder / CATALOGUE_FILES[key]).resolve()
@@ -437,27 +437,6 @@ def _plan(state: EditorState, body: dict[str, Any]) -> dict[str, Any]:
     if problem_file not in files:
         raise BadRequest(f"no problem '{problem}' in the model (problems: {', '.join(analysis.problems)})")
     return _solve(files["domain.pddl"], files[problem_file])
-
-
-def write_atomically_bytes(path: Path, data: bytes) -> None:
-    """Write the model so that a crash leaves the old file or the new one, never half of one.
-
-    The file keeps its permissions (a new one gets the usual ones, not the staging file's 0600).
-    """
-    if path.exists():
-        mode = path.stat().st_mode & 0o7777
-    else:
-        umask = os.umask(0)
-        os.umask(umask)
-        mode = 0o666 & ~umask
-    with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", delete=False) as staging:
-        staging.write(data)
-    try:
-        os.chmod(staging.name, mode)
-        Path(staging.name).replace(path)
-    except OSError:
-        Path(staging.name).unlink(missing_ok=True)
-        raise
 
 
 def _compiled_files(document: ModelDocument, file_name: str, target: str) -> dict[str, str]:
