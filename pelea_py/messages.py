@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import json
+import time
 import types
 import typing
 from dataclasses import MISSING, asdict, dataclass, field, fields, is_dataclass
@@ -200,6 +201,26 @@ class Envelope:
     session: str
     seq: int
     body: Any
+
+
+def trace_record(topic: str, text: str) -> dict[str, Any]:
+    """One message as a trace keeps it: parsed if it is JSON, cut if it is not, only its size if too big.
+
+    A trace never raises on what it hears and never repeats a huge payload.
+    """
+    record: dict[str, Any] = {"t": round(time.time(), 6), "topic": topic}
+    if len(text) > MAX_BYTES:
+        record["oversized"] = len(text)
+        return record
+    try:
+        envelope = json.loads(text)
+    except (ValueError, RecursionError):
+        envelope = None
+    if isinstance(envelope, dict):
+        record["message"] = envelope
+    else:
+        record["malformed"] = text[:500]
+    return record
 
 
 def decode(text: str, expected: type) -> Envelope:

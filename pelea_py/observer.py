@@ -18,7 +18,7 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from pelea_py.injection import Injector
-from pelea_py.messages import MAX_BYTES, TOPICS, RobotEvent, encode
+from pelea_py.messages import TOPICS, RobotEvent, encode, trace_record
 from pelea_py.ros import qos_for
 
 
@@ -53,20 +53,9 @@ class Observer(Node):
 
     def _receiver(self, topic: str):
         def receive(message: String) -> None:
-            record = {"t": round(time.time(), 6), "topic": topic}
-            if len(message.data) > MAX_BYTES:  # traced by its size only: never repeated in full
-                record["oversized"] = len(message.data)
-                self._write(record)
-                return
-            try:
-                envelope = json.loads(message.data)
-            except (json.JSONDecodeError, RecursionError):
-                envelope = None
-            if isinstance(envelope, dict):
-                record["message"] = envelope
-            else:
-                record["malformed"] = message.data[:500]
+            record = trace_record(topic, message.data)
             self._write(record)
+            envelope = record.get("message")
             ours = isinstance(envelope, dict) and envelope.get("session") == self.session
             body = envelope.get("body") if ours else None  # another run on this domain: traced, not shown
             if isinstance(body, dict):

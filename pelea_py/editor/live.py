@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from pelea_py.editor.story import read_trace
-from pelea_py.messages import MAX_BYTES
+from pelea_py.messages import trace_record
 from pelea_py.runs import current_run
 
 Listener = Callable[[dict[str, Any]], None]
@@ -91,20 +91,7 @@ class SessionLink:
 
     def _receiver(self, topic: str):
         def receive(message) -> None:
-            record: dict[str, Any] = {"t": round(time.time(), 6), "topic": topic}
-            if len(message.data) > MAX_BYTES:  # shown by its size only, as the trace keeps it
-                record["oversized"] = len(message.data)
-                self._add(record)
-                return
-            try:
-                envelope = json.loads(message.data)
-            except (ValueError, RecursionError):
-                envelope = None
-            if isinstance(envelope, dict):
-                record["message"] = envelope
-            else:
-                record["malformed"] = message.data[:500]
-            self._add(record)
+            self._add(trace_record(topic, message.data))  # as the run's trace keeps it
 
         return receive
 
