@@ -15,9 +15,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from pelea_py.auth import read_secret
 from pelea_py.launcher import Launcher, model_config
-from pelea_py.messages import TOPICS, RobotEvent, decode, encode
-from pelea_py.ros import qos_for, ros_environment
+from pelea_py.messages import RobotEvent, SessionWire
+from pelea_py.ros import qos_for, reader_qos, ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
 POSES = 12
@@ -40,14 +41,19 @@ class _Probe:
         self.plans: list[str] = []
         self.finished: float | None = None
         self.on_dispatch = None
-        self.session = ""
+        self.wire: SessionWire | None = None  # the session's, once it is started
         self.events = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         for topic, handler in (("/pelea/action_dispatch", self._dispatch), ("/robot/command", self._command),
                                ("/pelea/plan", self._plan), ("/pelea/status", self._status)):
-            node.create_subscription(String, topic, self._decoder(topic, handler), qos_for(topic))
+            node.create_subscription(String, topic, self._decoder(topic, handler), reader_qos(topic))
 
     def _decoder(self, topic, handler):
-        return lambda message: handler(decode(message.data, TOPICS[topic]).body)
+        def receive(message) -> None:
+            envelope = self.wire.decode(topic, message.data) if self.wire else None
+            if envelope is not None and not envelope.again:
+                handler(envelope.body)
+
+        return receive
 
     def _dispatch(self, body) -> None:
         self.dispatches.append((time.perf_counter(), body.step.name))
@@ -66,7 +72,7 @@ class _Probe:
 
     def inject(self) -> float:
         started = time.perf_counter()
-        self.events.publish(self.String(data=encode(RobotEvent("patient-left", ["p1"]), self.session, 1)))
+        self.events.publish(self.String(data=self.wire.encode("/robot/events", RobotEvent("patient-left", ["p1"]))))
         return started
 
     def spin_until(self, condition, timeout: float) -> bool:
@@ -83,7 +89,7 @@ def _session(folder: Path, name: str, settings: dict, domain_id: int):
     config.settings = settings
     launcher = Launcher(config, domain_id)
     launcher.start()
-    return launcher, config.session
+    return launcher, SessionWire(config.session, read_secret(config.secret_file), "pelea_bench")
 
 
 def run(repetitions: int = 30, domain_id: int = 77, echo=print) -> dict:
@@ -110,7 +116,7 @@ def run(repetitions: int = 30, domain_id: int = 77, echo=print) -> dict:
 
 
 def _overhead(folder: Path, probe: _Probe, domain_id: int, echo) -> dict:
-    launcher, probe.session = _session(folder, "nominal", {"sim_robot": {"command_duration": 0.0}}, domain_id)
+    launcher, probe.wire = _session(folder, "nominal", {"sim_robot": {"command_duration": 0.0}}, domain_id)
     try:
         probe.spin_until(lambda: probe.finished is not None, 180)
     finally:
@@ -126,7 +132,7 @@ def _overhead(folder: Path, probe: _Probe, domain_id: int, echo) -> dict:
 
 def _reaction(folder: Path, probe: _Probe, domain_id: int, repetitions: int, echo) -> dict:
     settings = {"sim_robot": {"command_duration": 0.0}}
-    launcher, probe.session = _session(folder, "reaction", settings, domain_id)
+    launcher, probe.wire = _session(folder, "reaction", settings, domain_id)
     samples: list[float] = []
     injected: list[float] = []
 

@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 from bench.replan import summary
+from pelea_py.messages import told_once
 from pelea_py.usecase import UseCaseInfo
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,9 +47,8 @@ def _session(args: list[str], runs: Path, domain_id: int, timeout: float = 180.0
 
 def _ours(records: list[dict], topic: str) -> list[tuple[float, dict]]:
     session = next((r["message"].get("session") for r in records if r["topic"] == "/pelea/status"
-                    and "message" in r), None)
-    return [(r["t"], r["message"]["body"]) for r in records
-            if r["topic"] == topic and "message" in r and r["message"].get("session") == session]
+                    and "message" in r and "rejected" not in r), None)
+    return [(r["t"], r["message"]["body"]) for r in told_once(records, session or "") if r["topic"] == topic]
 
 
 def request_to_plan(records: list[dict]) -> list[tuple[float, str, int]]:

@@ -13,8 +13,6 @@ import sys
 import time
 from pathlib import Path
 
-import yaml
-
 from compiler import ModelError
 from compiler.output import write_outputs
 from compiler.pipeline import TARGETS
@@ -92,7 +90,7 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
     Each key is checked against the nodes' declared parameters and its value given their type.
     A catalogue set this way is returned apart, so that it is checked like any other.
     """
-    from pelea_py.parameters import coerce
+    from pelea_py.parameters import parse_setting
 
     settings: dict[str, dict] = {}
     catalogues: dict[str, Path] = {}
@@ -101,11 +99,7 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
         node, dot, name = key.partition(".")
         if not (sep and dot and node and name):
             raise ValueError(f"--set takes NODE.PARAMETER=VALUE, got '{pair}'")
-        try:
-            parsed = yaml.safe_load(value) if value else ""
-        except yaml.YAMLError:
-            parsed = value
-        parsed = coerce(node, name, parsed)
+        parsed = parse_setting(node, name, value)  # read as the parameter's declared type, not guessed
         if name == "catalogue":
             if parsed:  # an empty one: identity, as the parameter's default
                 catalogues["high_to_low" if node == "high_to_low" else "low_to_high"] = Path(parsed)
@@ -115,10 +109,10 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from pelea_py.injection import check_injections, parse_injections
     from pelea_py.launcher import LaunchError, pddl_config, scenario_config
     from pelea_py.pddl_input import PddlInputError
     from pelea_py.preflight import Catalogues, PreflightError, check_scenario, find_catalogues, object_types
-    from pelea_py.injection import check_injections, parse_injections
     from pelea_py.session import run_session
     from pelea_py.usecase import UseCaseInfo
 
@@ -158,6 +152,14 @@ def _current_run(args: argparse.Namespace) -> dict | None:
     return current_run(_runs_root(args))
 
 
+def _wire(run: dict, name: str):
+    """This CLI process's voice in the run: the run's secret read from its folder (owner-only)."""
+    from pelea_py.auth import SECRET_NAME, read_secret
+    from pelea_py.messages import SessionWire
+
+    return SessionWire(str(run["session"]), read_secret(Path(run["run_dir"]) / SECRET_NAME), name)
+
+
 def _ros_context(run: dict):
     from pelea_py.ros import ros_environment
 
@@ -181,9 +183,14 @@ def _inject(args: argparse.Namespace) -> int:
         return _fail(f"pelea inject: {error}; nothing published")
     from std_msgs.msg import String
 
-    from pelea_py.messages import RobotEvent, encode
+    from pelea_py.auth import SecretError
+    from pelea_py.messages import RobotEvent
     from pelea_py.ros import qos_for
 
+    try:
+        wire = _wire(run, "pelea_inject")
+    except SecretError as error:
+        return _fail(f"pelea inject: {error}; nothing published")
     rclpy = _ros_context(run)
     try:
         node = rclpy.create_node("pelea_inject")
@@ -191,8 +198,10 @@ def _inject(args: argparse.Namespace) -> int:
         if not _wait_for_robot(rclpy, node, publisher, "/robot/events", timeout=10.0):
             return _fail("pelea inject: the simulated robot (or the run's trace) is not listening on /robot/events; "
                          "nothing published")
-        publisher.publish(String(data=encode(RobotEvent(args.event, list(args.args)), run["session"], 1)))
-        publisher.wait_for_all_acked(rclpy.duration.Duration(seconds=2))
+        publisher.publish(String(data=wire.encode("/robot/events", RobotEvent(args.event, list(args.args)))))
+        if not publisher.wait_for_all_acked(rclpy.duration.Duration(seconds=10)):
+            return _fail(f"pelea inject: {args.event} was sent but not acknowledged by every listener within 10 s "
+                         "(a flood?); it may be lost")
         print(f"published {args.event} {' '.join(args.args)} to /robot/events")
         return 0
     finally:
@@ -223,22 +232,33 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
         return _fail("no running session found (start one with 'pelea run')")
     from std_msgs.msg import String
 
-    from pelea_py.messages import TOPICS
-    from pelea_py.ros import qos_for
+    from pelea_py.auth import SecretError
+    from pelea_py.messages import TOPICS, MessageError
+    from pelea_py.ros import reader_qos
 
     if topic not in TOPICS:
         return _fail(f"unknown topic '{topic}' (topics: {', '.join(TOPICS)})")
+    try:
+        wire = _wire(run, "pelea_echo")
+    except SecretError as error:
+        return _fail(str(error))
     rclpy = _ros_context(run)
     received: list[str] = []
     try:
         node = rclpy.create_node("pelea_echo")
-        node.create_subscription(String, topic, lambda m: received.append(m.data), qos_for(topic))
+        node.create_subscription(String, topic, lambda m: received.append(m.data), reader_qos(topic))
         deadline = time.monotonic() + timeout
         shown = 0
         while time.monotonic() < deadline and (count <= 0 or shown < count):
             rclpy.spin_once(node, timeout_sec=0.1)
             while received and (count <= 0 or shown < count):
-                show(received.pop(0))
+                text = received.pop(0)
+                try:
+                    wire.decode(topic, text)
+                except MessageError as error:  # a stranger's or a forged one: never shown as the session's
+                    print(f"# rejected ({error}): {text[:200]}", file=sys.stderr)
+                    continue
+                show(text)
                 shown += 1
         return 0 if shown else _fail(f"nothing on {topic} within {timeout:g} s")
     except KeyboardInterrupt:
@@ -272,6 +292,8 @@ def _edit(args: argparse.Namespace) -> int:
         model = model_path(args.model) if args.model else None
         runs_root = Path(args.runs_dir) if args.runs_dir else None
         return serve(model, args.port, open_browser=not args.no_browser, attach=args.attach, runs_root=runs_root)
+    except KeyboardInterrupt:  # Ctrl-C is how the editor stops (uvicorn re-raises it once it has shut down)
+        return 0
     except (EditError, PreflightError, ModelError, LiveError) as error:
         return _fail(str(error))
     except OSError as error:
@@ -295,8 +317,8 @@ def _draw(args: argparse.Namespace) -> int:
 
 def _report(args: argparse.Namespace) -> int:
     """A finished (or running) session as a self-contained page or a timeline picture."""
-    from pelea_py.memory import write_atomically
     from pelea_py.editor.story import read_trace, report_html, tell, timeline_svg
+    from pelea_py.memory import write_atomically
 
     run_dir, output = Path(args.run_dir), Path(args.output)
     if output.suffix.lower() not in (".html", ".svg"):

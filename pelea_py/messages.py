@@ -4,7 +4,9 @@ The PyPI ROS wheels cannot build custom interface packages, so payloads travel
 as JSON. Keeping all of them here, with one strict decoder, means a node never
 sees a malformed message: :func:`decode` raises :class:`MessageError` and the
 node logs and drops it. Every envelope carries the schema version, the session
-id and a per-publisher sequence number.
+id, its sender and the sender's sequence number, and ends with the MAC of the
+run's secret (:mod:`pelea_py.auth`); ``again`` marks a message sent once more
+because its reader may have missed it (the same content under a new number).
 """
 
 from __future__ import annotations
@@ -14,12 +16,14 @@ import json
 import time
 import types
 import typing
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import MISSING, asdict, dataclass, field, fields, is_dataclass
 from typing import Any
 
+from pelea_py.auth import AuthError, ReplayGuard, seal, sender_id, unseal
 from pelea_py.state import GroundAtom, WorldState
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 #: Larger payloads are refused before parsing, in one short log line: the largest message of a
 #: session (a state or plan of an IPC problem of size 12) is a few tens of kilobytes.
 MAX_BYTES = 512 * 1024
@@ -169,6 +173,16 @@ class RobotEvent:
     args: list[str]
 
 
+#: The plan, the status, the pending request and the action in flight are state, not events: a late
+#: or restarted reader gets the latest one (DDS keeps it with its writer).
+LATCHED_TOPICS = frozenset(
+    {"/pelea/plan", "/pelea/status", "/pelea/replan_request", "/pelea/action_dispatch", "/robot/command"}
+)
+#: Outcomes a restarted reader must not miss: the last few stay with their writer.
+REDELIVERED_TOPICS = frozenset({"/pelea/action_result", "/robot/feedback"})
+#: A message on any other topic is news: one sent before its reader started is a replay.
+REPLAY_GRACE = 2.0
+
 #: Topic name -> payload type. The architecture's wiring in one table (DESIGN.md §2).
 TOPICS: dict[str, type] = {
     "/pelea/replan_request": ReplanRequest,
@@ -185,27 +199,38 @@ TOPICS: dict[str, type] = {
 }
 
 
-def encode(payload: Any, session: str, seq: int) -> str:
-    envelope = {
+def encode(payload: Any, session: str, seq: int, *, sender: str, topic: str, secret: bytes,
+           again: bool = False) -> str:
+    """One sealed envelope: only a holder of the run's secret can make one that a node takes."""
+    envelope: dict[str, Any] = {
         "v": SCHEMA_VERSION,
         "type": type(payload).__name__,
         "session": session,
+        "sender": sender,
         "seq": seq,
-        "body": asdict(payload),
+        "sent": round(time.time(), 3),
     }
-    return json.dumps(envelope, separators=(",", ":"))
+    if again:
+        envelope["again"] = True
+    envelope["body"] = asdict(payload)
+    return seal(secret, topic, json.dumps(envelope, separators=(",", ":")))
 
 
 @dataclass(frozen=True)
 class Envelope:
     session: str
+    sender: str
     seq: int
     body: Any
+    again: bool = False
+    sent: float = 0.0  # the sender's wall clock
 
 
-def trace_record(topic: str, text: str) -> dict[str, Any]:
+def trace_record(topic: str, text: str, check: Callable[[str, str], Any] | None = None) -> dict[str, Any]:
     """One message as a trace keeps it: parsed if it is JSON, cut if it is not, only its size if too big.
 
+    ``check`` (the reader's own decoder) judges it: what it refuses is kept with ``rejected`` and
+    the reason, so nobody reading the trace takes a forged or replayed message for a real one.
     A trace never raises on what it hears and never repeats a huge payload.
     """
     record: dict[str, Any] = {"t": round(time.time(), 6), "topic": topic}
@@ -220,13 +245,49 @@ def trace_record(topic: str, text: str) -> dict[str, Any]:
         record["message"] = envelope
     else:
         record["malformed"] = text[:500]
+    if check is not None:
+        try:
+            check(topic, text)
+        except MessageError as error:
+            record["rejected"] = str(error)[:300]
     return record
 
 
-def decode(text: str, expected: type) -> Envelope:
-    """Parse and check one message; raise :class:`MessageError` saying what is wrong."""
+def is_real(record: dict[str, Any], session: str) -> bool:
+    """A trace record of this session's own traffic: not rejected, of the session."""
+    message = record.get("message")
+    return isinstance(message, dict) and "rejected" not in record and message.get("session") == session
+
+
+def told_once(records: Iterable[dict[str, Any]], session: str) -> Iterator[dict[str, Any]]:
+    """The session's real records, each message once: a copy sent ``again`` whose topic and body were
+    already told is left out (but kept when it is the only copy a reader got)."""
+    told: set[str] = set()
+    for record in records:
+        if not is_real(record, session):
+            continue
+        message = record["message"]
+        key = json.dumps([record.get("topic"), message.get("body")], sort_keys=True)
+        if message.get("again") and key in told:
+            continue
+        told.add(key)
+        yield record
+
+
+def decode(text: str, expected: type, *, topic: str | None = None, secret: bytes | None = None,
+           guard: ReplayGuard | None = None) -> Envelope:
+    """Parse and check one message; raise :class:`MessageError` saying what is wrong.
+
+    With ``secret`` the MAC is checked first (a stranger's message costs one hash, never a parse);
+    with ``guard`` a number already taken from its sender on this topic is refused.
+    """
     if len(text) > MAX_BYTES:
         raise MessageError(f"payload of {len(text)} bytes exceeds the {MAX_BYTES}-byte limit")
+    if secret is not None:
+        try:
+            text = unseal(secret, topic or "", text)
+        except AuthError as error:
+            raise MessageError(str(error)) from None
     try:
         envelope = json.loads(text)
     except (json.JSONDecodeError, RecursionError) as exc:
@@ -237,10 +298,67 @@ def decode(text: str, expected: type) -> Envelope:
         raise MessageError(f"schema version {envelope.get('v')!r}, this node speaks {SCHEMA_VERSION}")
     if envelope.get("type") != expected.__name__:
         raise MessageError(f"type {envelope.get('type')!r} where {expected.__name__} was expected")
-    session, seq = envelope.get("session"), envelope.get("seq")
-    if not isinstance(session, str) or not isinstance(seq, int) or isinstance(seq, bool):
-        raise MessageError("envelope needs a string 'session' and an integer 'seq'")
-    return Envelope(session, seq, _build(expected, envelope.get("body"), "body"))
+    session, sender, seq = envelope.get("session"), envelope.get("sender"), envelope.get("seq")
+    if not isinstance(session, str) or not isinstance(sender, str) or not isinstance(seq, int) or isinstance(seq, bool):
+        raise MessageError("envelope needs a string 'session' and 'sender' and an integer 'seq'")
+    sent = envelope.get("sent", 0.0)
+    if not isinstance(sent, (int, float)) or isinstance(sent, bool):
+        raise MessageError("envelope needs a number 'sent'")
+    body = _build(expected, envelope.get("body"), "body")
+    if guard is not None:
+        try:
+            guard.take(sender, topic or "", seq)
+        except AuthError as error:
+            raise MessageError(str(error)) from None
+    return Envelope(session, sender, seq, body, envelope.get("again") is True, float(sent))
+
+
+class SessionWire:
+    """How one process speaks and listens in one session: it seals what it sends and checks what it hears.
+
+    Every process of a run (nodes, the run's trace, ``pelea inject``/``status``/``echo``, the
+    editor) has one; they share the session id and the secret, each is its own sender.
+    """
+
+    def __init__(self, session: str, secret: bytes, name: str) -> None:
+        self.session = session
+        self.secret = secret
+        self.sender = sender_id(name)
+        self.guard = ReplayGuard()
+        self.started = time.time()
+        self._seq = 0
+
+    def encode(self, topic: str, payload: Any, again: bool = False) -> str:
+        self._seq += 1
+        return encode(payload, self.session, self._seq, sender=self.sender, topic=topic, secret=self.secret,
+                      again=again)
+
+    def decode(self, topic: str, text: str, expected: type | None = None) -> Envelope:
+        """The message if it is this run's, sealed, new and well formed; else :class:`MessageError`."""
+        envelope = decode(text, expected or TOPICS[topic], topic=topic, secret=self.secret, guard=self.guard)
+        if envelope.session != self.session:
+            raise MessageError(f"session '{envelope.session}' is not this run's '{self.session}'")
+        if topic not in LATCHED_TOPICS | REDELIVERED_TOPICS and envelope.sent < self.started - REPLAY_GRACE:
+            raise MessageError(f"replayed: sent {self.started - envelope.sent:.1f} s before this reader started")
+        return envelope
+
+    def check(self, topic: str, text: str) -> None:
+        """:meth:`decode` for a trace, which keeps every message and only marks what it refuses."""
+        self.decode(topic, text)
+
+
+def dispatch_id(plan_id: int, index: int) -> str:
+    """The id of step ``index`` of plan ``plan_id``: deterministic, so a re-sent authorization never
+    performs an action twice."""
+    return f"{plan_id}:{index}"
+
+
+def dispatch_parts(ident: str) -> tuple[int, int]:
+    """(plan id, step index) of a dispatch id; :class:`MessageError` if it is not one."""
+    plan, colon, index = ident.partition(":")
+    if not (colon and plan.isdigit() and index.isdigit()):
+        raise MessageError(f"'{ident}' is not a dispatch id (PLAN:STEP)")
+    return int(plan), int(index)
 
 
 def from_dict(kind: type, value: Any, where: str = "body") -> Any:
@@ -288,7 +406,7 @@ def _shape(kind: type) -> tuple[tuple[str, Any, bool], ...]:
     )
 
 
-def _build_dataclass(kind: type, value: Any, where: str) -> Any:
+def _build_dataclass(kind: Any, value: Any, where: str) -> Any:
     if not isinstance(value, dict):
         raise MessageError(f"{where}: expected an object for {kind.__name__}")
     shape = _shape(kind)

@@ -4,6 +4,11 @@ It listens to every topic as raw text (a malformed message is traced as such,
 never raised), prints what a person wants to follow — plans with engine and
 planning time, dispatches, results, events, replans and why, the outcome — and
 can inject an exogenous event when a given action starts, for demos and tests.
+
+It checks every message as the nodes do (:class:`pelea_py.messages.SessionWire`):
+what they would refuse — a stranger's, forged or replayed message — is traced
+with ``rejected`` and its reason and shown briefly on the timeline, never as
+part of the session.
 """
 
 from __future__ import annotations
@@ -18,19 +23,19 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from pelea_py.injection import Injector
-from pelea_py.messages import TOPICS, RobotEvent, encode, trace_record
-from pelea_py.ros import qos_for
-
+from pelea_py.messages import TOPICS, RobotEvent, SessionWire, is_real, trace_record
+from pelea_py.ros import Rejections, qos_for, reader_qos
 
 #: The trace of one run stops growing here (a flood of garbage for hours would fill the disk).
 TRACE_CAP = 256 * 1024 * 1024
 
 
 class Observer(Node):
-    def __init__(self, trace_path: Path, session: str, echo: Callable[[str], None] = print,
+    def __init__(self, trace_path: Path, session: str, secret: bytes, echo: Callable[[str], None] = print,
                  injector: Injector | None = None) -> None:
         super().__init__("pelea_observer")
         self.session = session
+        self.wire = SessionWire(session, secret, "pelea_observer")
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
         self.trace_bytes, self.trace_full = 0, False
         self.echo = echo
@@ -43,8 +48,9 @@ class Observer(Node):
         self.last_phase_message = ""
         self.replans_shown = 0
         self.shown: set[tuple] = set()
+        self.rejections = Rejections(self.say)  # "rejected a message on TOPIC: why", never shown as the session's
         self.subscriptions_by_topic = {
-            topic: self.create_subscription(String, topic, self._receiver(topic), qos_for(topic)) for topic in TOPICS
+            topic: self.create_subscription(String, topic, self._receiver(topic), reader_qos(topic)) for topic in TOPICS
         }
 
     def matched_everything(self) -> bool:
@@ -53,14 +59,13 @@ class Observer(Node):
 
     def _receiver(self, topic: str):
         def receive(message: String) -> None:
-            record = trace_record(topic, message.data)
+            record = trace_record(topic, message.data, self.wire.check)
             self._write(record)
-            envelope = record.get("message")
-            ours = isinstance(envelope, dict) and envelope.get("session") == self.session
-            body = envelope.get("body") if ours else None  # another run on this domain: traced, not shown
-            if isinstance(body, dict):
+            if "rejected" in record:
+                self.rejections.count(topic, record["rejected"])
+            elif is_real(record, self.session):
                 try:
-                    self.show(topic, body)
+                    self.show(topic, record["message"]["body"])
                 except (KeyError, TypeError, ValueError, AttributeError):
                     pass  # not ours to judge: the nodes reject it and the trace keeps it
 
@@ -142,7 +147,7 @@ class Observer(Node):
             self.publish_event(event)
 
     def publish_event(self, event: RobotEvent) -> None:
-        self.event_publisher.publish(String(data=encode(event, self.session, 1)))
+        self.event_publisher.publish(String(data=self.wire.encode("/robot/events", event)))
 
     def show_result(self, result: dict) -> None:
         mark = "ok" if result["status"] == "succeeded" else result["status"].upper()

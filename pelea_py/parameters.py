@@ -9,10 +9,11 @@ declares (ROS refuses an int for a double parameter).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 #: Parameters the launcher gives every node (not for ``--set``).
-COMMON: dict[str, Any] = {"domain": "", "problem": "", "usecase": "", "memory_dir": "", "session": ""}
+COMMON: dict[str, Any] = {"domain": "", "problem": "", "usecase": "", "memory_dir": "", "session": "", "secret_file": ""}
 
 NODE_PARAMETERS: dict[str, dict[str, Any]] = {
     "sim_robot": {
@@ -35,6 +36,7 @@ NODE_PARAMETERS: dict[str, dict[str, Any]] = {
         "startup_wait": 20.0,
         "wait_for_nodes": "decision_support,execution,high_to_low,low_to_high,sim_robot",
         "start_file": "",
+        "reannounce_period": 1.0,
     },
 }
 
@@ -49,15 +51,52 @@ def default(node: str, name: str) -> Any:
     return table[name] if name in table else COMMON[name]
 
 
-def coerce(node: str, name: str, value: Any) -> Any:
-    """``value`` as the type the node declares for the parameter; SettingError if it is not one."""
+def _declared(node: str, name: str) -> Any:
+    """The default of a parameter ``--set`` may change; SettingError naming what there is if none."""
     if node not in NODE_PARAMETERS:
         raise SettingError(f"--set names unknown node '{node}' (nodes: {', '.join(NODE_PARAMETERS)})")
     table = NODE_PARAMETERS[node]
     if name not in table:
         raise SettingError(f"--set {node}.{name}: {node} has no parameter '{name}' "
                            f"(parameters: {', '.join(table)}; see docs/catalogues.md#node-parameters)")
-    kind = type(table[name])
+    return table[name]
+
+
+_WANTED = {bool: "true or false", float: "a number", int: "a whole number", str: "a text"}
+_BOOLEANS = {"true": True, "yes": True, "on": True, "1": True, "false": False, "no": False, "off": False, "0": False}
+
+
+def parse_setting(node: str, name: str, text: str) -> Any:
+    """``--set NODE.NAME=TEXT``: the text read as the type the parameter's default has.
+
+    Read by the declared type, not guessed from the text: ``5`` and ``1e1`` for a
+    float parameter are 5.0 and 10.0 (ROS refuses an int for a double), ``010``
+    for an int is ten, and a text parameter gets exactly what was typed (``yes``,
+    ``1.50``, ``null``). SettingError, quoting the text as given, for anything else.
+    """
+    kind = type(_declared(node, name))
+    value = text.strip()
+    try:
+        if kind is str:
+            return text
+        if kind is bool:
+            return _BOOLEANS[value.lower()]
+        number = float(value)
+        if not math.isfinite(number):
+            raise ValueError(value)
+        if kind is float:
+            return number
+        if number.is_integer():
+            return int(number) if "." in value or "e" in value.lower() else int(value, 10)
+    except (KeyError, ValueError, OverflowError):
+        pass
+    raise SettingError(f"--set {node}.{name}={text}: {name} takes {_WANTED[kind]}")
+
+
+def coerce(node: str, name: str, value: Any) -> Any:
+    """``value`` (already typed, e.g. read from YAML) as the type the node declares for the
+    parameter; SettingError if it is not one. A command line's text goes to :func:`parse_setting`."""
+    kind = type(_declared(node, name))
     if kind is bool:
         if isinstance(value, bool):
             return value
@@ -69,5 +108,4 @@ def coerce(node: str, name: str, value: Any) -> Any:
             return value
     elif isinstance(value, (str, int, float)) and not isinstance(value, bool):
         return str(value)
-    wanted = {bool: "true or false", float: "a number", int: "a whole number", str: "a text"}[kind]
-    raise SettingError(f"--set {node}.{name}={value}: {name} takes {wanted}")
+    raise SettingError(f"--set {node}.{name}={value}: {name} takes {_WANTED[kind]}")

@@ -12,7 +12,6 @@ import contextlib
 import os
 import sys
 import traceback
-import uuid
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
@@ -26,8 +25,10 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import String
 
 from pelea_py import parameters
+from pelea_py.auth import read_secret
+from pelea_py.memory import NodeMemory
+from pelea_py.messages import LATCHED_TOPICS, REDELIVERED_TOPICS, TOPICS, MessageError, SessionWire
 from pelea_py.processes import stop_children
-from pelea_py.messages import TOPICS, MessageError, decode, encode
 
 #: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
 RELIABLE_QUEUE = QoSProfile(
@@ -43,9 +44,6 @@ LATCHED = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=1,
 )
-LATCHED_TOPICS = frozenset(
-    {"/pelea/plan", "/pelea/status", "/pelea/replan_request", "/pelea/action_dispatch", "/robot/command"}
-)
 #: Outcomes a restarted reader must not miss: the last few stay with their writer and reach it
 #: on restart (readers ignore a dispatch id they have already taken).
 REDELIVERED = QoSProfile(
@@ -54,13 +52,55 @@ REDELIVERED = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=10,
 )
-REDELIVERED_TOPICS = frozenset({"/pelea/action_result", "/robot/feedback"})
 
 
 def qos_for(topic: str) -> QoSProfile:
+    """The writer's QoS of a topic (what a late reader gets: the latest state, the last outcomes)."""
     if topic in LATCHED_TOPICS:
         return LATCHED
     return REDELIVERED if topic in REDELIVERED_TOPICS else RELIABLE_QUEUE
+
+
+def reader_qos(topic: str) -> QoSProfile:
+    """The writer's reliability and durability with a reader that keeps every sample until taken.
+
+    A KEEP_LAST reader drops its oldest sample when a burst overruns it — a stranger's flood
+    or two states back to back pushed real messages out before the node took them. A
+    reliable KEEP_ALL reader refuses a sample while it is full instead, and the writer sends
+    it again later: a flood slows the session down, never loses a real message.
+    """
+    writer = qos_for(topic)
+    return QoSProfile(reliability=writer.reliability, durability=writer.durability,
+                      history=HistoryPolicy.KEEP_ALL, depth=writer.depth)
+
+
+REPLAY_KEY = "replay_guard"
+
+
+class Rejections:
+    """Refused messages, counted per topic, logged briefly: a flood must not become a flood of log lines.
+
+    The first few of a topic are logged with their reason, then one line per thousand.
+    """
+
+    SHOWN = 5
+    EVERY = 1000
+
+    def __init__(self, log: Callable[[str], None]) -> None:
+        self.log = log
+        self.by_topic: dict[str, int] = {}
+
+    @property
+    def total(self) -> int:
+        return sum(self.by_topic.values())
+
+    def count(self, topic: str, reason: str) -> None:
+        number = self.by_topic.get(topic, 0) + 1
+        self.by_topic[topic] = number
+        if number <= self.SHOWN:
+            self.log(f"rejected a message on {topic}: {reason[:300]}")
+        elif number % self.EVERY == 0:
+            self.log(f"rejected {number} messages on {topic} so far (last: {reason[:200]})")
 
 
 def ros_environment(domain_id: int, base: dict[str, str] | None = None, log_dir: Path | None = None) -> dict[str, str]:
@@ -78,10 +118,12 @@ def ros_environment(domain_id: int, base: dict[str, str] | None = None, log_dir:
 
 
 class PeleaNode(Node):
-    """A node whose topics carry pelea payloads; bad input is logged and dropped.
+    """A node whose topics carry this run's sealed payloads; anything else is logged briefly and dropped.
 
-    Only messages of this run's session are taken: a stray or forged message,
-    even a well-formed one, cannot steer the session.
+    A message is taken only if it carries the run's session, is sealed with the run's secret
+    (:mod:`pelea_py.auth`, the file named by the ``secret_file`` parameter) and is newer than
+    the last one of its sender on its topic: a stranger's, forged or replayed message, even a
+    well-formed one, never reaches a handler.
     """
 
     def __init__(self, name: str) -> None:
@@ -92,10 +134,34 @@ class PeleaNode(Node):
             start_parameter_services=False,
             parameter_overrides=[Parameter("start_type_description_service", value=False)],
         )
-        self.session = self.declare_parameter("session", uuid.uuid4().hex[:8]).value
-        self._seq = 0
+        session = self.declare_parameter("session", "").value
+        secret_file = self.declare_parameter("secret_file", "").value
+        if not session or not secret_file:
+            raise ValueError("a pelea node needs the run's 'session' and 'secret_file' parameters (pelea run sets them)")
+        self.wire = SessionWire(session, read_secret(secret_file), name)
+        self.session = session
         self._publishers_by_topic: dict[str, Any] = {}
-        self.dropped = 0
+        self.rejections = Rejections(self.get_logger().warning)
+
+    @property
+    def dropped(self) -> int:
+        return self.rejections.total
+
+    def node_memory(self) -> NodeMemory:
+        """This node's memory (``memory_dir`` parameter); what it keeps includes the replay guard."""
+        self.memory = NodeMemory(self.param("memory_dir"), self.get_name())
+        return self.memory
+
+    def keep_memory(self, data: dict[str, Any]) -> None:
+        """Keep ``data`` with the numbers already taken from each sender: restarted, the node still
+        refuses a message it took before (a replay to a new reader)."""
+        self.memory.keep({**data, REPLAY_KEY: self.wire.guard.state()})
+
+    def recall_memory(self) -> dict[str, Any] | None:
+        data = self.memory.recall()
+        if data is not None:
+            self.wire.guard.restore(data.pop(REPLAY_KEY, {}))
+        return data
 
     def param(self, name: str) -> Any:
         """A parameter, with the default and type :mod:`pelea_py.parameters` declares for this node."""
@@ -108,29 +174,25 @@ class PeleaNode(Node):
             self._publishers_by_topic[topic] = self.create_publisher(String, topic, qos_for(topic))
         return self._publishers_by_topic[topic]
 
-    def send(self, topic: str, payload: Any) -> None:
-        self._seq += 1
-        self.publisher(topic).publish(String(data=encode(payload, self.session, self._seq)))
+    def send(self, topic: str, payload: Any, again: bool = False) -> None:
+        """Publish ``payload``; ``again``: once more, because a reader may have missed it."""
+        self.publisher(topic).publish(String(data=self.wire.encode(topic, payload, again)))
 
     def listen(self, topic: str, handler: Callable[[Any], None]) -> None:
         expected = TOPICS[topic]
 
         def receive(message: String) -> None:
             try:
-                envelope = decode(message.data, expected)
-                if envelope.session != self.session:
-                    raise MessageError(f"session '{envelope.session}' is not this run's '{self.session}'")
+                envelope = self.wire.decode(topic, message.data, expected)
             except MessageError as error:
-                self.dropped += 1
-                self.get_logger().warning(f"dropped a message on {topic}: {error}")
+                self.rejections.count(topic, str(error))
                 return
             try:
                 handler(envelope.body)
             except Exception:  # one bad message must never stop the node
-                self.dropped += 1
-                self.get_logger().error(f"rejected a message on {topic}:\n{traceback.format_exc()}")
+                self.rejections.count(topic, f"its handler failed:\n{traceback.format_exc(limit=4)}")
 
-        self.create_subscription(String, topic, receive, qos_for(topic))
+        self.create_subscription(String, topic, receive, reader_qos(topic))
 
 
 def spin(node: Node, period: float = 0.05) -> None:

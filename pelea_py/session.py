@@ -10,12 +10,13 @@ from __future__ import annotations
 import os
 import signal
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from pelea_py.auth import read_secret
+from pelea_py.injection import Injection, Injector
 from pelea_py.launcher import Launcher, RunConfig, choose_domain_id
 from pelea_py.ros import ros_environment
-from pelea_py.injection import Injection, Injector
 from pelea_py.usecase import UseCaseInfo
 
 EXIT_USAGE = 2
@@ -29,7 +30,7 @@ def run_session(
     config: RunConfig,
     runs_root: Path,
     timeout: float = 300.0,
-    injections: list[Injection] = (),
+    injections: Sequence[Injection] = (),
     max_restarts: int = 3,
     echo: Callable[[str], None] = print,
 ) -> int:
@@ -45,7 +46,8 @@ def run_session(
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     info = UseCaseInfo.load(config.usecase) if config.usecase else None
-    observer = Observer(config.run_dir / "trace.jsonl", config.session, echo, Injector(list(injections), info))
+    observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
+                        Injector(list(injections), info))
     executor = SingleThreadedExecutor()
     executor.add_node(observer)
     launcher = Launcher(config, domain_id, max_restarts)

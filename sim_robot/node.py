@@ -12,6 +12,11 @@ still working on is ignored. The true world, the completed commands and the
 scripted failures are kept in its node memory, so a killed robot comes back in
 the world it left and receives the command in flight again (the command topic
 is latched).
+
+It performs only what monitoring authorized: a command must name the dispatch
+the latest status authorizes, with that plan's step (defence in depth behind the
+messages' seals). A command that comes before its authorization waits for it; one
+that never matches is refused with a log line and never performed.
 """
 
 from __future__ import annotations
@@ -22,14 +27,18 @@ from collections import deque
 from dataclasses import asdict
 
 from pelea_py.catalogue import LowToHigh
-from pelea_py.memory import NodeMemory
 from pelea_py.messages import (
+    MessageError,
+    Plan,
     RobotCommand,
     RobotEvent,
     RobotFeedback,
     SensorReadings,
     StateSnapshot,
+    Status,
     Step,
+    dispatch_id,
+    dispatch_parts,
     from_dict,
     snapshot_of,
     state_of,
@@ -38,6 +47,17 @@ from pelea_py.pddl_input import load_task
 from pelea_py.ros import PeleaNode, run_node
 from pelea_py.state import WorldState
 from pelea_py.usecase import UnknownEventError, UseCaseInfo
+
+#: Commands waiting for their authorization at most (only the next one can be real).
+HELD = 8
+
+
+def _ahead(ident: str, authorized: str) -> bool:
+    """Whether dispatch ``ident`` comes after ``authorized`` (a later plan, or later in the same plan)."""
+    try:
+        return dispatch_parts(ident) > dispatch_parts(authorized)
+    except MessageError:
+        return False
 
 
 def _names(text: str) -> set[str]:
@@ -74,10 +94,15 @@ class SimRobot(PeleaNode):
         self.object_types = self.task.object_types()
         self.completed: dict[str, tuple[str, str]] = {}  # dispatch id -> (status, message)
         self.performed: list[tuple[str, Step]] = []  # (dispatch id, action): what the robot really did
-        self.memory = NodeMemory(self.param("memory_dir"), "sim_robot")
+        self.node_memory()
         self.recall()
         self.queue: deque[RobotCommand] = deque()
         self.busy_until: float | None = None
+        self.status: Status | None = None
+        self.plans: dict[int, Plan] = {}
+        self.held: dict[str, RobotCommand] = {}  # commands waiting for their authorization
+        self.listen("/pelea/plan", self.on_plan)
+        self.listen("/pelea/status", self.on_status)
         self.listen("/robot/command", self.on_command)
         self.publisher("/robot/sensors")
         self.publisher("/robot/feedback")
@@ -102,7 +127,7 @@ class SimRobot(PeleaNode):
         self.send("/robot/sensors", SensorReadings(self.readings()))
 
     def recall(self) -> None:
-        memory = self.memory.recall()
+        memory = self.recall_memory()
         if memory is None:
             return
         self.world = state_of(from_dict(StateSnapshot, memory["world"]))
@@ -114,7 +139,7 @@ class SimRobot(PeleaNode):
         self.get_logger().info(f"restarted: {len(self.performed)} action(s) already performed")
 
     def keep(self) -> None:
-        self.memory.keep({
+        self.keep_memory({
             "world": asdict(snapshot_of(self.world)),
             "completed": {ident: list(outcome) for ident, outcome in self.completed.items()},
             "performed": [{"dispatch_id": ident, "step": asdict(step)} for ident, step in self.performed],
@@ -132,8 +157,44 @@ class SimRobot(PeleaNode):
             return
         if any(queued.dispatch_id == command.dispatch_id for queued in self.queue):
             return
-        self.queue.append(command)
-        self.work()  # an instantaneous command completes now, not at the next tick
+        self.held[command.dispatch_id] = command
+        self.take_authorized()
+
+    def on_plan(self, plan: Plan) -> None:
+        self.plans.setdefault(plan.plan_id, plan)
+        self.take_authorized()
+
+    def on_status(self, status: Status) -> None:
+        self.status = status
+        self.take_authorized()
+
+    def authorized(self) -> tuple[str, Step] | None:
+        """The dispatch monitoring's latest status authorizes, with its step (None: none now)."""
+        status = self.status
+        plan = self.plans.get(status.plan_id) if status is not None and status.phase == "executing" else None
+        if plan is None or status is None or status.next_index >= len(plan.steps):  # no plan when no status
+            return None
+        return dispatch_id(plan.plan_id, status.next_index), plan.steps[status.next_index]
+
+    def take_authorized(self) -> None:
+        """Start the held command monitoring authorized; refuse those it never will.
+
+        One ahead of the latest status (its authorization still on its way) waits; one behind
+        it, or with another step than the plan's, is refused. So is one held when the session ends.
+        """
+        authorized = self.authorized()
+        finished = self.status is not None and self.status.phase == "finished"
+        for ident, command in list(self.held.items()):
+            if authorized is not None and ident == authorized[0] and command.step == authorized[1]:
+                del self.held[ident]
+                self.queue.append(command)
+                self.work()  # an instantaneous command completes now, not at the next tick
+            elif finished or (authorized is not None and not _ahead(ident, authorized[0])):
+                del self.held[ident]
+                self.rejections.count("/robot/command", f"{ident} {command.step.text()} is not the step monitoring "
+                                      "authorized: not performed")
+        while len(self.held) > HELD:
+            self.held.pop(next(iter(self.held)))
 
     def work(self) -> None:
         while self.queue:

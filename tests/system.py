@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from pelea_py.messages import TOPICS, MessageError, decode
+from pelea_py.messages import TOPICS, MessageError, decode, told_once
 
 _domains = itertools.count()
 
@@ -70,12 +70,16 @@ class Session:
         return [json.loads(line) for line in lines if line.strip()]
 
     def bodies(self, topic: str) -> list[dict]:
-        """The payloads this run's nodes exchanged on ``topic`` (strangers' and malformed ones left out)."""
+        """The payloads this run's nodes exchanged on ``topic``, each once (refused, malformed and repeated
+        messages left out)."""
         path = self.trace_path()
         session = path.parent.name if path else None
-        return [r["message"]["body"] for r in self.records()
-                if r["topic"] == topic and "message" in r and r["message"].get("session") == session
-                and _well_formed(topic, r["message"])]
+        return [r["message"]["body"] for r in told_once(self.records(), session or "")
+                if r["topic"] == topic and _well_formed(topic, r["message"])]
+
+    def rejected(self, topic: str | None = None) -> list[dict]:
+        """The trace's records of messages the run refused (a stranger's, forged or replayed)."""
+        return [r for r in self.records() if "rejected" in r and topic in (None, r["topic"])]
 
     def dispatched(self) -> list[str]:
         return [d["step"]["name"] for d in self.bodies("/pelea/action_dispatch")]

@@ -13,9 +13,13 @@ from pelea_py.messages import (
     FluentValue,
     MessageError,
     Plan,
+    SessionWire,
     StateSnapshot,
+    Status,
     Step,
     decode,
+    dispatch_id,
+    dispatch_parts,
     encode,
     snapshot_of,
     state_of,
@@ -23,19 +27,25 @@ from pelea_py.messages import (
 from pelea_py.state import WorldState
 
 PLAN = Plan(3, 3, "solved", [Step("greet-patient", ["nao", "p1"])], "enhsp-opt", 0.25, "initial plan")
+SECRET = bytes(range(32))
+
+
+def _sealed(payload, session: str = "s", seq: int = 1, topic: str = "/pelea/plan") -> str:
+    return encode(payload, session, seq, sender="test.1", topic=topic, secret=SECRET)
 
 
 def test_round_trip_keeps_every_field_and_the_envelope():
-    envelope = decode(encode(PLAN, "s1", 7), Plan)
+    envelope = decode(_sealed(PLAN, "s1", 7), Plan, topic="/pelea/plan", secret=SECRET)
     assert envelope.body == PLAN
-    assert (envelope.session, envelope.seq) == ("s1", 7)
+    assert (envelope.session, envelope.sender, envelope.seq, envelope.again) == ("s1", "test.1", 7, False)
 
 
 def test_optional_nested_payloads_round_trip():
-    result = ActionResult("3:0", 3, 0, Step("a", []), "succeeded", "", StateSnapshot([["at", "p1", "gym"]], [FluentValue(["c"], 2.0)]))
-    assert decode(encode(result, "s", 1), ActionResult).body == result
+    result = ActionResult("3:0", 3, 0, Step("a", []), "succeeded", "",
+                          StateSnapshot([["at", "p1", "gym"]], [FluentValue(["c"], 2.0)]))
+    assert decode(_sealed(result), ActionResult).body == result
     bare = ActionResult("3:0", 3, 0, Step("a", []), "failed")
-    assert decode(encode(bare, "s", 1), ActionResult).body.sensed is None
+    assert decode(_sealed(bare), ActionResult).body.sensed is None
 
 
 def test_world_state_converts_both_ways():
@@ -44,7 +54,7 @@ def test_world_state_converts_both_ways():
 
 
 def _envelope(**changes) -> str:
-    data = json.loads(encode(PLAN, "s", 1))
+    data = json.loads(_sealed(PLAN))
     data.update(changes)
     return json.dumps(data)
 
@@ -55,14 +65,14 @@ def _envelope(**changes) -> str:
         ("not json at all", "not JSON"),
         ('{"v": 1, "type": "Plan"', "not JSON"),
         ("[1, 2, 3]", "not a pelea envelope"),
-        (_envelope(v=2), "schema version 2"),
+        (_envelope(v=1), "schema version 1"),
         (_envelope(type="Status"), "type 'Status' where Plan was expected"),
         (_envelope(seq="seven"), "integer 'seq'"),
         (_envelope(body={"plan_id": "x"}), "body.plan_id: expected int, got str"),
-        (_envelope(body={**json.loads(encode(PLAN, "s", 1))["body"], "steps": "greet"}), "body.steps: expected a list"),
-        (_envelope(body={**json.loads(encode(PLAN, "s", 1))["body"], "extra": 1}), "unknown field(s) extra"),
+        (_envelope(body={**json.loads(_sealed(PLAN))["body"], "steps": "greet"}), "body.steps: expected a list"),
+        (_envelope(body={**json.loads(_sealed(PLAN))["body"], "extra": 1}), "unknown field(s) extra"),
         (_envelope(body={"plan_id": 1}), "missing field 'request_id'"),
-        (_envelope(body={**json.loads(encode(PLAN, "s", 1))["body"], "plan_id": True}), "expected int, got bool"),
+        (_envelope(body={**json.loads(_sealed(PLAN))["body"], "plan_id": True}), "expected int, got bool"),
         ("[" * 100000, "not JSON"),
     ],
 )
@@ -80,3 +90,45 @@ def test_huge_payloads_are_refused_before_parsing():
 def test_every_topic_has_a_payload_type():
     assert all(topic.startswith(("/pelea/", "/robot/")) for topic in TOPICS)
     assert TOPICS["/pelea/plan"] is Plan
+
+
+def _wires(session: str = "s") -> tuple[SessionWire, SessionWire]:
+    return SessionWire(session, SECRET, "monitoring"), SessionWire(session, SECRET, "execution")
+
+
+def test_a_sealed_message_is_taken_once_by_each_reader():
+    sender, reader = _wires()
+    text = sender.encode("/pelea/plan", PLAN)
+    assert reader.decode("/pelea/plan", text).body == PLAN
+    with pytest.raises(MessageError, match="replayed"):
+        reader.decode("/pelea/plan", text)
+    assert SessionWire("s", SECRET, "other").decode("/pelea/plan", text).body == PLAN  # another reader: new to it
+    assert reader.decode("/pelea/plan", sender.encode("/pelea/plan", PLAN, again=True)).again
+
+
+@pytest.mark.parametrize("forge", [
+    lambda text: text.replace('"enhsp-opt"', '"kairos"'),  # altered body
+    lambda text: text.replace('"seq":1', '"seq":2'),  # altered number
+    lambda text: text[: text.index(',"mac"')] + "}",  # no MAC
+    lambda text: encode(PLAN, "s", 1, sender="x", topic="/pelea/plan", secret=b"another secret"),  # other key
+])
+def test_forged_or_altered_messages_are_refused(forge):
+    sender, reader = _wires()
+    with pytest.raises(MessageError, match="not sealed"):
+        reader.decode("/pelea/plan", forge(sender.encode("/pelea/plan", PLAN)))
+
+
+def test_a_message_moved_to_another_topic_or_session_is_refused():
+    sender, reader = _wires()
+    status_text = sender.encode("/pelea/status", Status("executing", 1, 0, 0))
+    with pytest.raises(MessageError, match="not sealed"):
+        reader.decode("/pelea/plan", status_text.replace('"Status"', '"Plan"'))
+    with pytest.raises(MessageError, match="is not this run's"):
+        SessionWire("t", SECRET, "reader").decode("/pelea/status", status_text)
+
+
+def test_dispatch_ids_round_trip_and_refuse_garbage():
+    assert dispatch_parts(dispatch_id(12, 3)) == (12, 3)
+    for bad in ("12", "a:b", ":", "1:-2", ""):
+        with pytest.raises(MessageError):
+            dispatch_parts(bad)

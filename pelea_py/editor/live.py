@@ -44,15 +44,20 @@ class SessionLink:
     """The editor's node in one session: every record of its topics, and the event publisher."""
 
     def __init__(self, run: dict[str, Any]) -> None:
+        from pelea_py.auth import SECRET_NAME, SecretError, read_secret
+        from pelea_py.messages import SessionWire
         from pelea_py.ros import ros_environment
 
         self.run = run
         self.session = str(run["session"])
+        try:  # the editor speaks in the run as one of its processes, or not at all
+            self.wire = SessionWire(self.session, read_secret(Path(run["run_dir"]) / SECRET_NAME), "pelea_editor")
+        except SecretError as error:
+            raise LiveError(str(error)) from None
         self.records: list[dict[str, Any]] = []
         self._seen: set[str] = set()
         self._lock = threading.Lock()
         self.listeners: list[Listener] = []
-        self._sequence = 0
         trace = Path(run["run_dir"]) / "trace.jsonl"
         for record in read_trace(trace) if trace.is_file() else []:
             self._add(record)
@@ -63,7 +68,7 @@ class SessionLink:
         from std_msgs.msg import String
 
         from pelea_py.messages import TOPICS
-        from pelea_py.ros import qos_for
+        from pelea_py.ros import qos_for, reader_qos
 
         self._string = String
         from rclpy.signals import SignalHandlerOptions
@@ -72,7 +77,7 @@ class SessionLink:
         rclpy.init(context=self.context, domain_id=int(run["domain_id"]), signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("pelea_editor", context=self.context, start_parameter_services=False,
                                       enable_rosout=False)
-        self._subscriptions = [self.node.create_subscription(String, topic, self._receiver(topic), _reading(qos_for(topic)))
+        self._subscriptions = [self.node.create_subscription(String, topic, self._receiver(topic), reader_qos(topic))
                                for topic in TOPICS]
         self.events = self.node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -91,7 +96,7 @@ class SessionLink:
 
     def _receiver(self, topic: str):
         def receive(message) -> None:
-            self._add(trace_record(topic, message.data))  # as the run's trace keeps it
+            self._add(trace_record(topic, message.data, self.wire.check))  # as the run's trace keeps it
 
         return receive
 
@@ -119,7 +124,7 @@ class SessionLink:
 
     def inject(self, event: str, args: list[str]) -> str:
         """Publish an exogenous event as ``pelea inject`` does, after its checks."""
-        from pelea_py.messages import RobotEvent, encode
+        from pelea_py.messages import RobotEvent
         from pelea_py.usecase import UnknownEventError, UseCaseInfo
 
         info = UseCaseInfo.load(self.run["usecase"]) if self.run.get("usecase") else UseCaseInfo.plain("pddl")
@@ -129,8 +134,7 @@ class SessionLink:
             raise LiveError(f"{error}; nothing published") from None
         if self.events.get_subscription_count() < 1:
             raise LiveError("the simulated robot is not listening on /robot/events; nothing published")
-        self._sequence += 1
-        self.events.publish(self._string(data=encode(RobotEvent(event, list(args)), self.session, self._sequence)))
+        self.events.publish(self._string(data=self.wire.encode("/robot/events", RobotEvent(event, list(args)))))
         return f"published {' '.join([event, *args])} to /robot/events"
 
     def close(self) -> None:
@@ -141,15 +145,6 @@ class SessionLink:
             self.node.destroy_node()
         finally:
             self.context.try_shutdown()
-
-
-def _reading(qos):
-    """The writer's QoS with a deep reader queue: two states published back to back are both seen
-    (a depth-1 reader keeps only the newer one; matching does not depend on the depth)."""
-    from rclpy.qos import QoSProfile
-
-    return QoSProfile(reliability=qos.reliability, durability=qos.durability, history=qos.history,
-                      depth=max(qos.depth, 100))
 
 
 class RunControl:

@@ -16,6 +16,8 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
+from pelea_py.messages import is_real, told_once
+
 MAX_TRACE = 64 * 1024 * 1024  # bytes of trace read for a report or a replay
 BOOKKEEPING = ("restore-island-", "resume-nominal-flow")
 
@@ -44,7 +46,9 @@ class Story:
     replans: list[tuple[float, str]] = field(default_factory=list)  # (t, reason)
     plans: list[tuple[float, int, list[str], str]] = field(default_factory=list)  # (t, id, steps, engine)
     outcome: tuple[float, str, str] | None = None  # (t, outcome, message)
-    rejected: int = 0  # records that were not this session's or not readable
+    #: (t, topic, why) of every message the session's processes refused: a stranger's, forged,
+    #: replayed or unreadable one. Shown as such, never as part of the session.
+    rejected: list[tuple[float, str, str]] = field(default_factory=list)
 
     @property
     def end(self) -> float:
@@ -72,10 +76,10 @@ def read_trace(path: Path) -> list[dict[str, Any]]:
 
 
 def session_of(records: list[dict[str, Any]]) -> str | None:
-    """The run's own session: the one its monitoring's status messages carry."""
+    """The run's own session: the one its monitoring's status messages carry (a refused one says nothing)."""
     for record in records:
         message = record.get("message")
-        if isinstance(message, dict) and record.get("topic") == "/pelea/status":
+        if isinstance(message, dict) and record.get("topic") == "/pelea/status" and "rejected" not in record:
             return message.get("session")
     return None
 
@@ -86,17 +90,34 @@ def tell(records: list[dict[str, Any]], session: str | None = None) -> Story:
     story = Story()
     spans: dict[str, Span] = {}
     last_reason = ""
+    told = {id(record) for record in told_once(records, session or "")}
     for record in records:
-        message, t = record.get("message"), float(record["t"])
-        if not isinstance(message, dict) or message.get("session") != session or not isinstance(message.get("body"), dict):
-            story.rejected += record.get("topic") != "launcher"
+        message: Any = record.get("message")  # any JSON: one not a message of its topic is told as rejected below
+        t, topic = float(record["t"]), str(record.get("topic"))
+        if topic in ("launcher", "observer"):
             continue
+        if not is_real(record, session or ""):
+            story.rejected.append((t, topic, _why_rejected(record, session)))
+            continue
+        if id(record) not in told:
+            continue  # a message sent again for a reader that may have missed it: told once
         story.start = t if story.start is None else story.start
         try:
-            last_reason = _note(story, spans, record["topic"], message["body"], t, last_reason)
+            last_reason = _note(story, spans, topic, message["body"], t, last_reason)
         except (KeyError, TypeError, ValueError, AttributeError):
-            story.rejected += 1
+            story.rejected.append((t, topic, "not a message of its topic"))
     return story
+
+
+def _why_rejected(record: dict[str, Any], session: str | None) -> str:
+    if "rejected" in record:
+        return str(record["rejected"])
+    if "oversized" in record:
+        return f"{record['oversized']} bytes: over the size limit"
+    message = record.get("message")
+    if isinstance(message, dict):
+        return f"session '{message.get('session')}' is not this run's '{session}'"
+    return "not a pelea message"
 
 
 def _note(story: Story, spans: dict[str, Span], topic: str, body: dict, t: float, last_reason: str) -> str:
@@ -167,6 +188,12 @@ def timeline_svg(story: Story, width: int = 1100) -> str:
         out.append(f'<g class="replan"><line x1="{x(t):.1f}" y1="28" x2="{x(t):.1f}" y2="{height - 30}" '
                    f'stroke="#6a3fb5" stroke-dasharray="4 3"/><text x="{x(t) + 4:.1f}" y="32" fill="#6a3fb5">'
                    f'replan<title>{escape(reason)}</title></text></g>')
+    if story.rejected:
+        out.append(f'<text x="{left - 8}" y="{height - 30}" text-anchor="end" fill="#c62828">'
+                   f'rejected ({len(story.rejected)})</text>')
+    for t, topic, why in story.rejected[:2000]:  # a flood: the first ones tell it
+        out.append(f'<line class="rejected" x1="{x(t):.1f}" y1="{height - 40}" x2="{x(t):.1f}" y2="{height - 31}" '
+                   f'stroke="#c62828"><title>rejected on {escape(topic)}: {escape(why)}</title></line>')
     if story.outcome:
         t, outcome, message = story.outcome
         out.append(f'<g class="outcome"><text x="{min(x(t), width - 10):.1f}" y="{height - 2}" text-anchor="end" '
@@ -185,6 +212,11 @@ def report_html(run_dir: Path, story: Story) -> str:
     replans = "".join(f"<li>{t - (story.start or 0):.2f} s: {escape(r)}</li>" for t, r in story.replans) or "<li>none</li>"
     plans = "".join(f"<li>plan {pid} ({escape(engine)}): {len(steps)} steps<br><code>"
                     f"{escape(' · '.join(steps))}</code></li>" for _, pid, steps, engine in story.plans)
+    refused: dict[tuple[str, str], int] = {}
+    for _, topic, why in story.rejected:
+        refused[(topic, why)] = refused.get((topic, why), 0) + 1
+    rejected = "".join(f"<li>{count} on <code>{escape(topic)}</code>: {escape(why)}</li>"
+                       for (topic, why), count in sorted(refused.items(), key=lambda item: -item[1])[:50]) or "<li>none</li>"
     outcome = (f"{escape(story.outcome[1])}: {escape(story.outcome[2])}" if story.outcome
                else "no outcome in the trace (the run was stopped or is still going)")
     return f"""<!DOCTYPE html>
@@ -199,6 +231,7 @@ td,th{{padding:2px 10px;border-bottom:1px solid #e6e9ee;text-align:left}}code{{f
 <h2>Exogenous events</h2><ul>{events}</ul>
 <h2>Replans and why</h2><ul>{replans}</ul>
 <h2>Plans</h2><ul>{plans}</ul>
+<h2>Rejected messages (not the session's: a stranger's, forged, replayed or unreadable)</h2><ul>{rejected}</ul>
 <h2>Every step</h2>
 <table><tr><th>at</th><th>step</th><th>result</th><th>took</th></tr>{rows}</table>
 </body></html>

@@ -7,10 +7,15 @@ engine that served and the time it took.
 
 from __future__ import annotations
 
-from pelea_py.memory import NodeMemory
-from pelea_py.messages import Plan, ReplanRequest, Step, state_of
+from dataclasses import asdict
+
+from pelea_py.messages import Plan, ReplanRequest, Step, from_dict, state_of
+from pelea_py.planning import describe_error
 from pelea_py.replanner import Replanner
 from pelea_py.ros import PeleaNode, run_node
+
+#: Answered requests whose plans are kept, to be sent again when asked again.
+KEPT_PLANS = 16
 
 
 class DecisionSupport(PeleaNode):
@@ -21,19 +26,28 @@ class DecisionSupport(PeleaNode):
         engine = self.param("planner")
         self.replanner = Replanner(self.param("domain"), self.param("problem"), engine=engine,
                                    timeout=float(self.param("planner_timeout")))
-        self.memory = NodeMemory(self.param("memory_dir"), "decision_support")
-        self.answered = int((self.memory.recall() or {}).get("answered", 0))
+        self.node_memory()
+        memory = self.recall_memory() or {}
+        self.answered: dict[int, Plan] = {int(k): from_dict(Plan, v) for k, v in memory.get("answered", {}).items()}
         self.listen("/pelea/replan_request", self.on_request)
         self.publisher("/pelea/plan")
+        if self.answered:  # restarted: the latched plan died with the previous process; readers may need it
+            self.send("/pelea/plan", self.answered[max(self.answered)], again=True)
         self.get_logger().info(f"ready: planners {', '.join(self.replanner.engine_chain())}")
 
     def on_request(self, request: ReplanRequest) -> None:
-        if request.request_id <= self.answered:
-            return  # the latched request, seen again after a restart: its plan is out already
+        """Plan a request never answered; one already answered gets its plan again, never a new one.
+
+        Whatever its number: no id — however large — makes a later request wait, and an
+        old request asked again (a re-announcement, a restart) cannot change a plan.
+        """
+        if request.request_id in self.answered:  # asked again: the plan may have been lost on its way
+            self.send("/pelea/plan", self.answered[request.request_id], again=True)
+            return
         try:
             outcome = self.replanner.plan(state_of(request.state))
         except Exception as error:  # a planner crash is an outcome, not the end of the node
-            self.answer(request, "error", [], self.replanner.engine or "auto", 0.0, f"planner failed: {error}")
+            self.answer(request, "error", [], self.replanner.engine or "auto", 0.0, f"planner failed: {describe_error(error)}")
             return
         if outcome.steps is None:
             self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"no plan: {outcome.status}")
@@ -41,13 +55,16 @@ class DecisionSupport(PeleaNode):
         steps = [Step(name, list(args)) for name, args in outcome.steps]
         self.answer(request, "solved", steps, outcome.engine, outcome.seconds, request.reason)
 
-    def answer(self, request, status, steps, engine, seconds, message) -> None:
+    def answer(self, request: ReplanRequest, status: str, steps: list[Step], engine: str, seconds: float,
+               message: str) -> None:
         # One plan per request, numbered after it, so a restarted node never reuses an id.
         plan = Plan(request.request_id, request.request_id, status, steps, engine, seconds, message)
+        self.answered[request.request_id] = plan
+        while len(self.answered) > KEPT_PLANS:
+            del self.answered[min(self.answered)]
+        self.keep_memory({"answered": {str(k): asdict(v) for k, v in self.answered.items()}})  # before it is out
         self.send("/pelea/plan", plan)
         self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
-        self.answered = request.request_id
-        self.memory.keep({"answered": self.answered})
 
 
 def main() -> None:

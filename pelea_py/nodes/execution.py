@@ -2,20 +2,21 @@
 
 It keeps no memory of its own: restarted, it receives the latched plan and
 status and sends the authorized action again under the same dispatch id, which
-the robot performs at most once.
+the robot performs at most once. The same happens when monitoring announces a
+status again (a reader may have lost a message in a flood): the action still
+in flight is sent again, and the result of one already done is sent again, so
+the session goes on from the lost message and nothing is done twice.
 """
 
 from __future__ import annotations
 
 import time
 
-from pelea_py.messages import ActionDispatch, ActionResult, Plan, Status
+from pelea_py.messages import ActionDispatch, ActionResult, Plan, Status, dispatch_id
 from pelea_py.ros import PeleaNode, run_node
 
-
-def dispatch_id(plan_id: int, index: int) -> str:
-    """Deterministic, so a re-sent authorization never performs an action twice."""
-    return f"{plan_id}:{index}"
+#: Results kept to be sent again (the last few dispatches are all a repeated status can name).
+KEPT_RESULTS = 16
 
 
 class Execution(PeleaNode):
@@ -28,6 +29,7 @@ class Execution(PeleaNode):
         self.status: Status | None = None
         self.dispatched: set[str] = set()
         self.in_flight: tuple[ActionDispatch, float] | None = None
+        self.results: dict[str, ActionResult] = {}  # dispatch id -> its result, for a repeated status
         self.listen("/pelea/plan", self.on_plan)
         self.publisher("/pelea/action_dispatch")
         self.publisher("/pelea/action_result")
@@ -42,10 +44,29 @@ class Execution(PeleaNode):
         self.dispatch_if_authorized()
 
     def on_status(self, status: Status) -> None:
+        repeated = self.status == status
         self.status = status
+        if repeated:
+            self.answer_again()
         self.dispatch_if_authorized()
 
+    def answer_again(self) -> None:
+        """Monitoring said the same again: what it authorized may not have reached it, or us."""
+        status = self.status
+        if status is None or status.phase != "executing":
+            return
+        ident = dispatch_id(status.plan_id, status.next_index)
+        if ident in self.results:
+            self.send("/pelea/action_result", self.results[ident], again=True)
+        elif self.in_flight is not None and self.in_flight[0].dispatch_id == ident:
+            self.send("/pelea/action_dispatch", self.in_flight[0], again=True)
+
     def on_result(self, result: ActionResult) -> None:
+        if result.dispatch_id not in self.dispatched:
+            return  # not an action this node sent
+        self.results[result.dispatch_id] = result
+        while len(self.results) > KEPT_RESULTS:
+            self.results.pop(next(iter(self.results)))
         if self.in_flight and self.in_flight[0].dispatch_id == result.dispatch_id:
             self.in_flight = None
             self.dispatch_if_authorized()  # the next authorization may have come first

@@ -22,11 +22,14 @@ class HighToLowNode(PeleaNode):
         usecase = self.param("usecase")
         info = UseCaseInfo.load(usecase) if usecase else None
         self.catalogue = HighToLow(self.param("catalogue"), info)
+        self.translated: set[str] = set()  # dispatch ids: one seen again is answered again, marked so
         self.listen("/pelea/action_dispatch", self.on_dispatch)
         self.publisher("/robot/command")
         self.publisher("/pelea/action_result")
 
     def on_dispatch(self, dispatch: ActionDispatch) -> None:
+        again = dispatch.dispatch_id in self.translated
+        self.translated.add(dispatch.dispatch_id)
         try:
             commands = self.catalogue.translate(dispatch.step)
         except CatalogueError as error:
@@ -35,9 +38,10 @@ class HighToLowNode(PeleaNode):
                 "/pelea/action_result",
                 ActionResult(dispatch.dispatch_id, dispatch.plan_id, dispatch.index, dispatch.step, "rejected",
                              f"highToLow catalogue: {error}"),
+                again=again,
             )
             return
-        self.send("/robot/command", RobotCommand(dispatch.dispatch_id, dispatch.step, commands))
+        self.send("/robot/command", RobotCommand(dispatch.dispatch_id, dispatch.step, commands), again=again)
 
 
 def main() -> None:

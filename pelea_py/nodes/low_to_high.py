@@ -9,13 +9,9 @@ from pelea_py.messages import (
     RobotFeedback,
     SensorReadings,
     StateSnapshot,
+    dispatch_parts,
 )
 from pelea_py.ros import PeleaNode, run_node
-
-
-def _dispatch_parts(dispatch_id: str) -> tuple[int, int]:
-    plan, _, index = dispatch_id.partition(":")
-    return int(plan), int(index)
 
 
 class LowToHighNode(PeleaNode):
@@ -25,6 +21,7 @@ class LowToHighNode(PeleaNode):
         self.listen("/robot/sensors", self.on_sensors)
         self.publisher("/pelea/state")
         self.publisher("/pelea/action_result")
+        self.reported: set[str] = set()  # dispatch ids whose result went out: a repeat is marked so
         self.listen("/robot/feedback", self.on_feedback)
 
     def snapshot(self, readings: list[Reading]) -> StateSnapshot:
@@ -35,12 +32,15 @@ class LowToHighNode(PeleaNode):
         self.send("/pelea/state", self.snapshot(message.readings))
 
     def on_feedback(self, feedback: RobotFeedback) -> None:
-        plan_id, index = _dispatch_parts(feedback.dispatch_id)
+        plan_id, index = dispatch_parts(feedback.dispatch_id)
+        again = feedback.dispatch_id in self.reported
+        self.reported.add(feedback.dispatch_id)
         status = "succeeded" if feedback.status == "succeeded" else "failed"
         self.send(
             "/pelea/action_result",
             ActionResult(feedback.dispatch_id, plan_id, index, feedback.step, status, feedback.message,
                          self.snapshot(feedback.readings)),
+            again=again,
         )
 
 

@@ -984,7 +984,9 @@ async function exportPddl() {
 // ---- a running session on the diagram -------------------------------------------------------------
 // The session as its records tell it: the plan, what is done, the action in flight, the state reached.
 function sessionView(records) {
-  const session = S.live.session || (records.find(r => r.topic === '/pelea/status' && r.message) || {message: {}}).message.session;
+  const session = S.live.session ||
+    (records.find(r => r.topic === '/pelea/status' && r.message && !r.rejected) || {message: {}}).message.session;
+  const told = new Set();  // a copy sent again is news only when it is the only one heard
   const v = {plan: [], planId: null, done: new Set(), doneSteps: new Set(), running: null, runningIndex: null, state: null,
     event: null, replan: null, phase: '', message: '', outcome: null, failed: null};
   const workflow = child(S.tree, 'workflow');
@@ -992,7 +994,10 @@ function sessionView(records) {
   const islandList = islands();
   for (const r of records) {
     const m = r.message;
-    if (!m || m.session !== session || !m.body) continue;
+    if (!m || r.rejected || m.session !== session || !m.body) continue;  // refused: never the session's
+    const key = JSON.stringify([r.topic, m.body]);
+    if (m.again && told.has(key)) continue;
+    told.add(key);
     const b = m.body;
     if (r.topic === '/pelea/plan') { v.plan = b.steps || []; v.planId = b.plan_id; v.doneSteps = new Set(); }
     else if (r.topic === '/pelea/action_dispatch') { v.running = b.step.name; v.runningIndex = b.index; }

@@ -1,0 +1,303 @@
+"""Monitoring's decisions without ROS: messages in, messages out.
+
+Monitoring is the session's authority: it authorizes each action (execution
+dispatches step ``next_index`` of the plan named in its status), so no action is
+dispatched while it is deciding to replan, and every replan has a reason. This
+class holds that session — the phase, the plan, the step, the request awaited,
+the results already judged — and answers each input (a plan, a result, a sensed
+state, the clock) with the messages to publish, in order. The node only wires it
+to topics and keeps :meth:`MonitoringDecisions.memory` in its node memory before
+every announcement, so a restarted monitoring takes the session up where it was.
+
+Cross-checks (defence in depth behind the messages' seals): a plan is taken only
+for the request awaited, a result only for a dispatch monitoring authorized, with
+the step it authorized; anything else is refused, with the reason, through
+``refuse``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from enum import Enum
+from typing import Any
+
+from pelea_py.messages import (
+    ActionResult,
+    ExpectedState,
+    MessageError,
+    Plan,
+    ReplanRequest,
+    StateSnapshot,
+    Status,
+    dispatch_id,
+    dispatch_parts,
+    from_dict,
+    snapshot_of,
+    state_of,
+)
+from pelea_py.monitor import Monitor
+from pelea_py.state import GroundAtom, atom_text
+
+
+class Phase(str, Enum):
+    """Where the session is; on the wire as its value (``Status.phase``)."""
+
+    STARTING = "starting"
+    PLANNING = "planning"
+    EXECUTING = "executing"
+    FINISHED = "finished"
+
+
+@dataclass(frozen=True)
+class Outgoing:
+    """One message to publish; ``again``: the same once more, for a reader that may have missed it."""
+
+    topic: str
+    payload: Any
+    again: bool = False
+
+
+@dataclass(frozen=True)
+class Limits:
+    max_replans: int = 20  # replans in a row without progress before giving up
+    result_deadline: float = 25.0  # seconds without a result before the action counts as timed out
+    reannounce: float = 1.0  # seconds of silence before the status is announced again
+
+
+def _names_its_step(result: ActionResult) -> bool:
+    """Whether the result's plan and step index are those its dispatch id names."""
+    try:
+        return dispatch_parts(result.dispatch_id) == (result.plan_id, result.index)
+    except MessageError:
+        return False
+
+
+def _facts(snapshot: StateSnapshot | None) -> frozenset[GroundAtom] | None:
+    return None if snapshot is None else frozenset(tuple(f) for f in snapshot.facts if f)
+
+
+class MonitoringDecisions:
+    """The session as monitoring runs it; every ``on_*`` returns what to publish, in order."""
+
+    def __init__(self, monitor: Monitor, limits: Limits = Limits(),
+                 refuse: Callable[[str], None] = lambda reason: None, log: Callable[[str], None] = lambda text: None) -> None:
+        self.monitor = monitor
+        self.limits = limits
+        self.refuse, self.log = refuse, log
+        self.phase = Phase.STARTING
+        self.status: Status | None = None
+        self.request: ReplanRequest | None = None  # the one a plan is awaited for
+        self.request_id = 0
+        self.replans = 0
+        self.stalled = 0  # replans since the last action that went as planned
+        self.plan: Plan | None = None
+        self.next_index = 0
+        self.awaiting: tuple[str, float] | None = None  # (dispatch id, deadline)
+        self.pending_events: list[GroundAtom] = []
+        self.handled: set[str] = set()  # "dispatch id/status" of the results judged
+        self.authorized: dict[str, str] = {}  # dispatch id -> its step: the only results taken
+        self.sensed_once = False
+        self.announced = 0.0
+        self.now = 0.0
+
+    # -- inputs --------------------------------------------------------------------------
+    def start(self, now: float) -> list[Outgoing]:
+        """Every node is up and the robot has sensed: the first plan (or the reaction to an early event)."""
+        self.now = now
+        if self.phase is not Phase.STARTING:
+            return []
+        return self.react_to_events([]) if self.pending_events else self.request_plan("initial plan")
+
+    def on_plan(self, plan: Plan, now: float) -> list[Outgoing]:
+        self.now = now
+        if plan.request_id != self.request_id or self.phase is not Phase.PLANNING:
+            return []  # an answer to an older request, or a re-delivered one
+        self.plan = plan
+        if plan.status != "solved":
+            return self.finish("no-plan", plan.message or plan.status)
+        return self.authorize(0)
+
+    def on_result(self, result: ActionResult, now: float) -> list[Outgoing]:
+        """Judge an action's outcome (a result may come twice: re-delivered, re-sent, or after its time-out)."""
+        self.now = now
+        key = f"{result.dispatch_id}/{result.status}"
+        if key in self.handled or self.phase is Phase.FINISHED:
+            return []
+        if self.authorized.get(result.dispatch_id) != result.step.text() or not _names_its_step(result):
+            self.refuse(f"a result for {result.dispatch_id} {result.step.text()} (plan {result.plan_id}, step "
+                        f"{result.index}), which monitoring never authorized")
+            return []
+        self.handled.add(key)
+        sensed = _facts(result.sensed)
+        if sensed is not None:
+            self.pending_events += self.monitor.new_events(sensed)
+        differences: list[str] = []
+        if result.status == "succeeded":
+            differences = self.monitor.action_succeeded(result.step.name, result.step.args, sensed)
+        elif sensed is not None:
+            differences = self.monitor.sensed(sensed)
+        if self.awaiting is None or result.dispatch_id != self.awaiting[0]:
+            return self.late_result(result, differences)
+        self.awaiting = None
+        return self.judge(result, differences)
+
+    def on_state(self, snapshot: StateSnapshot, now: float) -> list[Outgoing]:
+        self.now = now
+        sensed = _facts(snapshot) or frozenset()
+        self.sensed_once = True
+        self.pending_events += self.monitor.new_events(sensed)
+        if self.awaiting is not None:
+            return []  # the action's own result brings the sensed state it left behind
+        self.monitor.sensed(sensed)
+        if self.pending_events and self.phase is Phase.PLANNING:
+            return self.react_to_events([])
+        return []
+
+    def on_timer(self, now: float) -> list[Outgoing]:
+        """An action whose result never came counts as timed out; a long silence is broken."""
+        self.now = now
+        if self.awaiting and now > self.awaiting[1]:
+            self.log("no result for the dispatched action: treating it as timed out")
+            self.awaiting = None
+            return self.replan("no action result arrived")
+        return self.announce_again()
+
+    # -- decisions -----------------------------------------------------------------------
+    def announce_again(self) -> list[Outgoing]:
+        """The status (and the pending request) once more when nothing was announced for a while.
+
+        A reader swamped by a flood may have lost the sample; each node answers a repeated
+        announcement with what it already sent for it (the plan, the dispatch, the result), so
+        the session goes on from where the lost message left it, nothing done twice.
+        """
+        if self.status is None or self.phase is Phase.FINISHED or self.now - self.announced < self.limits.reannounce:
+            return []
+        self.announced = self.now
+        out = [Outgoing("/pelea/replan_request", self.request, again=True)] if (
+            self.phase is Phase.PLANNING and self.request is not None) else []
+        return out + [Outgoing("/pelea/status", self.status, again=True)]
+
+    def announce(self, outcome: str = "", message: str = "") -> Outgoing:
+        plan_id = self.plan.plan_id if self.plan else 0
+        self.status = Status(self.phase.value, plan_id, self.next_index, self.replans, outcome, message)
+        self.announced = self.now
+        return Outgoing("/pelea/status", self.status)
+
+    def request_plan(self, reason: str) -> list[Outgoing]:
+        self.phase = Phase.PLANNING
+        self.awaiting = None
+        self.request_id += 1
+        self.request = ReplanRequest(self.request_id, reason, snapshot_of(self.monitor.belief))
+        return [Outgoing("/pelea/replan_request", self.request), self.announce(message=reason)]  # the planner first
+
+    def replan(self, reason: str) -> list[Outgoing]:
+        self.replans += 1
+        self.stalled += 1
+        if self.stalled > self.limits.max_replans:
+            return self.finish("gave-up", f"{self.limits.max_replans} replans in a row without progress; last: {reason}")
+        self.log(f"replanning: {reason}")
+        return self.request_plan(reason)
+
+    def finish(self, outcome: str, message: str) -> list[Outgoing]:
+        self.phase = Phase.FINISHED
+        self.awaiting = None
+        self.log(f"session finished: {outcome} ({message})")
+        return [self.announce(outcome, message)]
+
+    def authorize(self, index: int) -> list[Outgoing]:
+        assert self.plan is not None
+        self.next_index = index
+        if index >= len(self.plan.steps):
+            if self.monitor.goals_hold():
+                return self.finish("goal-reached", f"all goals hold after {len(self.plan.steps)} step(s) of plan "
+                                   f"{self.plan.plan_id}")
+            return self.replan("the plan ended before the goals")
+        step = self.plan.steps[index]
+        self.phase = Phase.EXECUTING
+        ident = dispatch_id(self.plan.plan_id, index)
+        self.authorized[ident] = step.text()
+        self.awaiting = (ident, self.now + self.limits.result_deadline)
+        out = [self.announce(message=f"next: {step.text()}")]  # first: the robot should not wait for introspection
+        predicted = self.monitor.predicted_after(step.name, step.args)
+        if predicted is not None:
+            out.append(Outgoing("/pelea/expected_state", ExpectedState(self.plan.plan_id, index,
+                                                                       [list(f) for f in sorted(predicted.facts)])))
+        return out
+
+    def late_result(self, result: ActionResult, differences: list[str]) -> list[Outgoing]:
+        """A result that arrives after its time-out still changed the world."""
+        if self.phase is Phase.PLANNING and self.pending_events:
+            return self.react_to_events(differences)
+        if self.phase is Phase.PLANNING and result.status == "succeeded":
+            return self.request_plan(f"late result of {result.step.text()} changed the state")
+        return []
+
+    def judge(self, result: ActionResult, differences: list[str]) -> list[Outgoing]:
+        assert self.plan is not None
+        step = result.step
+        if result.status == "rejected":  # it would fail the same way after any replan
+            return self.finish("rejected", f"{step.text()} cannot be performed: {result.message}")
+        if self.pending_events:
+            return self.react_to_events(differences)
+        detail = f"; sensed {' '.join(differences)}" if differences else ""
+        if result.status != "succeeded":
+            return self.replan(f"{step.text()} {result.status}: {result.message}{detail}")
+        if not differences:  # the world is as predicted: the rest of a valid plan is still valid
+            self.stalled = 0
+            return self.authorize(result.index + 1)
+        verdict = self.monitor.remaining_plan_holds([(s.name, s.args) for s in self.plan.steps[result.index + 1:]])
+        if verdict.keep_plan:
+            return self.authorize(result.index + 1)
+        return self.replan(f"mismatch after {step.text()}: {verdict.reason}{detail}")
+
+    def react_to_events(self, differences: list[str]) -> list[Outgoing]:
+        """The paper's reaction to an exogenous event: no (can-continue), then a new plan."""
+        events = sorted(set(self.pending_events))
+        self.pending_events = []
+        self.monitor.interrupt()
+        detail = f"; sensed {' '.join(differences)}" if differences else ""
+        return self.replan(f"exogenous event {' '.join(atom_text(e) for e in events)}: (can-continue) removed{detail}")
+
+    # -- memory ----------------------------------------------------------------------------
+    def memory(self) -> dict[str, Any]:
+        """What a restart must find (JSON): kept by the node before every announcement."""
+        return {
+            "phase": self.phase.value,
+            "status": asdict(self.status) if self.status else None,
+            "request_id": self.request_id,
+            "replans": self.replans,
+            "stalled": self.stalled,
+            "plan": asdict(self.plan) if self.plan else None,
+            "next_index": self.next_index,
+            "awaiting": self.awaiting[0] if self.awaiting else None,
+            "pending_events": [list(e) for e in self.pending_events],
+            "handled": sorted(self.handled),
+            "authorized": self.authorized,
+            "belief": asdict(snapshot_of(self.monitor.belief)),
+        }
+
+    def resume(self, memory: dict[str, Any], now: float) -> list[Outgoing]:
+        """Take the session up where a previous run of monitoring left it; announce it again."""
+        self.now = now
+        self.phase = Phase(memory["phase"])
+        self.request_id, self.replans, self.stalled = memory["request_id"], memory["replans"], memory["stalled"]
+        self.plan = from_dict(Plan, memory["plan"]) if memory["plan"] else None
+        self.next_index = memory["next_index"]
+        if memory["awaiting"]:
+            self.awaiting = (memory["awaiting"], now + self.limits.result_deadline)
+        self.pending_events = [tuple(e) for e in memory["pending_events"]]
+        self.handled = set(memory["handled"])
+        self.authorized = dict(memory.get("authorized", {}))
+        self.monitor.belief = state_of(from_dict(StateSnapshot, memory["belief"]))
+        self.sensed_once = True
+        self.log(f"restarted: resuming the session in phase {self.phase.value}, plan step {self.next_index}")
+        out = []
+        if memory["status"]:
+            self.status = from_dict(Status, memory["status"])
+            self.announced = now
+            out.append(Outgoing("/pelea/status", self.status))
+        if self.phase is Phase.PLANNING:
+            self.request = ReplanRequest(self.request_id, "resumed after a restart", snapshot_of(self.monitor.belief))
+            out.append(Outgoing("/pelea/replan_request", self.request))
+        return out
