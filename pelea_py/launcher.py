@@ -24,12 +24,14 @@ import yaml
 
 from compiler.inputs import InputError, read_regular
 from compiler.output import write_outputs
+from pelea_py.auth import SECRET_NAME, make_secret
 from pelea_py.catalogue import CatalogueError, check_catalogues
 from pelea_py.memory import write_atomically
 from pelea_py.preflight import Catalogues, CheckedModel, check_scenario, object_types, pddl_domain_name
 from pelea_py.processes import become_subreaper, children_of, stop_children
 from pelea_py.ros import ros_environment
 from pelea_py.runs import prune_runs
+from pelea_py.shared_memory import clean_stale
 from pelea_py.usecase import UseCaseInfo
 
 #: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
@@ -68,13 +70,18 @@ class RunConfig:
         return self.run_dir / "memory"
 
     @property
+    def secret_file(self) -> Path:
+        """The run's secret (owner-only): every process of the run seals and checks messages with it."""
+        return self.run_dir / SECRET_NAME
+
+    @property
     def session(self) -> str:
         """The run's session id: every node takes only messages that carry it."""
         return self.run_dir.name
 
     def parameters(self) -> dict:
         common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.session,
-                  "memory_dir": str(self.memory_dir)}
+                  "secret_file": str(self.secret_file), "memory_dir": str(self.memory_dir)}
         if self.usecase:
             common["usecase"] = str(self.usecase)
         per_node = {name: dict(values) for name, values in self.settings.items()}
@@ -95,7 +102,10 @@ class RunConfig:
 def new_run_dir(runs_root: Path, name: str) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     run_dir = runs_root / f"{stamp}-{name[:60]}-{os.getpid()}"  # a long use-case name still makes a folder name
-    (run_dir / "logs").mkdir(parents=True)
+    runs_root.mkdir(parents=True, exist_ok=True)
+    run_dir.mkdir(mode=0o700)  # ours only, and new: a folder someone prepared is never taken (FileExistsError)
+    (run_dir / "logs").mkdir()
+    make_secret(run_dir)
     prune_runs(runs_root, spare=run_dir)
     return run_dir
 
@@ -185,6 +195,7 @@ class Launcher:
 
     def start(self) -> None:
         self.tmp.mkdir(exist_ok=True)
+        clean_stale()  # shared memory a killed run could not remove
         become_subreaper()
         self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
         for name in NODES:
