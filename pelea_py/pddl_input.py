@@ -6,7 +6,12 @@ reads as arity 1 while every planner reads arity 2. Declaration parameter
 names carry no meaning, so when UP refuses a file we let AI-Planning's
 ``pddl`` parser read it, give repeated declaration parameters distinct names,
 and hand the re-printed text to UP. Anything else wrong is reported with the
-file and, where the parser knows it, the line.
+file and, where the parser knows it, the line: the file that holds the slip, which
+UP's own messages never say (it reads the pair as one), so the domain is read
+alone to tell. A task the sequential simulator cannot execute (durative
+actions, processes, derived predicates) is refused the same way. Like the
+planners, pelea takes what a domain uses without declaring it in its
+``(:requirements …)``.
 """
 
 from __future__ import annotations
@@ -14,12 +19,12 @@ from __future__ import annotations
 import re
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pddl
 from pddl.core import Domain
 from pddl.formatter import domain_to_string
 from pddl.logic import Predicate, Variable
-from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # unified-planning is imported when a task is loaded: ~1.6 s nobody else should pay
     from unified_planning.environment import Environment
@@ -36,25 +41,33 @@ def load_task(domain: str | Path, problem: str | Path, environment: Environment 
     """Read a domain/problem pair into a :class:`Task`, repairing known benign quirks.
 
     ``environment``: a separate UP environment, for a task used from another thread.
+    PddlInputError (``FILE:LINE: why``, the file being the one that holds the slip) when
+    the pair cannot be read, declares less than it uses, or cannot be executed.
     """
     from pelea_py.world import Task
 
     for path in (domain, problem):
         if not Path(path).is_file():
             raise PddlInputError(f"{path}:1: no such file")
+    read = _load(domain, problem, environment)
+    _check_executable(read, domain, problem)
+    return Task(read)
+
+
+def _load(domain: str | Path, problem: str | Path, environment: Environment | None) -> Problem:
     try:
-        return Task(_read(domain, problem, environment))
-    except Exception as first:  # UP raises SyntaxError, UPException and others
+        return _read(domain, problem, environment)
+    except Exception as first:  # UP raises SyntaxError, UPException, KeyError and others
         repaired = distinct_declaration_parameters(domain)
         if repaired is None:
-            raise PddlInputError(_describe(domain, problem, first)) from None
+            raise PddlInputError(_describe(domain, problem, first, domain)) from None
         with tempfile.TemporaryDirectory(prefix="pelea-domain-") as folder:
             fixed = Path(folder) / "domain.pddl"
             fixed.write_text(repaired, encoding="utf-8")
             try:
-                return Task(_read(fixed, problem, environment))
+                return _read(fixed, problem, environment)
             except Exception as second:
-                raise PddlInputError(_describe(domain, problem, second)) from None
+                raise PddlInputError(_describe(domain, problem, second, fixed)) from None
 
 
 def _read(domain: str | Path, problem: str | Path, environment: Environment | None) -> Problem:
@@ -77,7 +90,8 @@ def distinct_declaration_parameters(domain: str | Path) -> str | None:
             predicates.append(predicate)
             continue
         changed = True
-        terms = [Variable(f"{name}{i}", getattr(term, "type_tags", None)) for i, (name, term) in enumerate(zip(names, predicate.terms))]
+        terms = [Variable(f"{name}{i}", getattr(term, "type_tags", None))
+                 for i, (name, term) in enumerate(zip(names, predicate.terms))]
         predicates.append(Predicate(predicate.name, *terms))
     if not changed:
         return None
@@ -93,12 +107,203 @@ def distinct_declaration_parameters(domain: str | Path) -> str | None:
     return domain_to_string(rebuilt)
 
 
-_LINE = re.compile(r"line:? (\d+)")
+_LINE = re.compile(r"\bline:?\s*(\d+)", re.IGNORECASE)
+_POSITION = re.compile(r"[,.]?\s*\(?(error )?(from |found )?(at )?(line:?\s*\d+,\s*col:?\s*\d+( to )?)+\)?\.?",
+                       re.IGNORECASE)
+_WRAPPED = re.compile(r"\b\w+(Error|Exception)\((['\"])(.*?)\2\)")
+_DEFINES = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\b", re.IGNORECASE)
 
 
-def _describe(domain: str | Path, problem: str | Path, error: Exception) -> str:
-    text = " ".join(str(error).split())
+def _describe(domain: str | Path, problem: str | Path, error: Exception, domain_read: str | Path) -> str:
+    """``FILE:LINE: cannot load this PDDL: why`` for the file that holds the slip.
+
+    UP reads the pair as one, so its message does not say which file it is about:
+    the domain read alone tells. ``domain_read`` is the domain as UP got it (a
+    repaired copy has other lines than the user's file).
+    """
+    swapped = _swapped(domain, problem)
+    if swapped:
+        return swapped
+    alone = _domain_error(domain_read)
+    culprit, fault = (domain, alone) if alone is not None else (problem, error)
+    text = _text(fault)
+    if alone is not None and Path(domain_read) != Path(domain):  # positions in our re-printed copy, not the user's file
+        line = _line_in_original(domain, domain_read, text)
+        return f"{domain}:{line}: cannot load this PDDL: {_POSITION.sub('', text).strip()}"
     match = _LINE.search(text)
-    line = match.group(1) if match else "1"
-    which = problem if "problem" in text.lower() and "domain" not in text.lower() else domain
-    return f"{which}:{line}: cannot load this PDDL: {text}"
+    line = match.group(1) if match else _line_of_name(culprit, fault, culprit == domain)
+    if isinstance(fault, KeyError) and _is_type_at(culprit, line, text):
+        text = text.replace("undeclared name", "undeclared type", 1)
+    if culprit == domain:
+        text = text.replace("(in the domain, or earlier in this file)", "(earlier in this file)")
+    return f"{culprit}:{line}: cannot load this PDDL: {_explain(text, domain)}{text}"
+
+
+_SPAN = re.compile(r"line:?\s*(\d+),\s*col:?\s*(\d+)\s+to\s+line:?\s*(\d+),\s*col:?\s*(\d+)", re.IGNORECASE)
+
+
+def _line_in_original(original: str | Path, copy: str | Path, text: str) -> str:
+    """The line of the user's file holding what a message locates in our re-printed copy ("1": not found)."""
+    span = _SPAN.search(text)
+    try:
+        copied = Path(copy).read_text(encoding="utf-8").splitlines()
+        source = Path(original).read_text(encoding="utf-8-sig", errors="replace")
+    except OSError:
+        return "1"
+    if span is None:
+        return "1"
+    first, start, last, end = (int(g) for g in span.groups())
+    if not 1 <= first <= last <= len(copied):
+        return "1"
+    snippet = "\n".join(copied[first - 1:last])[start - 1:]
+    snippet = snippet[: len(snippet) - (len(copied[last - 1]) - end)] if first == last else snippet
+    words = re.findall(r"[()]|[^\s()]+", snippet)
+    if not words:
+        return "1"
+    found = re.search(r"\s*".join(re.escape(w) for w in words), source, re.IGNORECASE)
+    return str(source.count("\n", 0, found.start()) + 1) if found else "1"
+
+
+_UNHANDLED = re.compile(r"^Not able to handle: \(\s*([^\s()]+)")
+_INVALID = re.compile(r"^Found invalid expression: ([^\s()]+?)\.? ")
+
+
+def _explain(text: str, domain: str | Path) -> str:
+    """What UP's words mean, for the two it says most: a name no declaration has."""
+    unhandled = _UNHANDLED.match(text)
+    if unhandled:
+        names = _declared_names(domain)  # None: the slip is in the domain itself, where UP says this of an
+        name = unhandled.group(1).lower()  # expression headed by a name it does not know
+        if names is None or name not in names:
+            return f"'{name}' is no predicate or function of the domain: "
+    invalid = _INVALID.match(text)
+    if invalid:
+        return f"'{invalid.group(1)}' is not declared (no object, constant or parameter has that name): "
+    return ""
+
+
+def _declared_names(domain: str | Path) -> set[str] | None:
+    """The predicates and functions of the domain, as UP reads it alone (None: it does not read)."""
+    from unified_planning.environment import Environment
+    from unified_planning.io import PDDLReader
+
+    try:
+        read = PDDLReader(environment=Environment()).parse_problem(str(domain), None)
+    except Exception:
+        return None
+    return {fluent.name.lower() for fluent in read.fluents}
+
+
+def _text(error: Exception) -> str:
+    if isinstance(error, KeyError) and error.args:  # a name UP looked up and did not find
+        return f"undeclared name '{error.args[0]}'"
+    text = " ".join(str(error).split()) or type(error).__name__
+    if match := _ALREADY.match(text):
+        return f"'{match.group(1)}' is already declared (in the domain, or earlier in this file)"
+    return _WRAPPED.sub(lambda m: m.group(3), text)
+
+
+def _domain_error(domain: str | Path) -> Exception | None:
+    """What UP says of the domain read without the problem (None: the domain reads fine)."""
+    from unified_planning.environment import Environment
+    from unified_planning.io import PDDLReader
+
+    try:
+        PDDLReader(environment=Environment()).parse_problem(str(domain), None)
+    except Exception as error:
+        return error
+    return None
+
+
+_ALREADY = re.compile(r"^Name (\S+) already defined")
+
+
+def _line_of_name(path: str | Path, error: Exception, is_domain: bool) -> str:
+    """For a message without a position, the line of the name it is about: the first mention of a
+    name UP could not find, the second of a name declared twice (the first, if the other is in the
+    other file)."""
+    if isinstance(error, KeyError) and error.args and isinstance(error.args[0], str):
+        name, nth = error.args[0], 1
+    elif match := _ALREADY.match(str(error)):
+        name, nth = match.group(1), 2 if is_domain else 1
+    else:
+        return "1"
+    word = re.compile(rf"(?<![\w?-]){re.escape(name)}(?![\w-])", re.IGNORECASE)
+    try:
+        lines = Path(path).read_text(encoding="utf-8-sig", errors="replace").splitlines()
+    except OSError:
+        return "1"
+    found = [str(n) for n, line in enumerate(lines, start=1) for _ in word.finditer(line.split(";", 1)[0])]
+    return found[min(nth, len(found)) - 1] if found else "1"
+
+
+def _is_type_at(path: str | Path, line: str, text: str) -> bool:
+    """Whether the name in ``undeclared name 'x'`` follows a ``-`` on that line of the file: a type."""
+    name = re.search(r"'(.*)'", text)
+    try:
+        source = Path(path).read_text(encoding="utf-8-sig", errors="replace").splitlines()[int(line) - 1]
+    except (OSError, IndexError, ValueError):
+        return False
+    return bool(name and re.search(rf"-\s*{re.escape(name.group(1))}(?![\w-])", source, re.IGNORECASE))
+
+
+def _swapped(domain: str | Path, problem: str | Path) -> str | None:
+    """A problem given as the domain or a domain as the problem: say so, not what the parser choked on."""
+    for path, wanted, flag in ((domain, "domain", "--domain"), (problem, "problem", "--problem")):
+        try:
+            match = _DEFINES.search(Path(path).read_text(encoding="utf-8-sig", errors="replace"))
+        except OSError:
+            continue
+        if match and match.group(1).lower() != wanted:
+            return (f"{path}:1: this is a PDDL {match.group(1).lower()}, given as the {wanted} "
+                    f"({flag}); are --domain and --problem swapped?")
+    return None
+
+
+def _check_executable(read: Problem, domain: str | Path, problem: str | Path) -> None:
+    """PddlInputError when monitoring and the simulated robot could not execute the task.
+
+    Both apply one instantaneous action at a time with unified-planning's sequential
+    simulator: a feature it cannot simulate (durative actions, processes, derived
+    predicates...) would only show on the robot, as an action that always fails.
+    """
+    from unified_planning.engines.sequential_simulator import UPSequentialSimulator
+
+    missing = set(read.kind.features) - set(UPSequentialSimulator.supported_kind().features)
+    if not missing:
+        return
+    for words, features, keywords in _UNEXECUTABLE:
+        found = _first_keyword(domain, keywords) or _first_keyword(problem, keywords) if missing & features else None
+        if found is not None:
+            path, line = found
+            raise PddlInputError(f"{path}:{line}: {words} cannot be executed: pelea runs one instantaneous action "
+                                 f"at a time (monitoring and the simulated robot use unified-planning's sequential "
+                                 f"simulator); write the domain with (:action ...) only")
+    from pelea_py.planning import describe_features
+
+    names = describe_features(missing)
+    raise PddlInputError(f"{domain}:1: this task cannot be executed: unified-planning's sequential simulator, "
+                         f"which monitoring and the simulated robot use, does not support {names}")
+
+
+_TIME = {"CONTINUOUS_TIME", "DISCRETE_TIME", "INTERMEDIATE_CONDITIONS_AND_EFFECTS", "EXTERNAL_CONDITIONS_AND_EFFECTS",
+         "TIMED_EFFECTS", "TIMED_GOALS", "DURATION_INEQUALITIES", "SELF_OVERLAPPING", "INT_TYPE_DURATIONS",
+         "REAL_TYPE_DURATIONS", "STATIC_FLUENTS_IN_DURATIONS", "FLUENTS_IN_DURATIONS"}
+_UNEXECUTABLE = (
+    ("processes and events (PDDL+)", {"PROCESSES", "EVENTS"}, (":process", ":event")),
+    ("durative actions", _TIME, (":durative-action",)),
+    ("timed initial literals", {"TIMED_EFFECTS"}, (":init",)),
+    ("derived predicates", {"DERIVED_FLUENTS"}, (":derived",)),
+)
+
+
+def _first_keyword(path: str | Path, keywords: tuple[str, ...]) -> tuple[str | Path, int] | None:
+    pattern = re.compile(r"\(\s*(" + "|".join(re.escape(k) for k in keywords) + r")\b", re.IGNORECASE)
+    try:
+        lines = Path(path).read_text(encoding="utf-8-sig", errors="replace").splitlines()
+    except OSError:
+        return None
+    for number, line in enumerate(lines, start=1):
+        if pattern.search(line.split(";", 1)[0]):
+            return path, number
+    return None

@@ -53,11 +53,15 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
     The engines come from the problem's own UP environment, so a background
     thread with its own environment can plan beside the main one.
     """
-    import pelea_py.world  # noqa: F401  (first: it defers an import of UP's and silences its credits banner)
     from unified_planning.engines import PlanGenerationResultStatus
+
+    import pelea_py.world  # noqa: F401  (first: it defers an import of UP's and silences its credits banner)
 
     name = engine or engine_for(problem)
     started = time.perf_counter()
+    refusal = declines(problem, name)
+    if refusal is not None:  # UP would only warn, then fail without a word (or plan for another task)
+        return PlanOutcome(None, name, time.perf_counter() - started, refusal)
     with problem.environment.factory.OneshotPlanner(name=name) as planner:
         result = planner.solve(problem, timeout=timeout)
     seconds = time.perf_counter() - started
@@ -69,9 +73,63 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
     return PlanOutcome(steps_of(result.plan), name, seconds, "solved")
 
 
+def declines(problem: Problem, engine: str) -> str | None:
+    """Why ``engine`` cannot take ``problem`` (what of the problem it does not support), or None."""
+    factory = problem.environment.factory
+    if engine not in factory.engines:
+        planners = [n for n in factory.engines if "[" not in n and factory.engine(n).is_oneshot_planner()]
+        return f"unknown planner (unified-planning's: {', '.join(planners)}; or kairos, in-process)"
+    engine_class = factory.engine(engine)
+    kind = problem.kind
+    if engine_class.supports(kind):
+        return None
+    missing = set(kind.features) - set(engine_class.supported_kind().features)
+    return f"does not support {describe_features(missing) or 'this kind of problem'}"
+
+
+#: unified-planning's problem-kind features, in the words of PDDL: (words, features).
+_FEATURE_WORDS = (
+    ("durative actions", {"CONTINUOUS_TIME", "DISCRETE_TIME", "INTERMEDIATE_CONDITIONS_AND_EFFECTS",
+                          "EXTERNAL_CONDITIONS_AND_EFFECTS", "TIMED_EFFECTS", "TIMED_GOALS", "DURATION_INEQUALITIES",
+                          "SELF_OVERLAPPING", "INT_TYPE_DURATIONS", "REAL_TYPE_DURATIONS",
+                          "STATIC_FLUENTS_IN_DURATIONS", "FLUENTS_IN_DURATIONS"}),
+    ("processes and events", {"PROCESSES", "EVENTS"}),
+    ("numeric fluents", {"INT_FLUENTS", "REAL_FLUENTS", "NUMERIC_FLUENTS", "INCREASE_EFFECTS", "DECREASE_EFFECTS",
+                         "SIMPLE_NUMERIC_PLANNING", "GENERAL_NUMERIC_PLANNING", "FLUENTS_IN_NUMERIC_ASSIGNMENTS",
+                         "STATIC_FLUENTS_IN_NUMERIC_ASSIGNMENTS"}),
+    ("derived predicates", {"DERIVED_FLUENTS"}),
+    ("conditional effects", {"CONDITIONAL_EFFECTS"}),
+    ("forall effects", {"FORALL_EFFECTS"}),
+    ("disjunctive conditions", {"DISJUNCTIVE_CONDITIONS"}),
+    ("quantified conditions", {"EXISTENTIAL_CONDITIONS", "UNIVERSAL_CONDITIONS"}),
+    ("negative conditions", {"NEGATIVE_CONDITIONS"}),
+    ("equality", {"EQUALITIES"}),
+    ("object fluents", {"OBJECT_FLUENTS", "FLUENTS_IN_OBJECT_ASSIGNMENTS", "STATIC_FLUENTS_IN_OBJECT_ASSIGNMENTS"}),
+    ("action costs", {"ACTIONS_COST", "FLUENTS_IN_ACTIONS_COST", "STATIC_FLUENTS_IN_ACTIONS_COST",
+                      "INT_NUMBERS_IN_ACTIONS_COST", "REAL_NUMBERS_IN_ACTIONS_COST"}),
+)
+
+
+def describe_features(features: set[str]) -> str:
+    """``{"CONTINUOUS_TIME", "INT_TYPE_DURATIONS"}`` -> ``"durative actions"``; unknown ones in lower case."""
+    words, left = [], set(features)
+    for word, group in _FEATURE_WORDS:
+        if left & group:
+            words.append(word)
+            left -= group
+    words += sorted(f.lower().replace("_", " ") for f in left)
+    return ", ".join(words)
+
+
+def describe_error(error: BaseException) -> str:
+    """An exception in one line: its message, or its kind when it has none (``NotImplementedError``)."""
+    return " ".join(str(error).split())[:200] or type(error).__name__
+
+
 def is_valid(problem: Problem, plan: SequentialPlan) -> bool:
-    import pelea_py.world  # noqa: F401  (first: it defers an import of UP's)
     from unified_planning.engines import ValidationResultStatus
+
+    import pelea_py.world  # noqa: F401  (first: it defers an import of UP's)
 
     with problem.environment.factory.PlanValidator(problem_kind=problem.kind, plan_kind=plan.kind) as validator:
         return validator.validate(problem, plan).status is ValidationResultStatus.VALID

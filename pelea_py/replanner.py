@@ -27,11 +27,11 @@ import re
 import time
 from fractions import Fraction
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import kairos
 
-from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, PlanOutcome, PlanStep, engine_for, solve
+from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, PlanOutcome, PlanStep, describe_error, engine_for, solve
 from pelea_py.state import WorldState
 
 if TYPE_CHECKING:
@@ -82,14 +82,15 @@ class InProcessPlanner:
         """A validated plan from ``state``; None when Kairos has none (see ``last_status``)."""
         text = self.problem_text(state)
         problem = kairos.parse_problem(text, self.domain, "problem.pddl")
-        limit = {} if timeout is None else {"timeout": timeout}
-        options = {"anytime": True, "stop_after_no_improvement": IMPROVEMENT_WINDOW, **limit}
+        limit: dict[str, Any] = {} if timeout is None else {"timeout": timeout}
+        options: dict[str, Any] = {"anytime": True, "stop_after_no_improvement": IMPROVEMENT_WINDOW, **limit}
         planner = kairos.Planner()
         plan = None
         started = time.monotonic()
-        with contextlib.closing(planner.plans(problem, **options)) as found:
-            for plan in found:  # each better than the last, until proven optimal or no better one comes
-                pass
+        # kairos annotates Planner.plans as Iterator, but it is a generator: close() stops its search
+        with contextlib.closing(planner.plans(problem, **options)) as found:  # type: ignore[type-var]
+            for better in found:  # each better than the last, until proven optimal or no better one comes
+                plan = better
         if plan is None:
             if timeout is not None and time.monotonic() - started >= 0.9 * timeout:
                 self.last_status = "timeout"  # the search used its time: running it again would double that
@@ -169,7 +170,7 @@ class Replanner:
             try:
                 steps = self.in_process.plan(state, self.timeout)
             except (kairos.PddlError, RuntimeError, ValueError) as error:
-                steps, self.in_process.last_status = None, f"failed: {' '.join(str(error).split())[:200]}"
+                steps, self.in_process.last_status = None, f"failed: {describe_error(error)}"
             if steps is not None:
                 return PlanOutcome(steps, IN_PROCESS, time.perf_counter() - started, "solved")
             if self.in_process.last_status == "unsolvable_proven":
@@ -188,7 +189,7 @@ class Replanner:
             try:
                 outcome = solve(problem, engine=engine, timeout=self.timeout)
             except Exception as error:
-                failures.append(f"{engine} failed: {' '.join(str(error).split())[:200]}")
+                failures.append(f"{engine} failed: {describe_error(error)}")
                 continue
             if outcome.steps is not None or outcome.status == "unsolvable_proven":
                 note = "; ".join(failures)

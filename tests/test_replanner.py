@@ -104,7 +104,8 @@ def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_di
     replanner = Replanner(out / "domain.pddl", out / "problem.pddl", engine="no-such-planner")
     assert replanner.engine_chain() == ["no-such-planner", CLASSICAL_ENGINE] and replanner.in_process is None
     outcome = replanner.plan(replanner.task.initial_state())
-    assert outcome.engine == CLASSICAL_ENGINE and "no-such-planner failed" in outcome.status
+    assert outcome.engine == CLASSICAL_ENGINE
+    assert "no-such-planner: unknown planner (unified-planning's: fast-downward," in outcome.status  # not an empty reason
     assert _valid(replanner, replanner.task.initial_state(), outcome.steps)
 
 
