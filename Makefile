@@ -6,7 +6,7 @@ PYTHON ?= python3
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: setup browser demo test soak bench clean
+.PHONY: setup browser demo lint test test-loaded soak bench clean
 
 # The editor's browser tests drive Debian's own Chromium (nothing downloads a browser).
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -31,8 +31,17 @@ browser:
 	    $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q chromium chromium-driver; \
 	fi
 
-test: $(STAMP) browser
+# Static checks first (seconds), then the whole suite.
+lint: $(STAMP)
+	$(VENV)/bin/ruff check compiler pelea_py sim_robot bench tests scripts
+	$(VENV)/bin/mypy
+
+test: $(STAMP) browser lint
 	$(PY) -m pytest
+
+# The same suite with both cores kept busy by another process: it must pass there too.
+test-loaded: $(STAMP) browser lint
+	$(PY) scripts/with_load.py $(PY) -m pytest
 
 bench: $(STAMP)
 	$(PY) -m bench

@@ -10,9 +10,10 @@ the robot cannot see) is returned as a :class:`ModelWarning` instead.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
+from typing import NoReturn
 
 from compiler.errors import ModelError, ModelWarning, SourceRef
-from compiler.model import Effects, Fact, FactKind, Signature, UseCase
+from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, Signature, UseCase
 from compiler.names import check_names
 from compiler.slips import slips
 
@@ -33,7 +34,7 @@ def check(model: UseCase) -> list[ModelWarning]:
     return slips(model)
 
 
-def _fail(where: SourceRef, message: str) -> None:
+def _fail(where: SourceRef, message: str) -> NoReturn:
     raise ModelError(where, message)
 
 
@@ -144,7 +145,7 @@ def _check_effects(model: UseCase, owner: str, effects: Effects) -> None:
 
 def _check_actions(model: UseCase) -> None:
     names: dict[str, int] = {}
-    corrective = [c for e in model.events for c in e.corrective_actions]
+    corrective: list[Action | CorrectiveAction] = [c for e in model.events for c in e.corrective_actions]
     for action in (*model.actions, *corrective):
         if action.name in names:
             _fail(action.where, f"action '{action.name}' is defined twice (first at line {names[action.name]}); rename one")
@@ -206,11 +207,12 @@ def _check_loops(model: UseCase) -> None:
         last = model.action(loop.last)
         if last is None or last.target != loop.state:
             _fail(loop.where, f"last='{loop.last}' must be an action that returns to loop state '{loop.state}'")
-    for loop in model.while_loops:
-        _check_loop_state(model, loop.state, loop.exit, loop.where)
-        if model.predicates[loop.until.predicate].kind is not FactKind.SENSED:
-            _fail(loop.where, f"while-loop condition '{loop.until.predicate}' must be a sensed predicate; declare it kind=\"sensed\"")
-        _check_until_reachable(model, loop)
+    for while_loop in model.while_loops:
+        _check_loop_state(model, while_loop.state, while_loop.exit, while_loop.where)
+        if model.predicates[while_loop.until.predicate].kind is not FactKind.SENSED:
+            _fail(while_loop.where, f"while-loop condition '{while_loop.until.predicate}' must be a sensed predicate; "
+                  "declare it kind=\"sensed\"")
+        _check_until_reachable(model, while_loop)
 
 
 def _check_until_reachable(model: UseCase, loop) -> None:
@@ -262,7 +264,8 @@ def _check_events(model: UseCase) -> None:
         for fact in event.adds:
             unbound = [a for a in fact.args if a not in params]
             if unbound:
-                _fail(fact.where, f"event '{event.name}' adds a fact with {unbound[0]}, which is not one of its <param>s; add <param name='{unbound[0][1:]}'>")
+                _fail(fact.where, f"event '{event.name}' adds a fact with {unbound[0]}, which is not one of its <param>s; "
+                                  f"add <param name='{unbound[0][1:]}'>")
 
 
 def _check_problem(model: UseCase, problem) -> None:
@@ -291,7 +294,7 @@ def _check_objects(model, signature: Signature, args, objects, where: SourceRef)
 
 
 def _produced_predicates(model: UseCase) -> Iterable[str]:
-    corrective = [c for e in model.events for c in e.corrective_actions]
+    corrective: list[Action | CorrectiveAction] = [c for e in model.events for c in e.corrective_actions]
     for action in (*model.actions, *corrective):
         yield from (f.predicate for f in action.effects.add)
 

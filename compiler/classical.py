@@ -18,7 +18,8 @@ from dataclasses import replace
 
 from compiler.errors import ModelError
 from compiler.formalize import ISLAND_NUMBER
-from compiler.model import UseCase
+from compiler.model import Action as ModelAction
+from compiler.model import CorrectiveAction, UseCase
 from compiler.syntax import Action, Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Problem
 
 COUNT = "count"
@@ -46,7 +47,7 @@ def check_classical(model: UseCase) -> None:
             "model an action could take one of them for any of its parameters; declare <types>, or use "
             "--target numeric",
         )
-    corrective = [c for e in model.events for c in e.corrective_actions]
+    corrective: list[ModelAction | CorrectiveAction] = [c for e in model.events for c in e.corrective_actions]
     for action in (*model.actions, *corrective):
         for update in action.effects.numeric:
             if update.op == "decrease" or not float(update.value).is_integer() or update.value < 0:
@@ -111,6 +112,7 @@ class _ActionRewriter:
         if not isinstance(condition, Compare):
             self.result.add_precondition(condition)
         elif condition.left == ISLAND_NUMBER:
+            assert not isinstance(condition.right, Fluent)  # formalize compares the island number to a number only
             self.result.add_precondition(island_flag(int(condition.right)))
         elif isinstance(condition.right, Fluent):
             left = self.value_of(condition.left)

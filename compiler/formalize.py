@@ -27,8 +27,8 @@ from typing import Any
 
 from compiler.errors import ModelError, SourceRef
 from compiler.model import Action, CorrectiveAction, Fact, FactKind, Island, Signature, UseCase
-from compiler.syntax import Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Or
 from compiler.syntax import Action as PddlAction
+from compiler.syntax import Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Or
 
 CAN_CONTINUE = Atom("can-continue")
 RESTORE = Atom("restore")
@@ -177,10 +177,10 @@ class Formalizer:
                 continue
             op = "=" if action.name == loop.exit else "<"
             pddl.add_precondition(Compare(op, Fluent(loop.counter, loop.counter_args), Fluent(loop.bound, loop.bound_args)))
-        for loop in self.model.while_loops:
-            if loop.state == action.source:
-                until = Atom(loop.until.predicate, loop.until.args)
-                pddl.add_precondition(until if action.name == loop.exit else Not(until))
+        for while_loop in self.model.while_loops:
+            if while_loop.state == action.source:
+                until = Atom(while_loop.until.predicate, while_loop.until.args)
+                pddl.add_precondition(until if action.name == while_loop.exit else Not(until))
 
     def add_loop_increment(self, action: Action, pddl: PddlAction) -> None:
         for loop in self.model.for_loops:

@@ -9,8 +9,8 @@ point at it. Nothing here knows PDDL; :mod:`compiler.formalize` does.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 from enum import Enum
+from functools import cached_property
 
 from compiler.errors import SourceRef
 

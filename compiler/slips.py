@@ -42,9 +42,9 @@ def _nominal_args(model: UseCase, action: Action) -> Iterator[tuple[str, ...]]:
         if loop.state == action.source:
             yield loop.counter_args
             yield loop.bound_args
-    for loop in model.while_loops:
-        if loop.state == action.source:
-            yield loop.until.args
+    for while_loop in model.while_loops:
+        if while_loop.state == action.source:
+            yield while_loop.until.args
     yield from _effect_args(action.effects)
 
 

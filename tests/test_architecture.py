@@ -166,7 +166,8 @@ def test_inject_rejects_bad_events_and_status_and_echo_show_the_session(run):
     session.wait_for_dispatch("greet-patient")
     unknown = session.cli("inject", "patient-fell", "p1")
     assert unknown.returncode == 2
-    assert "unknown event 'patient-fell' for use case 'rehabilitation' (events: patient-left); nothing published" in unknown.stderr
+    assert ("unknown event 'patient-fell' for use case 'rehabilitation' (events: patient-left); nothing published"
+            in unknown.stderr)
     arity = session.cli("inject", "patient-left")
     assert arity.returncode == 2 and "takes 1 argument(s) (p), got 0" in arity.stderr
     stranger = session.cli("inject", "patient-left", "bob")

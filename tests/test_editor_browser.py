@@ -280,7 +280,8 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
         page.tap(f"state:{target}")
         page.type_into(page.css('#inspector input[data-attr="name"]'), name)
         _add_row(page, page.css("#inspector"), "add")
-        Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="predicate"]')[-1]).select_by_value(predicate)
+        Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="predicate"]')[-1]).select_by_value(
+            predicate)
         page.settle()
         _fill_last(page, "inspector", "args", args)
     # an island from the arrived state, and the greeted state dragged into it (here: chosen in its form)
@@ -300,7 +301,8 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
     _fill_last(page, "inspector", "name", "c")
     Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="type"]')[-1]).select_by_value("child")
     page.settle()
-    Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="predicate"]')[0]).select_by_value("child-gone")
+    Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="predicate"]')[0]).select_by_value(
+        "child-gone")
     page.settle()
     _fill_last(page, "inspector", "args", "?c")
     _add_row(page, page.css("#inspector"), "add")

@@ -8,8 +8,8 @@ breaks inside tags) survive.
 from __future__ import annotations
 
 import copy
-import json
 import difflib
+import json
 import shutil
 from pathlib import Path
 

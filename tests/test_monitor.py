@@ -47,7 +47,8 @@ def test_the_patient_leaving_is_an_event_that_stops_the_nominal_flow(session):
     for name, args in steps[:6]:
         monitor.action_succeeded(name, args, _sensed_after(monitor, name, args))
     name, args = steps[6]
-    left = (_sensed_after(monitor, name, args) - {("at-training-area", "p1", "gym"), ("detected-patient", "nao", "p1")}) | {("patient-left", "p1")}
+    left = ((_sensed_after(monitor, name, args) - {("at-training-area", "p1", "gym"), ("detected-patient", "nao", "p1")})
+            | {("patient-left", "p1")})
     assert monitor.new_events(left) == [("patient-left", "p1")]
     differences = monitor.action_succeeded(name, args, left)
     assert differences == ["+(patient-left p1)", "-(at-training-area p1 gym)", "-(detected-patient nao p1)"]

@@ -119,7 +119,7 @@ def test_a_model_whose_restoration_point_an_event_destroys_is_refused(tmp_path):
     (tmp_path / "model.xml").write_text(text)
     with pytest.raises(ModelError) as error:
         compile_file(tmp_path / "model.xml")
-    line = text.splitlines().index(next(l for l in text.splitlines() if 'delete predicate="child-present"' in l)) + 1
+    line = text.splitlines().index(next(row for row in text.splitlines() if 'delete predicate="child-present"' in row)) + 1
     assert str(error.value) == (
         f"{tmp_path / 'model.xml'}:{line}: event 'child-upset' deletes (child-present ?c), which island 'play' needs "
         "at its restoration point 'free-play', and no corrective action of 'child-upset' adds it back: after "

@@ -34,7 +34,7 @@ def test_many_sessions_with_random_events_failures_and_delays_reach_their_goals(
                 "--inject-after", rng.choice(ACTIONS), "patient-left p1"]
         session = Session(tmp_path / f"s{index}", args)
         try:
-            session.wait_for(lambda: session.node_pids(), 60, "the nodes to start")
+            session.wait_for(lambda s=session: s.node_pids(), 60, "the nodes to start")
             pids = session.node_pids()
             code = session.wait(timeout=150)
             leaked = [name for name, pid in pids.items() if alive(pid)]

@@ -309,6 +309,7 @@ def _arrow_shapes(panel: Panel, arrow: Arrow, x0: float, y0: float) -> list[Shap
     source, target = panel.boxes.get(arrow.source), panel.boxes.get(arrow.target)
     if source is None:
         return []
+    points: tuple[float, ...]
     if target is source:  # a self-loop above the box
         top = source.y - source.h / 2 + y0
         points = (source.x + x0 - 15, top, source.x + x0 - 25, top - 35, source.x + x0 + 25, top - 35,

@@ -40,8 +40,8 @@ def png(width: float, height: float, painted: list[Shape]) -> bytes:
         else:
             font = _font(shape.size, shape.bold)
             colour = shape.fill if shape.fill != "none" else "#1d2430"
-            pen.text(shape.points[:2], shape.text, fill=colour, font=font, anchor="ls" if shape.start else "ms", stroke_width=2,
-                     stroke_fill="#ffffff")
+            pen.text((shape.points[0], shape.points[1]), shape.text, fill=colour, font=font,
+                     anchor="ls" if shape.start else "ms", stroke_width=2, stroke_fill="#ffffff")
     out = io.BytesIO()
     image.save(out, format="PNG")
     return out.getvalue()

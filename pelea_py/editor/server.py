@@ -24,8 +24,8 @@ from typing import Any
 
 import yaml
 from starlette.applications import Starlette
-from starlette.middleware import Middleware
 from starlette.concurrency import run_in_threadpool
+from starlette.middleware import Middleware
 from starlette.requests import Request
 from starlette.responses import FileResponse, JSONResponse, RedirectResponse, Response
 from starlette.routing import Mount, Route, WebSocketRoute
@@ -37,10 +37,10 @@ from compiler.output import write_outputs
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
 from pelea_py.editor.document import EditError, ModelDocument
 from pelea_py.editor.live import LiveError, RunControl
-from pelea_py.runs import current_run
 from pelea_py.editor.story import read_trace, tell, timeline_svg
 from pelea_py.memory import write_atomically
 from pelea_py.preflight import find_catalogues
+from pelea_py.runs import current_run
 
 COOKIE = "pelea-editor-token"
 MAX_BODY = 2 * 1024 * 1024  # a model of 10 000 states is ~1.5 MB as a page tree
@@ -335,7 +335,7 @@ def create_app(state: EditorState) -> Starlette:
                                             "records": backlog})
                 try:
                     record = await asyncio.wait_for(queue.get(), timeout=0.5)
-                except asyncio.TimeoutError:
+                except TimeoutError:
                     continue
                 await socket.send_json({"kind": "record", "record": record})
         except (WebSocketDisconnect, RuntimeError):
