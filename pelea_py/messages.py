@@ -35,13 +35,17 @@ class MessageError(ValueError):
 
 @dataclass(frozen=True)
 class Step:
-    """One ground action of a plan: ``greet-patient nao p1``."""
+    """One ground action of a plan: ``greet-patient nao p1``. The one plan-step type of the project —
+    planners, monitoring, messages — it unpacks as ``name, args = step``."""
 
     name: str
     args: list[str]
 
     def text(self) -> str:
         return f"({' '.join([self.name, *self.args])})"
+
+    def __iter__(self) -> Iterator[Any]:
+        return iter((self.name, self.args))
 
 
 @dataclass(frozen=True)
@@ -173,13 +177,13 @@ class RobotEvent:
     args: list[str]
 
 
-#: The plan, the status, the pending request and the action in flight are state, not events: a late
-#: or restarted reader gets the latest one (DDS keeps it with its writer).
-LATCHED_TOPICS = frozenset(
-    {"/pelea/plan", "/pelea/status", "/pelea/replan_request", "/pelea/action_dispatch", "/robot/command"}
-)
-#: Outcomes a restarted reader must not miss: the last few stay with their writer.
-REDELIVERED_TOPICS = frozenset({"/pelea/action_result", "/robot/feedback"})
+#: The plan, the status and the pending request are state, not events: a late or restarted reader
+#: gets the latest one (DDS keeps it with its writer).
+LATCHED_TOPICS = frozenset({"/pelea/plan", "/pelea/status", "/pelea/replan_request"})
+#: Actions and their outcomes: the last few stay with their writer, so a restarted reader gets the
+#: action in flight again (its dispatch id makes it done at most once) and a reader slowed down by a
+#: flood still gets every one (with only the latest kept, a newer dispatch replaced one not yet read).
+REDELIVERED_TOPICS = frozenset({"/pelea/action_dispatch", "/robot/command", "/pelea/action_result", "/robot/feedback"})
 #: A message on any other topic is news: one sent before its reader started is a replay.
 REPLAY_GRACE = 2.0
 

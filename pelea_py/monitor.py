@@ -13,11 +13,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
+from pelea_py.messages import Step
 from pelea_py.state import GroundAtom, WorldState, atom_text
 from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
 from pelea_py.world import Task
-
-PlanStep = tuple[str, Sequence[str]]
 
 
 @dataclass(frozen=True)
@@ -81,7 +80,7 @@ class Monitor:
     def interrupt(self) -> None:
         self.belief = interrupt_nominal_flow(self.belief)
 
-    def remaining_plan_holds(self, steps: Sequence[PlanStep]) -> Verdict:
+    def remaining_plan_holds(self, steps: Sequence[Step]) -> Verdict:
         """Whether the rest of the plan still applies from the belief and reaches the goals."""
         state = self.belief
         for name, args in steps:

@@ -246,7 +246,7 @@ class MonitoringDecisions:
         if not differences:  # the world is as predicted: the rest of a valid plan is still valid
             self.stalled = 0
             return self.authorize(result.index + 1)
-        verdict = self.monitor.remaining_plan_holds([(s.name, s.args) for s in self.plan.steps[result.index + 1:]])
+        verdict = self.monitor.remaining_plan_holds(self.plan.steps[result.index + 1:])
         if verdict.keep_plan:
             return self.authorize(result.index + 1)
         return self.replan(f"mismatch after {step.text()}: {verdict.reason}{detail}")

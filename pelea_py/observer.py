@@ -38,6 +38,9 @@ class Observer(Node):
         self.wire = SessionWire(session, secret, "pelea_observer")
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
         self.trace_bytes, self.trace_full = 0, False
+        self.unflushed = False
+        self.last_heard = time.monotonic()  # when the last message came: the end of a run waits for quiet
+        self.create_timer(0.1, self.flush)  # written in batches: a flood must not cost a system call per message
         self.echo = echo
         self.started = time.monotonic()
         self.outcome: dict | None = None
@@ -59,6 +62,7 @@ class Observer(Node):
 
     def _receiver(self, topic: str):
         def receive(message: String) -> None:
+            self.last_heard = time.monotonic()
             record = trace_record(topic, message.data, self.wire.check)
             self._write(record)
             if "rejected" in record:
@@ -89,7 +93,12 @@ class Observer(Node):
             return
         self.trace_bytes += len(line)
         self.trace.write(line)
-        self.trace.flush()
+        self.unflushed = True
+
+    def flush(self) -> None:
+        if self.unflushed:
+            self.unflushed = False
+            self.trace.flush()
 
     def say(self, text: str) -> None:
         self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
@@ -171,4 +180,4 @@ class Observer(Node):
             self.say(f"{label} ({status['message']}; {status['replans']} replan(s))")
 
     def close(self) -> None:
-        self.trace.close()
+        self.trace.close()  # flushes what is left

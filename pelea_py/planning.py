@@ -9,8 +9,11 @@ Kairos and loads unified-planning (~1.6 s) only if it has to fall back.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
+
+from pelea_py.messages import Step
 
 if TYPE_CHECKING:
     from unified_planning.model import Problem
@@ -19,14 +22,11 @@ if TYPE_CHECKING:
 CLASSICAL_ENGINE = "fast-downward"
 NUMERIC_ENGINE = "enhsp-opt"
 
-PlanStep = tuple[str, tuple[str, ...]]
-
-
 @dataclass(frozen=True)
 class PlanOutcome:
     """What one planner call produced, with the engine and the wall time it took."""
 
-    steps: tuple[PlanStep, ...] | None
+    steps: tuple[Step, ...] | None
     engine: str
     seconds: float
     status: str
@@ -43,8 +43,8 @@ def engine_for(problem: Problem) -> str:
     return NUMERIC_ENGINE if numeric else CLASSICAL_ENGINE
 
 
-def steps_of(plan: SequentialPlan) -> tuple[PlanStep, ...]:
-    return tuple((a.action.name, tuple(str(p.object().name) for p in a.actual_parameters)) for a in plan.actions)
+def steps_of(plan: SequentialPlan) -> tuple[Step, ...]:
+    return tuple(Step(a.action.name, [str(p.object().name) for p in a.actual_parameters]) for a in plan.actions)
 
 
 def solve(problem: Problem, engine: str | None = None, timeout: float | None = None) -> PlanOutcome:
@@ -135,7 +135,7 @@ def is_valid(problem: Problem, plan: SequentialPlan) -> bool:
         return validator.validate(problem, plan).status is ValidationResultStatus.VALID
 
 
-def plan_from_steps(problem: Problem, steps: tuple[PlanStep, ...]) -> SequentialPlan:
+def plan_from_steps(problem: Problem, steps: Sequence[Step]) -> SequentialPlan:
     """A UP plan for ``problem`` from named steps, e.g. to check a plan against another domain."""
     from unified_planning.plans import ActionInstance, SequentialPlan
 

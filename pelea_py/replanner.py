@@ -31,7 +31,8 @@ from typing import TYPE_CHECKING, Any
 
 import kairos
 
-from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, PlanOutcome, PlanStep, describe_error, engine_for, solve
+from pelea_py.messages import Step
+from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, PlanOutcome, describe_error, engine_for, solve
 from pelea_py.state import WorldState
 
 if TYPE_CHECKING:
@@ -78,7 +79,7 @@ class InProcessPlanner:
     def problem_text(self, state: WorldState) -> str:
         return f"{self.head}(:init {init_text(state)})\n{self.tail}"
 
-    def plan(self, state: WorldState, timeout: float | None) -> tuple[PlanStep, ...] | None:
+    def plan(self, state: WorldState, timeout: float | None) -> tuple[Step, ...] | None:
         """A validated plan from ``state``; None when Kairos has none (see ``last_status``)."""
         text = self.problem_text(state)
         problem = kairos.parse_problem(text, self.domain, "problem.pddl")
@@ -103,7 +104,7 @@ class InProcessPlanner:
             self.last_status = "invalid_plan"
             return None
         # Kairos, like unified-planning, spells every name in lower case: the steps match the task's.
-        return tuple((s.name, tuple(s.args)) for s in plan.steps)
+        return tuple(Step(s.name, list(s.args)) for s in plan.steps)
 
 
 _INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)

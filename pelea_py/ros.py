@@ -36,16 +36,15 @@ RELIABLE_QUEUE = QoSProfile(
 )
 #: The plan, the status and the pending replan request are state, not events: a late or
 #: restarted node gets the latest one (a request sent before decision support is up is not lost).
-#: The action in flight (dispatch, command) is latched too: a restarted highToLow or robot
-#: receives it again and, the dispatch id being the same, does it at most once.
 LATCHED = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
     history=HistoryPolicy.KEEP_LAST,
     depth=1,
 )
-#: Outcomes a restarted reader must not miss: the last few stay with their writer and reach it
-#: on restart (readers ignore a dispatch id they have already taken).
+#: Actions and outcomes (dispatches, commands, results, feedback): the last few stay with their
+#: writer and reach a restarted reader (readers take a dispatch id once: a restarted highToLow or
+#: robot gets the action in flight again and it is done at most once).
 REDELIVERED = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,

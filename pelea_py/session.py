@@ -82,7 +82,7 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
             echo(f"FAILED: {observer.refused}")
             return EXIT_USAGE
         if observer.outcome is not None:
-            _drain(executor, 0.3)  # messages still on their way when the outcome arrived
+            _drain(executor, observer)  # messages still on their way (or queued behind a flood) when the outcome came
             code = EXIT_BY_OUTCOME.get(observer.outcome["outcome"], EXIT_FAILED)
             for injection in observer.injector.pending:  # asked for, never tested: not a success
                 echo(f"FAILED: --inject-after {injection.after.text()} never matched a dispatched step; "
@@ -104,7 +104,9 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
             return EXIT_TIMEOUT
 
 
-def _drain(executor, seconds: float) -> None:
-    until = time.monotonic() + seconds
-    while time.monotonic() < until:
+def _drain(executor, observer, quiet: float = 0.3, limit: float = 15.0) -> None:
+    """Spin until the trace has heard nothing for ``quiet`` seconds (at most ``limit``): everything the
+    nodes sent before the outcome is in the trace, even when a flood had put the trace behind."""
+    until = time.monotonic() + limit
+    while time.monotonic() < until and time.monotonic() - observer.last_heard < quiet:
         executor.spin_once(timeout_sec=0.02)

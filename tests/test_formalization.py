@@ -82,4 +82,4 @@ def test_blocks_game_plan_alternates_child_and_robot(compiled_dir, target):
     movers = [args[-1] for name, args in outcome.steps if name in ("put-down", "stack")]
     assert len(movers) >= 3
     assert all(a != b for a, b in zip(movers, movers[1:]))
-    assert outcome.steps[-1][0] == "finish-exercise"
+    assert outcome.steps[-1].name == "finish-exercise"

@@ -38,7 +38,7 @@ class Rig:
 
     def answer(self, request: ReplanRequest) -> list[Outgoing]:
         steps = self.planner.plan(state_of(request.state)).steps
-        plan = Plan(request.request_id, request.request_id, "solved", [Step(n, list(a)) for n, a in steps], "kairos", 0.0)
+        plan = Plan(request.request_id, request.request_id, "solved", list(steps), "kairos", 0.0)
         return self.take(self.decisions.on_plan(plan, self.now))
 
     def sensed(self) -> StateSnapshot:

@@ -52,7 +52,7 @@ class DecisionSupport(PeleaNode):
         if outcome.steps is None:
             self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"no plan: {outcome.status}")
             return
-        steps = [Step(name, list(args)) for name, args in outcome.steps]
+        steps = list(outcome.steps)
         self.answer(request, "solved", steps, outcome.engine, outcome.seconds, request.reason)
 
     def answer(self, request: ReplanRequest, status: str, steps: list[Step], engine: str, seconds: float,
