@@ -25,21 +25,9 @@ from pelea_py.replanner import Replanner
 from tests.conftest import IPC, SCENARIO_NAMES, model_path
 from tests.system import private_domain_id, session_env
 
-DOMAIN = """(define (domain corridor)
-  (:requirements :strips :typing)
-  (:types room)
-  (:predicates (at ?r - room) (linked ?a - room ?b - room))
-  (:action move
-    :parameters (?from - room ?to - room)
-    :precondition (and (at ?from) (linked ?from ?to))
-    :effect (and (at ?to) (not (at ?from)))))
-"""
-PROBLEM = """(define (problem corridor-1)
-  (:domain corridor)
-  (:objects hall kitchen - room)
-  (:init (at hall) (linked hall kitchen))
-  (:goal (at kitchen)))
-"""
+CORRIDOR = Path(__file__).resolve().parent / "fixtures" / "corridor"
+DOMAIN = (CORRIDOR / "domain.pddl").read_text()
+PROBLEM = (CORRIDOR / "problem.pddl").read_text()
 DURATIVE = """(define (domain corridor)
   (:requirements :typing :durative-actions)
   (:types room)

@@ -45,21 +45,7 @@ PELEA = (".venv/bin/pelea", "pelea")
 SECOND_TERMINAL = {"inject", "status", "echo"}  # talk to a running session
 RUN_PLACEHOLDER = "runs/<run>"
 
-TINY_DOMAIN = """(define (domain corridor)
-  (:requirements :strips :typing)
-  (:types room)
-  (:predicates (at ?r - room) (linked ?a - room ?b - room))
-  (:action move
-    :parameters (?from - room ?to - room)
-    :precondition (and (at ?from) (linked ?from ?to))
-    :effect (and (at ?to) (not (at ?from)))))
-"""
-TINY_PROBLEM = """(define (problem corridor-1)
-  (:domain corridor)
-  (:objects hall kitchen garden - room)
-  (:init (at hall) (linked hall kitchen) (linked kitchen garden))
-  (:goal (at garden)))
-"""
+CORRIDOR = ROOT / "tests" / "fixtures" / "corridor"  # the README's D.pddl and P.pddl: a tiny pair
 
 
 def readme_blocks() -> list[list[list[str]]]:
@@ -117,8 +103,8 @@ def here(tmp_path_factory) -> Path:
         shim.chmod(0o755)
     (folder / "scenarios").symlink_to(ROOT / "scenarios")
     shutil.copytree(ROOT / "tests" / "own_use_case", folder / "path" / "to" / "my-use-case")
-    (folder / "D.pddl").write_text(TINY_DOMAIN)
-    (folder / "P.pddl").write_text(TINY_PROBLEM)
+    shutil.copyfile(CORRIDOR / "domain.pddl", folder / "D.pddl")
+    shutil.copyfile(CORRIDOR / "problem.pddl", folder / "P.pddl")
     return folder
 
 
