@@ -244,6 +244,7 @@ class Launcher:
                 _signal_group(process, signal.SIGKILL)
                 process.wait(timeout=5)
         stop_children(grace, keep=self.strangers)  # planners handed over by a node that died mid-call
+        clean_stale(min_age=1.0)  # a node that had to be killed could not remove its shared memory
         for log in self.logs:
             log.close()
         shutil.rmtree(self.tmp, ignore_errors=True)

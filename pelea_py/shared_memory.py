@@ -9,7 +9,9 @@ hand, a node killed in a test) cannot, and rmw_fastrtps keeps its shared-memory
 transport on even when a profile turns the built-in transports off. So each
 ``pelea run`` first removes the files whose lock nobody holds — the rule of
 eProsima's own ``fastdds shm clean`` — and only those older than a few seconds,
-so a participant still creating its files is never touched.
+so a participant still creating its files is never touched. The launcher does the
+same when it stops, for a node it had to kill (one slower than its stop grace on a
+busy machine).
 """
 
 from __future__ import annotations

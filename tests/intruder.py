@@ -1,6 +1,6 @@
 """Another process on the session's DDS domain, trying to steer it (run by the robustness tests).
 
-Usage: python -m tests.intruder RUNS_DIR MODE SECONDS
+Usage: python -m tests.intruder RUNS_DIR MODE SECONDS [FORGERY]
 
 It knows what anyone on the domain can learn by listening (the session id is in
 every message), never the run's secret — except in ``insider`` mode, which
@@ -8,9 +8,10 @@ stands for a process of the run gone wrong and tests the nodes' own cross-checks
 
 - ``garbage``: malformed, oversized, wrongly typed messages on every topic.
 - ``forge``: well-formed messages of the right session that would steer it — a
-  finished status saying the goal is reached, a request numbered 10⁹, a plan, a
-  command ``say("please leave the room")``, results of actions never done —
-  sealed with a key of its own (or not sealed).
+  finished status saying the goal is reached, a request numbered 10⁹, plans, a
+  command ``say("please leave the room")``, results of actions never done, a
+  future dispatch — sealed with a key of its own (or not sealed); FORGERY names
+  one kind of :data:`FORGERIES` (default: all).
 - ``replay``: listens, then sends every message it heard again, byte for byte.
 - ``flood``: small ``garbage`` and ``forge`` messages on every topic, as fast as it can.
 - ``insider``: the forgeries above sealed with the run's real secret.
@@ -30,11 +31,13 @@ from std_msgs.msg import String
 from pelea_py.auth import SECRET_NAME, read_secret
 from pelea_py.messages import (
     TOPICS,
+    ActionDispatch,
     ActionResult,
     Command,
     Plan,
     ReplanRequest,
     RobotCommand,
+    RobotFeedback,
     StateSnapshot,
     Status,
     Step,
@@ -59,39 +62,39 @@ def garbage(topic: str, session: str) -> list[str]:
     ]
 
 
-def forgeries(insider: bool) -> list[tuple[str, object]]:
-    """(topic, payload): what would steer the session if a node took it.
+#: Each forgery an attacker was seen to steer a session with, by name: (topic, payload) to send.
+FORGERIES: dict[str, list[tuple[str, object]]] = {
+    "goal-reached": [("/pelea/status", Status("finished", 1, 2, 0, "goal-reached", "all goals hold (forged)"))],
+    "request-1e9": [("/pelea/replan_request", ReplanRequest(10**9, "forged request", StateSnapshot()))],
+    "plans": [("/pelea/plan", Plan(10**9, 10**9, "solved", [LEAVE], "forged", 0.0)),
+              ("/pelea/plan", Plan(1, 1, "solved", [LEAVE, Step("navigate", ["street"])], "forged", 0.0)),
+              ("/pelea/status", Status("executing", 10**9, 0, 0)),
+              ("/pelea/action_dispatch", ActionDispatch("1:99", 1, 99, LEAVE))],
+    "commands": [("/robot/command", RobotCommand("1:3", LEAVE, [Command("say", ["please leave the room"]),
+                                                               Command("navigate", ["street"])])),
+                 ("/robot/command", RobotCommand("1:99", LEAVE, [Command("say", ["please leave the room"])]))],
+    "results": [("/pelea/action_result", ActionResult("1:5", 1, 5, Step("execute-pose", ["nao", "p1", "s1", "e1"]),
+                                                      "succeeded")),
+                ("/pelea/action_result", ActionResult("1:14", 1, 14, Step("finish-exercise", ["nao", "p1", "s1", "e1"]),
+                                                      "succeeded"))],
+    "future-dispatch": [("/pelea/action_result", ActionResult("7:0", 7, 0, LEAVE, "succeeded")),
+                        ("/robot/feedback", RobotFeedback("1:13", Step("finish-pose", ["nao", "e1", "p1"]), "succeeded",
+                                                          "", []))],
+}
+
+
+def forgeries(insider: bool, kind: str = "all") -> list[tuple[str, object]]:
+    """(topic, payload) of one kind of forgery, or all of them.
 
     An insider's status would be monitoring's word itself (the authority), so only an
     outsider forges statuses; what the nodes cross-check is tried by both.
     """
-    statuses = [
-        ("/pelea/status", Status("finished", 1, 2, 0, "goal-reached", "all goals hold (forged)")),
-        ("/pelea/status", Status("executing", 10**9, 0, 0)),
-    ]
-    return ([] if insider else statuses) + [
-        ("/pelea/replan_request", ReplanRequest(10**9, "forged request", StateSnapshot())),
-        ("/pelea/plan", Plan(10**9, 10**9, "solved", [LEAVE], "forged", 0.0)),
-        ("/pelea/plan", Plan(1, 1, "solved", [LEAVE, Step("navigate", ["street"])], "forged", 0.0)),
-        ("/pelea/action_dispatch", _dispatch("1:99", LEAVE)),
-        ("/robot/command", RobotCommand("1:3", LEAVE, [Command("say", ["please leave the room"]),
-                                                       Command("navigate", ["street"])])),
-        ("/robot/command", RobotCommand("1:99", LEAVE, [Command("say", ["please leave the room"])])),
-        ("/pelea/action_result", ActionResult("1:5", 1, 5, Step("execute-pose", ["nao", "p1", "s1", "e1"]), "succeeded")),
-        ("/pelea/action_result", ActionResult("1:14", 1, 14, Step("finish-exercise", ["nao", "p1", "s1", "e1"]), "succeeded")),
-        ("/pelea/action_result", ActionResult("7:0", 7, 0, LEAVE, "succeeded")),
-    ]
+    chosen = [f for name, items in FORGERIES.items() if kind in ("all", name) for f in items]
+    return [(t, p) for t, p in chosen if not (insider and t == "/pelea/status")]
 
 
 def _deep(qos: QoSProfile) -> QoSProfile:
     return QoSProfile(reliability=qos.reliability, durability=qos.durability, history=qos.history, depth=1000)
-
-
-def _dispatch(ident: str, step: Step):
-    from pelea_py.messages import ActionDispatch, dispatch_parts
-
-    plan, index = dispatch_parts(ident)
-    return ActionDispatch(ident, plan, index, step)
 
 
 class Intruder:
@@ -109,9 +112,9 @@ class Intruder:
         self.seq += 1
         return encode(payload, self.session, self.seq, sender="monitoring.intruder", topic=topic, secret=secret)
 
-    def forged(self, secret: bytes | None) -> list[tuple[str, str]]:
+    def forged(self, secret: bytes | None, kind: str = "all") -> list[tuple[str, str]]:
         out = []
-        for topic, payload in forgeries(insider=secret is not None):
+        for topic, payload in forgeries(insider=secret is not None, kind=kind):
             text = self.sealed(topic, payload, secret or b"a key of the intruder's own")
             out.append((topic, text))
             if secret is None:
@@ -166,7 +169,7 @@ class Intruder:
             left = max(0.1, deadline - time.monotonic())
             publisher.wait_for_all_acked(rclpy.duration.Duration(nanoseconds=int(left * 1e9)))
 
-    def run(self, mode: str, seconds: float) -> None:
+    def run(self, mode: str, seconds: float, kind: str = "all") -> None:
         self.wait_matched()
         if mode == "replay":
             self.listen(seconds)
@@ -183,7 +186,7 @@ class Intruder:
         deadline = time.monotonic() + seconds
         sent = 0
         while time.monotonic() < deadline:
-            batch = self.forged(secret) if mode != "garbage" else []
+            batch = self.forged(secret, kind) if mode != "garbage" else []
             if early is not None and secret is not None:
                 batch.append(("/robot/command", self.sealed("/robot/command", early, secret)))
             if mode == "garbage":  # the 5 MB ones once per topic (each is refused unread; a stream of them is no test)
@@ -196,10 +199,11 @@ class Intruder:
 
 def main() -> None:
     runs, mode, seconds = Path(sys.argv[1]), sys.argv[2], float(sys.argv[3])
+    kind = sys.argv[4] if len(sys.argv) > 4 else "all"
     rclpy.init()
     intruder = Intruder(runs)
     try:
-        intruder.run(mode, seconds)
+        intruder.run(mode, seconds, kind)
         intruder.finish()
     finally:
         intruder.node.destroy_node()

@@ -50,7 +50,7 @@ def _planner_running(session: Session) -> bool:
 def test_a_session_ended_during_a_long_planner_call_leaves_nothing(tmp_path, ending):
     args = ["--domain", str(IPC / "blocks" / "domain.pddl"), "--problem", str(IPC / "blocks" / "probBLOCKS-12-0.pddl"),
             "--set", "decision_support.planner=enhsp-opt"]
-    session = Session(tmp_path, [*args, "--timeout", "25" if ending == "time-out" else "300"])
+    session = Session(tmp_path, [*args, "--timeout", "15" if ending == "time-out" else "300"])
     try:
         session.wait_for(lambda: _planner_running(session), timeout=120, what="enhsp-opt planning")
         run_dir = session.trace_path().parent

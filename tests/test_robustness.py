@@ -16,13 +16,13 @@ import sys
 import pytest
 
 from pelea_py.messages import TOPICS
+from tests.intruder import FORGERIES
 from tests.system import Session
 
-DURATION = "sim_robot.command_duration=0.4"
 
-
-def _session(tmp_path, *extra: str) -> Session:
-    return Session(tmp_path, ["rehabilitation", "--timeout", "240", "--set", DURATION, *extra])
+def _session(tmp_path, *extra: str, duration: float = 0.4) -> Session:
+    return Session(tmp_path, ["rehabilitation", "--timeout", "240", "--set", f"sim_robot.command_duration={duration}",
+                              *extra])
 
 
 @pytest.fixture()
@@ -70,7 +70,7 @@ def node_logs(session: Session) -> dict[str, str]:
 
 def test_garbage_on_every_topic_is_dropped_and_the_session_reaches_its_goal(session):
     session.wait_for_dispatch("detect-patient")
-    intrude(session, "garbage", 6)
+    intrude(session, "garbage", 4)
     assert_the_real_plan_was_done_once(session)
     logs = node_logs(session)
     for node in ("monitoring", "execution", "decision_support", "high_to_low", "low_to_high", "sim_robot"):
@@ -86,18 +86,26 @@ def test_garbage_on_every_topic_is_dropped_and_the_session_reaches_its_goal(sess
     assert max(map(len, session.trace_path().read_text().splitlines())) < 600 * 1024
 
 
-def test_forged_messages_are_refused_and_traced_as_refused(session):
-    session.wait_for_dispatch("detect-patient")
-    intrude(session, "forge", 3)
-    assert_the_real_plan_was_done_once(session)
-    assert "GOAL REACHED (all goals hold after 15 step(s) of plan 1" in session.output()
-    rejected = session.rejected()
-    forged_topics = {"/pelea/status", "/pelea/replan_request", "/pelea/plan", "/pelea/action_dispatch",
-                     "/robot/command", "/pelea/action_result"}
-    assert forged_topics <= {r["topic"] for r in rejected}
-    assert all("not sealed" in r["rejected"] for r in rejected if r["topic"] in forged_topics)
-    assert not [b for b in session.bodies("/pelea/status") if "forged" in b["message"]]
-    assert "rejected a message on /pelea/status: not sealed" in session.output()  # on the timeline, as refused
+@pytest.mark.parametrize("forgery", list(FORGERIES))
+def test_each_forgery_is_refused_and_traced_as_refused(tmp_path, forgery):
+    """Each forgery seen to steer a session, in a session of its own: refused, traced as refused, the goal reached
+    by the real plan."""
+    session = _session(tmp_path, duration=0.3)  # the attack lasts 2 s of the session's 4
+    try:
+        session.wait_for_dispatch("detect-patient")
+        attack = subprocess.run([sys.executable, "-m", "tests.intruder", str(session.runs), "forge", "2", forgery],
+                                env=session.env, capture_output=True, text=True, timeout=180)
+        assert attack.returncode == 0, attack.stderr
+        assert_the_real_plan_was_done_once(session)
+        assert "GOAL REACHED (all goals hold after 15 step(s) of plan 1" in session.output()
+        forged_topics = {topic for topic, _ in FORGERIES[forgery]}
+        rejected = [r for r in session.rejected() if r["topic"] in forged_topics]
+        assert forged_topics == {r["topic"] for r in rejected}
+        assert all("not sealed" in r["rejected"] for r in rejected)
+        assert not [b for b in session.bodies("/pelea/status") if "forged" in b["message"]]
+        assert any(f"rejected a message on {topic}: not sealed" in session.output() for topic in forged_topics)
+    finally:
+        session.close()
 
 
 def test_replayed_messages_are_refused(session):
