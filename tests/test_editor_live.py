@@ -98,7 +98,9 @@ def test_a_session_run_from_the_page_is_followed_steered_and_recovers(editor, tm
     page.shot("live-recovered")
     page.css('[data-tab="flow"]').click()
     page.wait_for(lambda d: page.css("#timeline").get_attribute("hidden") is None)
-    assert page.css("#timeline svg .event").get_attribute("textContent").strip().startswith("⚡ patient-left p1")
+    # read in the page in one go: the strip is redrawn as records arrive, an element fetched first can go stale
+    event = page.js("const e = document.querySelector('#timeline svg .event'); return e ? e.textContent : ''")
+    assert event.strip().startswith("⚡ patient-left p1")
     # what the page saw is the run's trace, and its highlighted state followed it
     run_dir = next((tmp_path / "runs").glob(f"{session}"))
     trace = read_trace(run_dir / "trace.jsonl")
