@@ -28,7 +28,7 @@ from pelea_py.auth import SECRET_NAME, make_secret
 from pelea_py.catalogue import CatalogueError, check_catalogues
 from pelea_py.memory import write_atomically
 from pelea_py.preflight import Catalogues, CheckedModel, check_scenario, object_types, pddl_domain_name
-from pelea_py.processes import become_subreaper, children_of, stop_children
+from pelea_py.processes import LAUNCHER_PID_VARIABLE, become_subreaper, children_of, stop_children
 from pelea_py.ros import ros_environment
 from pelea_py.runs import prune_runs
 from pelea_py.shared_memory import clean_stale
@@ -188,6 +188,7 @@ class Launcher:
         # A planner killed mid-call leaves its temporary folder behind: keep them in the run folder.
         self.tmp = config.run_dir / "tmp"
         self.env["TMPDIR"] = str(self.tmp)
+        self.env[LAUNCHER_PID_VARIABLE] = str(os.getpid())  # a node whose launcher is gone stops (ExitGuard)
         self.strangers = frozenset(children_of(os.getpid()))  # children this process had before the run
         self.params_file = config.run_dir / "params.yaml"
         self.processes: dict[str, subprocess.Popen] = {}

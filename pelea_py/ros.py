@@ -28,7 +28,7 @@ from pelea_py import parameters
 from pelea_py.auth import read_secret
 from pelea_py.memory import NodeMemory
 from pelea_py.messages import LATCHED_TOPICS, REDELIVERED_TOPICS, TOPICS, MessageError, SessionWire
-from pelea_py.processes import stop_children
+from pelea_py.processes import ExitGuard, launcher_pid, stop_children
 
 #: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
 RELIABLE_QUEUE = QoSProfile(
@@ -195,7 +195,9 @@ class PeleaNode(Node):
 
 
 def spin(node: Node, period: float = 0.05) -> None:
-    """Spin until shutdown, waking up regularly so SIGINT/SIGTERM are always seen."""
+    """Spin until shutdown, waking up regularly so SIGINT/SIGTERM are always seen; the exit guard
+    ends the process if its launcher is gone or if stopping it takes too long."""
+    ExitGuard(launcher_pid(), stopping=lambda: not rclpy.ok(), request_stop=rclpy.try_shutdown).start()
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:

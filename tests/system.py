@@ -118,6 +118,10 @@ class Session:
             env=self.env, capture_output=True, text=True, timeout=timeout,
         )
 
+    def node_log(self, name: str) -> str:
+        """What node ``name`` wrote to its log in this session's run folder (empty if none yet)."""
+        return "".join(p.read_text(errors="replace") for p in sorted(self.runs.glob(f"*/logs/{name}.log")))
+
     def node_pids(self) -> dict[str, int]:
         path = self.runs / "current-run.json"
         try:

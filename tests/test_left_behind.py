@@ -30,11 +30,12 @@ def outside(tmp_path, monkeypatch):
     return home, tmp, set(os.listdir(SHM))
 
 
-def _until(predicate, what: str, timeout: float = 60.0) -> None:
-    """Wait for a condition (generous limit: a busy machine is slow, never wrong)."""
+def _until(predicate, what, timeout: float = 60.0) -> None:
+    """Wait for a condition (generous limit: a busy machine is slow, never wrong); ``what`` may be
+    a function, to say at the time of failure what was seen."""
     deadline = time.monotonic() + timeout
     while not predicate():
-        assert time.monotonic() < deadline, f"timed out waiting for {what}"
+        assert time.monotonic() < deadline, f"timed out waiting for {what() if callable(what) else what}"
         time.sleep(0.1)
 
 
@@ -67,7 +68,6 @@ def test_a_run_leaves_nothing_outside_its_folder(tmp_path, outside, how, args, c
         session.close()
 
 
-@pytest.mark.soak  # once in CI a node outlived its killed launcher by more than 60 s: under investigation
 def test_after_a_sigkill_of_the_launcher_the_next_run_removes_what_it_left(tmp_path, outside):
     home, tmp, before = outside
     killed = Session(tmp_path / "killed", ["rehabilitation", "--set", "sim_robot.delay_once=greet-patient=60"])
@@ -76,8 +76,9 @@ def test_after_a_sigkill_of_the_launcher_the_next_run_removes_what_it_left(tmp_p
         nodes = killed.node_pids()
         os.kill(killed.process.pid, signal.SIGKILL)
         killed.process.wait(30)
-        for pid in nodes.values():  # they get SIGTERM when their launcher dies
-            _until(lambda pid=pid: not alive(pid), f"node {pid} to end")
+        for name, pid in nodes.items():  # they get SIGTERM when their launcher dies (and their guard sees it)
+            _until(lambda pid=pid: not alive(pid),
+                   lambda name=name, pid=pid: f"{name} (pid {pid}) to end; its log:\n{killed.node_log(name)}")
     finally:
         killed.close()
     left = _stale_since(before)
