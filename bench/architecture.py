@@ -17,7 +17,7 @@ from pathlib import Path
 
 from pelea_py.auth import read_secret
 from pelea_py.launcher import Launcher, model_config
-from pelea_py.messages import RobotEvent, SessionWire
+from pelea_py.messages import MessageError, RobotEvent, SessionWire
 from pelea_py.ros import qos_for, reader_qos, ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,20 +36,27 @@ class _Probe:
 
     def __init__(self, rclpy, node, String) -> None:
         self.rclpy, self.node, self.String = rclpy, node, String
-        self.dispatches: list[tuple[float, str]] = []
-        self.commands: list[tuple[float, str]] = []
-        self.plans: list[str] = []
-        self.finished: float | None = None
-        self.on_dispatch = None
-        self.wire: SessionWire | None = None  # the session's, once it is started
+        self.reset(None)
         self.events = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         for topic, handler in (("/pelea/action_dispatch", self._dispatch), ("/robot/command", self._command),
                                ("/pelea/plan", self._plan), ("/pelea/status", self._status)):
             node.create_subscription(String, topic, self._decoder(topic, handler), reader_qos(topic))
 
+    def reset(self, wire: SessionWire | None) -> None:
+        """Ready for a new session (``wire``: the session's, to read it)."""
+        self.dispatches: list[tuple[float, str]] = []
+        self.commands: list[tuple[float, str]] = []
+        self.plans: list[str] = []
+        self.finished: float | None = None
+        self.on_dispatch = None
+        self.wire = wire
+
     def _decoder(self, topic, handler):
         def receive(message) -> None:
-            envelope = self.wire.decode(topic, message.data) if self.wire else None
+            try:
+                envelope = self.wire.decode(topic, message.data) if self.wire else None
+            except MessageError:  # a previous session's latched message: not this one's
+                return
             if envelope is not None and not envelope.again:
                 handler(envelope.body)
 
@@ -107,7 +114,6 @@ def run(repetitions: int = 30, domain_id: int = 77, echo=print) -> dict:
         folder = Path(tmp)
         try:
             results["overhead"] = _overhead(folder, probe, domain_id, echo)
-            probe.__init__(rclpy, node, String)
             results["reaction"] = _reaction(folder, probe, domain_id, repetitions, echo)
         finally:
             node.destroy_node()
@@ -116,7 +122,8 @@ def run(repetitions: int = 30, domain_id: int = 77, echo=print) -> dict:
 
 
 def _overhead(folder: Path, probe: _Probe, domain_id: int, echo) -> dict:
-    launcher, probe.wire = _session(folder, "nominal", {"sim_robot": {"command_duration": 0.0}}, domain_id)
+    launcher, wire = _session(folder, "nominal", {"sim_robot": {"command_duration": 0.0}}, domain_id)
+    probe.reset(wire)
     try:
         probe.spin_until(lambda: probe.finished is not None, 180)
     finally:
@@ -132,7 +139,8 @@ def _overhead(folder: Path, probe: _Probe, domain_id: int, echo) -> dict:
 
 def _reaction(folder: Path, probe: _Probe, domain_id: int, repetitions: int, echo) -> dict:
     settings = {"sim_robot": {"command_duration": 0.0}}
-    launcher, probe.wire = _session(folder, "reaction", settings, domain_id)
+    launcher, wire = _session(folder, "reaction", settings, domain_id)
+    probe.reset(wire)
     samples: list[float] = []
     injected: list[float] = []
 

@@ -95,5 +95,3 @@ class Monitor:
     def goals_hold(self) -> bool:
         return self.task.goals_hold(self.belief)
 
-    def predicted_after(self, name: str, args: Sequence[str]) -> WorldState | None:
-        return self.task.apply(self.belief, name, args)

@@ -17,8 +17,9 @@ the step it authorized; anything else is refused, with the reason, through
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from enum import Enum
 from typing import Any
 
@@ -30,14 +31,16 @@ from pelea_py.messages import (
     ReplanRequest,
     StateSnapshot,
     Status,
+    Step,
     dispatch_id,
     dispatch_parts,
     from_dict,
     snapshot_of,
     state_of,
+    to_plain,
 )
 from pelea_py.monitor import Monitor
-from pelea_py.state import GroundAtom, atom_text
+from pelea_py.state import GroundAtom, WorldState, atom_text
 
 
 class Phase(str, Enum):
@@ -51,11 +54,19 @@ class Phase(str, Enum):
 
 @dataclass(frozen=True)
 class Outgoing:
-    """One message to publish; ``again``: the same once more, for a reader that may have missed it."""
+    """One message to publish; ``again``: the same once more, for a reader that may have missed it.
+
+    ``payload`` may be a function that makes it: made when sent, after the messages before it,
+    so that introspection (the predicted state) never holds up an authorization.
+    """
 
     topic: str
     payload: Any
     again: bool = False
+
+    def body(self) -> Any:
+        """The payload (made now if it is a function; None: nothing to send)."""
+        return self.payload() if callable(self.payload) else self.payload
 
 
 @dataclass(frozen=True)
@@ -218,12 +229,18 @@ class MonitoringDecisions:
         ident = dispatch_id(self.plan.plan_id, index)
         self.authorized[ident] = step.text()
         self.awaiting = (ident, self.now + self.limits.result_deadline)
-        out = [self.announce(message=f"next: {step.text()}")]  # first: the robot should not wait for introspection
-        predicted = self.monitor.predicted_after(step.name, step.args)
-        if predicted is not None:
-            out.append(Outgoing("/pelea/expected_state", ExpectedState(self.plan.plan_id, index,
-                                                                       [list(f) for f in sorted(predicted.facts)])))
-        return out
+        # The authorization first, the prediction made only once it is out: the robot should not
+        # wait for introspection (a prediction is one simulated action, ~1 ms).
+        return [self.announce(message=f"next: {step.text()}"),
+                Outgoing("/pelea/expected_state", functools.partial(self.expected, self.monitor.belief,
+                                                                    self.plan.plan_id, index, step))]
+
+    def expected(self, belief: WorldState, plan_id: int, index: int, step: Step) -> ExpectedState | None:
+        """What step ``index`` of plan ``plan_id`` should leave behind, from the belief it was authorized in."""
+        predicted = self.monitor.task.apply(belief, step.name, step.args)
+        if predicted is None:
+            return None
+        return ExpectedState(plan_id, index, [list(f) for f in sorted(predicted.facts)])
 
     def late_result(self, result: ActionResult, differences: list[str]) -> list[Outgoing]:
         """A result that arrives after its time-out still changed the world."""
@@ -264,17 +281,17 @@ class MonitoringDecisions:
         """What a restart must find (JSON): kept by the node before every announcement."""
         return {
             "phase": self.phase.value,
-            "status": asdict(self.status) if self.status else None,
+            "status": to_plain(self.status) if self.status else None,
             "request_id": self.request_id,
             "replans": self.replans,
             "stalled": self.stalled,
-            "plan": asdict(self.plan) if self.plan else None,
+            "plan": to_plain(self.plan) if self.plan else None,
             "next_index": self.next_index,
             "awaiting": self.awaiting[0] if self.awaiting else None,
             "pending_events": [list(e) for e in self.pending_events],
             "handled": sorted(self.handled),
             "authorized": self.authorized,
-            "belief": asdict(snapshot_of(self.monitor.belief)),
+            "belief": to_plain(snapshot_of(self.monitor.belief)),
         }
 
     def resume(self, memory: dict[str, Any], now: float) -> list[Outgoing]:

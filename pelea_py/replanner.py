@@ -8,11 +8,13 @@ domain and that state before it is published. Measured here (docs/performance.md
 about 1 ms to plan a rehabilitation recovery and 0.4 ms to validate it, against
 0.3–0.9 s for a planner started through unified-planning.
 
-Two details decide the speed: ``Planner.plans()`` yields each plan as soon as the
-search finds it, where ``Planner.solve()`` adds a constant ~4 ms of its own; and
-nothing but the ``(:init …)`` block is rewritten per request. The search goes on
-for better plans until it proves one optimal or finds none better for
-:data:`IMPROVEMENT_WINDOW`, so the robot is not sent round a needless detour.
+Three details decide the speed: the search runs in Kairos' own thread and each
+plan is taken the moment it is found (``Search.wait_first``/``next_plan``), where
+``Planner.solve()`` and ``stop_after_no_improvement`` end only on Kairos' 5 ms
+ticks; the search goes on for better plans for a share of the time the first one
+took (:data:`IMPROVEMENT_SHARE`), so the robot is not sent round a needless detour
+and a task is not held for a fixed time; and nothing but the ``(:init …)`` block
+is rewritten per request.
 
 Whatever Kairos declines — a domain it cannot read, a search that ends without a
 plan — goes to unified-planning's ``OneshotPlanner`` chain (ENHSP for numeric
@@ -22,12 +24,11 @@ an unsolvability Kairos has proven by exhausting the search is reported as is.
 
 from __future__ import annotations
 
-import contextlib
 import re
 import time
 from fractions import Fraction
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import kairos
 
@@ -39,10 +40,15 @@ if TYPE_CHECKING:
     from pelea_py.world import Task
 
 IN_PROCESS = "kairos"
-#: After a plan, how long the search may go on without finding a better one. A first plan can
-#: carry a stray step (a greeting again after the exercise was restored); the rehabilitation
-#: recoveries are proven optimal in about 1 ms, and a large IPC task pays at most this much more.
-IMPROVEMENT_WINDOW = 0.005
+#: After a plan, the search goes on for a better one for this share of the time the first plan
+#: took (at least IMPROVEMENT_FLOOR seconds), the window opening again with each better plan. A
+#: first plan can carry a stray step (a greeting again after the exercise was restored): the
+#: rehabilitation recoveries are improved and proven optimal within 0.5 ms of the first plan. A
+#: share, not a fixed time: a bigger task, or a busy machine, gets a window in proportion.
+IMPROVEMENT_SHARE = 0.25
+IMPROVEMENT_FLOOR = 0.001
+#: The search's own limit when decision support sets none (Kairos' default).
+SEARCH_LIMIT = 30.0
 
 
 class InProcessPlanner:
@@ -83,28 +89,33 @@ class InProcessPlanner:
         """A validated plan from ``state``; None when Kairos has none (see ``last_status``)."""
         text = self.problem_text(state)
         problem = kairos.parse_problem(text, self.domain, "problem.pddl")
-        limit: dict[str, Any] = {} if timeout is None else {"timeout": timeout}
-        options: dict[str, Any] = {"anytime": True, "stop_after_no_improvement": IMPROVEMENT_WINDOW, **limit}
-        planner = kairos.Planner()
-        plan = None
+        limit = SEARCH_LIMIT if timeout is None else timeout
         started = time.monotonic()
-        # kairos annotates Planner.plans as Iterator, but it is a generator: close() stops its search
-        with contextlib.closing(planner.plans(problem, **options)) as found:  # type: ignore[type-var]
-            for better in found:  # each better than the last, until proven optimal or no better one comes
-                plan = better
-        if plan is None:
-            if timeout is not None and time.monotonic() - started >= 0.9 * timeout:
-                self.last_status = "timeout"  # the search used its time: running it again would double that
+        search = kairos.Planner().start(problem, anytime=True, timeout=limit)
+        try:
+            plan = search.wait_first(limit)
+            if plan is None:
+                self.last_status = _why_no_plan(search.wait())
                 return None
-            result = planner.solve(problem, anytime=False, **limit)  # it ended early: learn why (a proof?)
-            proven = result.status is kairos.Status.UNSOLVABLE and result.stop_reason is kairos.StopReason.EXHAUSTED
-            self.last_status = "unsolvable_proven" if proven else result.status.name.lower()
-            return None
+            window = max(IMPROVEMENT_FLOOR, IMPROVEMENT_SHARE * (time.monotonic() - started))
+            while (better := search.next_plan(window)) is not None:  # None: none in time, or proven optimal
+                plan = better
+        finally:
+            search.stop()
         if not kairos.validate_plan(self.domain_text, text, plan).valid:
             self.last_status = "invalid_plan"
             return None
         # Kairos, like unified-planning, spells every name in lower case: the steps match the task's.
         return tuple(Step(s.name, list(s.args)) for s in plan.steps)
+
+
+def _why_no_plan(result: kairos.SolveResult) -> str:
+    """A search that ended without a plan: a proof (the search exhausted), its time used, or else."""
+    if result.status is kairos.Status.UNSOLVABLE and result.stop_reason is kairos.StopReason.EXHAUSTED:
+        return "unsolvable_proven"
+    if result.stop_reason is kairos.StopReason.TIMEOUT:
+        return "timeout"
+    return result.status.name.lower()
 
 
 _INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)

@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -128,8 +129,11 @@ class PeleaNode(Node):
     def __init__(self, name: str) -> None:
         # No parameter or type-description services: there is no ros2 CLI to call them, and each
         # service is one more entity the Python executor rebuilds its wait set with at every wake-up.
+        # No /rosout either: nobody reads it, and each log line became one more DDS message on the
+        # way of the line that logged it (the node's log file keeps every line).
         super().__init__(
             name,
+            enable_rosout=False,
             start_parameter_services=False,
             parameter_overrides=[Parameter("start_type_description_service", value=False)],
         )
@@ -198,7 +202,7 @@ def spin(node: Node, period: float = 0.05) -> None:
     """Spin until shutdown, waking up regularly so SIGINT/SIGTERM are always seen; the exit guard
     ends the process if its launcher is gone or if stopping it takes too long."""
     ExitGuard(launcher_pid(), stopping=lambda: not rclpy.ok(), request_stop=rclpy.try_shutdown).start()
-    executor = SingleThreadedExecutor()
+    executor = EventsExecutor()
     executor.add_node(node)
     try:
         while rclpy.ok():

@@ -51,6 +51,10 @@ class _DynamicWorldSimulator(UPSequentialSimulator):
         self._grounder = GrounderHelper(problem, prune_actions=False)
 
 
+#: Successors remembered by :meth:`Task.apply` (states are immutable values).
+RECENT_APPLIES = 16
+
+
 class Task:
     """One loaded domain/problem pair, with UP doing the semantics."""
 
@@ -58,6 +62,7 @@ class Task:
         self.problem = problem
         self._fluents = {_key(f): f for f in problem.initial_values}
         self._simulator = _DynamicWorldSimulator(problem)
+        self._recent: dict[tuple, WorldState | None] = {}
 
     @classmethod
     def from_files(cls, domain: str | Path, problem: str | Path, environment: Environment | None = None) -> Task:
@@ -114,11 +119,20 @@ class Task:
         return UPState(self._to_up(state), self.problem)
 
     def apply(self, state: WorldState, name: str, args: Iterable[str]) -> WorldState | None:
-        """The successor state, or None when the action is not applicable in ``state``."""
-        successor = self._simulator.apply(self._up_state(state), self.action_instance(name, args))
-        if successor is None:
-            return None
-        return self._from_up({f: successor.get_value(f) for f in self._fluents.values()})
+        """The successor state, or None when the action is not applicable in ``state``.
+
+        The last few are remembered: monitoring predicts an action's outcome when it authorizes
+        it and applies the same action to the same belief when its result comes.
+        """
+        key = (state.facts, tuple(sorted(state.values.items())), name, tuple(args))
+        if key in self._recent:
+            return self._recent[key]
+        found = self._simulator.apply(self._up_state(state), self.action_instance(name, key[3]))
+        successor = None if found is None else self._from_up({f: found.get_value(f) for f in self._fluents.values()})
+        self._recent[key] = successor
+        while len(self._recent) > RECENT_APPLIES:
+            del self._recent[next(iter(self._recent))]
+        return successor
 
     def reaches_goals(self, state: WorldState, steps: Iterable[tuple[str, Iterable[str]]]) -> bool:
         """Whether ``steps`` apply one after the other from ``state`` and end where the goals hold."""

@@ -24,7 +24,6 @@ from __future__ import annotations
 import random
 import time
 from collections import deque
-from dataclasses import asdict
 
 from pelea_py.catalogue import LowToHigh
 from pelea_py.messages import (
@@ -42,6 +41,7 @@ from pelea_py.messages import (
     from_dict,
     snapshot_of,
     state_of,
+    to_plain,
 )
 from pelea_py.pddl_input import load_task
 from pelea_py.ros import PeleaNode, run_node
@@ -140,9 +140,9 @@ class SimRobot(PeleaNode):
 
     def keep(self) -> None:
         self.keep_memory({
-            "world": asdict(snapshot_of(self.world)),
+            "world": to_plain(snapshot_of(self.world)),
             "completed": {ident: list(outcome) for ident, outcome in self.completed.items()},
-            "performed": [{"dispatch_id": ident, "step": asdict(step)} for ident, step in self.performed],
+            "performed": [{"dispatch_id": ident, "step": to_plain(step)} for ident, step in self.performed],
             "fail_once": sorted(self.fail_once),
             "delay_once": self.delay_once,
             "clock_started": self.clock_started,

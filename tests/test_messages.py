@@ -3,16 +3,26 @@
 from __future__ import annotations
 
 import json
+from dataclasses import asdict
 
 import pytest
 
 from pelea_py.messages import (
     MAX_BYTES,
     TOPICS,
+    ActionDispatch,
     ActionResult,
+    Command,
+    ExpectedState,
     FluentValue,
     MessageError,
     Plan,
+    Reading,
+    ReplanRequest,
+    RobotCommand,
+    RobotEvent,
+    RobotFeedback,
+    SensorReadings,
     SessionWire,
     StateSnapshot,
     Status,
@@ -23,6 +33,7 @@ from pelea_py.messages import (
     encode,
     snapshot_of,
     state_of,
+    to_plain,
 )
 from pelea_py.state import WorldState
 
@@ -46,6 +57,32 @@ def test_optional_nested_payloads_round_trip():
     assert decode(_sealed(result), ActionResult).body == result
     bare = ActionResult("3:0", 3, 0, Step("a", []), "failed")
     assert decode(_sealed(bare), ActionResult).body.sensed is None
+
+
+#: One payload of every topic's type, nested payloads filled in.
+EVERY_PAYLOAD = {
+    "/pelea/replan_request": ReplanRequest(2, "patient left", StateSnapshot([["at", "p1", "gym"]],
+                                                                          [FluentValue(["c"], 2.5)])),
+    "/pelea/plan": PLAN,
+    "/pelea/status": Status("executing", 3, 1, 0, "", "next: (greet-patient nao p1)"),
+    "/pelea/action_dispatch": ActionDispatch("3:1", 3, 1, Step("greet-patient", ["nao", "p1"])),
+    "/pelea/action_result": ActionResult("3:1", 3, 1, Step("greet-patient", ["nao", "p1"]), "failed", "no one"),
+    "/pelea/state": StateSnapshot([["at", "p1", "gym"], ["can-continue"]], []),
+    "/pelea/expected_state": ExpectedState(3, 1, [["greeted", "p1"]]),
+    "/robot/command": RobotCommand("3:1", Step("greet-patient", ["nao", "p1"]), [Command("say", ["hello"])]),
+    "/robot/sensors": SensorReadings([Reading("person-tracker/detected", ["nao", "p1"])]),
+    "/robot/feedback": RobotFeedback("3:1", Step("greet-patient", ["nao", "p1"]), "succeeded", "said",
+                                     [Reading("person-tracker/detected", ["nao", "p1"])]),
+    "/robot/events": RobotEvent("patient-left", ["p1"]),
+}
+
+
+@pytest.mark.parametrize("topic", sorted(TOPICS))
+def test_every_payload_type_is_written_as_asdict_would_and_read_back_equal(topic):
+    payload = EVERY_PAYLOAD[topic]
+    assert isinstance(payload, TOPICS[topic])
+    assert to_plain(payload) == asdict(payload)  # the fast writer, against the standard library's
+    assert decode(_sealed(payload, topic=topic), TOPICS[topic], topic=topic, secret=SECRET).body == payload
 
 
 def test_world_state_converts_both_ways():

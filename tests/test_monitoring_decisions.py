@@ -85,7 +85,7 @@ def test_the_nominal_session_authorizes_each_step_in_turn_and_reaches_the_goal(r
     _started(rig)
     out = rig.answer(rig.last("/pelea/replan_request"))
     assert out[0].payload == Status("executing", 1, 0, 0, "", "next: (detect-patient nao p1)")
-    assert out[1].topic == "/pelea/expected_state"
+    assert out[1].topic == "/pelea/expected_state" and out[1].body().index == 0  # made once the status is out
     final = rig.run_to_the_end()
     assert (final.outcome, final.replans) == ("goal-reached", 0)
     assert len([m for m in rig.sent if m.topic == "/pelea/status" and m.payload.phase == "executing"]) == 15

@@ -7,9 +7,7 @@ engine that served and the time it took.
 
 from __future__ import annotations
 
-from dataclasses import asdict
-
-from pelea_py.messages import Plan, ReplanRequest, Step, from_dict, state_of
+from pelea_py.messages import Plan, ReplanRequest, Step, from_dict, state_of, to_plain
 from pelea_py.planning import describe_error
 from pelea_py.replanner import Replanner
 from pelea_py.ros import PeleaNode, run_node
@@ -62,7 +60,7 @@ class DecisionSupport(PeleaNode):
         self.answered[request.request_id] = plan
         while len(self.answered) > KEPT_PLANS:
             del self.answered[min(self.answered)]
-        self.keep_memory({"answered": {str(k): asdict(v) for k, v in self.answered.items()}})  # before it is out
+        self.keep_memory({"answered": {str(k): to_plain(v) for k, v in self.answered.items()}})  # before it is out
         self.send("/pelea/plan", plan)
         self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
 

@@ -58,7 +58,9 @@ class Monitoring(PeleaNode):
         if keep or any(m.topic == "/pelea/status" and not m.again for m in messages):
             self.keep_memory(self.decisions.memory())  # a restart must resume from what others were told
         for message in messages:
-            self.send(message.topic, message.payload, again=message.again)
+            body = message.body()
+            if body is not None:
+                self.send(message.topic, body, again=message.again)
 
     def tick(self) -> None:
         now = time.monotonic()
