@@ -35,13 +35,14 @@ from pelea_py.shared_memory import clean_stale
 from pelea_py.usecase import UseCaseInfo
 
 #: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
+#: Started in this order: the two that load the task with unified-planning (the longest start) first.
 NODES = {
-    "sim_robot": "sim_robot.node",
-    "low_to_high": "pelea_py.nodes.low_to_high",
-    "high_to_low": "pelea_py.nodes.high_to_low",
-    "execution": "pelea_py.nodes.execution",
-    "decision_support": "pelea_py.nodes.decision_support",
     "monitoring": "pelea_py.nodes.monitoring",
+    "sim_robot": "sim_robot.node",
+    "decision_support": "pelea_py.nodes.decision_support",
+    "execution": "pelea_py.nodes.execution",
+    "high_to_low": "pelea_py.nodes.high_to_low",
+    "low_to_high": "pelea_py.nodes.low_to_high",
 }
 
 

@@ -12,11 +12,14 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from pelea_py.messages import Step
 from pelea_py.state import GroundAtom, WorldState, atom_text
 from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
-from pelea_py.world import Task
+
+if TYPE_CHECKING:
+    from pelea_py.world import Task  # unified-planning: imported by whoever loads the task
 
 
 @dataclass(frozen=True)

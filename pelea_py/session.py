@@ -44,26 +44,32 @@ def run_session(
 
     interrupted: list[int] = []
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
-    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    info = UseCaseInfo.load(config.usecase) if config.usecase else None
-    observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
-                        Injector(list(injections), info))
-    executor = SingleThreadedExecutor()
-    executor.add_node(observer)
     launcher = Launcher(config, domain_id, max_restarts)
     current = None
+    observer: Observer | None = None
     echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}, localhost only)")
     try:
+        # The nodes first: each takes a second or more to start, the trace a tenth of one, and
+        # monitoring starts the session only once the trace has matched every topic.
         launcher.start()
         current = launcher.write_current_run(runs_root, config.objects)
-        code = _follow(executor, observer, launcher, timeout, interrupted, echo)
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        info = UseCaseInfo.load(config.usecase) if config.usecase else None
+        observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
+                            Injector(list(injections), info))
+        executor = SingleThreadedExecutor()
+        executor.add_node(observer)
+        try:
+            code = _follow(executor, observer, launcher, timeout, interrupted, echo)
+        finally:
+            executor.remove_node(observer)
     finally:
         launcher.stop()
         if current is not None:
             current.unlink(missing_ok=True)
-        executor.remove_node(observer)
-        observer.close()
-        observer.destroy_node()
+        if observer is not None:
+            observer.close()
+            observer.destroy_node()
         rclpy.try_shutdown()
         for number, handler in previous.items():
             signal.signal(number, handler)

@@ -43,7 +43,6 @@ from pelea_py.messages import (
     state_of,
     to_plain,
 )
-from pelea_py.pddl_input import load_task
 from pelea_py.ros import PeleaNode, run_node
 from pelea_py.state import WorldState
 from pelea_py.usecase import UnknownEventError, UseCaseInfo
@@ -73,10 +72,13 @@ def _delays(text: str) -> dict[str, float]:
     return delays
 
 
+#: Seconds between sensor readings before the session has started (then ``sensor_period``).
+STARTUP_SENSOR_PERIOD = 0.05
+
+
 class SimRobot(PeleaNode):
     def __init__(self) -> None:
         super().__init__("sim_robot")
-        self.task = load_task(self.param("domain"), self.param("problem"))
         usecase = self.param("usecase")
         self.info = UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl")
         self.sensors = LowToHigh(self.param("catalogue"))
@@ -86,21 +88,17 @@ class SimRobot(PeleaNode):
         self.delay_once = _delays(self.param("delay_once"))
         self.clock = _delays(self.param("clock"))  # "time-over=600": true 600 s after the first command
         self.clock_started: float | None = None  # wall time, so that a restarted robot keeps the same clock
-        for predicate in self.clock:
-            if not self.task.is_fact((predicate,)):
-                raise ValueError(f"clock: '{predicate}' is not a predicate without arguments of the domain")
         self.random = random.Random(int(self.param("seed")))
-        self.world = self.task.initial_state()
-        self.object_types = self.task.object_types()
-        self.completed: dict[str, tuple[str, str]] = {}  # dispatch id -> (status, message)
-        self.performed: list[tuple[str, Step]] = []  # (dispatch id, action): what the robot really did
-        self.node_memory()
-        self.recall()
+        self.sensor_period = float(self.param("sensor_period"))
         self.queue: deque[RobotCommand] = deque()
         self.busy_until: float | None = None
         self.status: Status | None = None
         self.plans: dict[int, Plan] = {}
         self.held: dict[str, RobotCommand] = {}  # commands waiting for their authorization
+        self.completed: dict[str, tuple[str, str]] = {}  # dispatch id -> (status, message)
+        self.performed: list[tuple[str, Step]] = []  # (dispatch id, action): what the robot really did
+        # The topics first, the task after: discovery goes on in DDS's own threads while
+        # unified-planning reads the PDDL (no callback runs before this constructor has returned).
         self.listen("/pelea/plan", self.on_plan)
         self.listen("/pelea/status", self.on_status)
         self.listen("/robot/command", self.on_command)
@@ -108,7 +106,20 @@ class SimRobot(PeleaNode):
         self.publisher("/robot/feedback")
         self.listen("/robot/events", self.on_event)
         self.create_timer(0.01, self.work)
-        self.create_timer(float(self.param("sensor_period")), self.publish_sensors)
+        # Until monitoring's first word, the sensors are sent often: monitoring starts the session
+        # only once it has heard them, and waiting for a 0.5 s period cost up to that at every start.
+        self.sensor_timer = self.create_timer(min(self.sensor_period, STARTUP_SENSOR_PERIOD), self.publish_sensors)
+        self.steady = False
+        from pelea_py.pddl_input import load_task  # unified-planning
+
+        self.task = load_task(self.param("domain"), self.param("problem"))
+        for predicate in self.clock:
+            if not self.task.is_fact((predicate,)):
+                raise ValueError(f"clock: '{predicate}' is not a predicate without arguments of the domain")
+        self.world = self.task.initial_state()
+        self.object_types = self.task.object_types()
+        self.node_memory()
+        self.recall()
 
     def timed(self, world: WorldState) -> WorldState:
         """The clock's predicates say what the clock says, whatever the actions added or deleted."""
@@ -125,6 +136,10 @@ class SimRobot(PeleaNode):
 
     def publish_sensors(self) -> None:
         self.send("/robot/sensors", SensorReadings(self.readings()))
+        if not self.steady and self.status is not None:  # the session has started: the usual period
+            self.steady = True
+            self.sensor_timer.cancel()
+            self.sensor_timer = self.create_timer(self.sensor_period, self.publish_sensors)
 
     def recall(self) -> None:
         memory = self.recall_memory()

@@ -15,7 +15,6 @@ from pathlib import Path
 
 from pelea_py.monitor import Monitor
 from pelea_py.monitoring_decisions import Limits, MonitoringDecisions, Outgoing, Phase
-from pelea_py.pddl_input import load_task
 from pelea_py.ros import PeleaNode, run_node
 from pelea_py.usecase import UseCaseInfo
 
@@ -23,34 +22,40 @@ from pelea_py.usecase import UseCaseInfo
 class Monitoring(PeleaNode):
     def __init__(self) -> None:
         super().__init__("monitoring")
-        task = load_task(self.param("domain"), self.param("problem"))
-        usecase = self.param("usecase")
-        monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
         reannounce = float(self.param("reannounce_period"))
         if reannounce <= 0:
             raise ValueError("monitoring.reannounce_period must be a number of seconds above 0")
         limits = Limits(max_replans=int(self.param("max_replans")),
                         result_deadline=float(self.param("action_timeout")) * 2 + 5.0, reannounce=reannounce)
-        self.decisions = MonitoringDecisions(
-            monitor, limits, refuse=lambda reason: self.rejections.count("/pelea/action_result", reason),
-            log=self.get_logger().info)
         self.startup_wait = float(self.param("startup_wait"))
         nodes = self.param("wait_for_nodes")
         self.wait_for_nodes = {n.strip() for n in nodes.split(",") if n.strip()}
         self.wiring_done: float | None = None
         self.start_file = self.param("start_file")  # the launcher's word that the trace is wired
         self.started = time.monotonic()
-        self.node_memory()
+        # The topics first, the task after: discovery goes on in DDS's own threads while
+        # unified-planning is imported and the PDDL read (~0.7 s, more on a busy machine) — the
+        # session's start waits for the slower of the two, not for both one after the other.
+        # No callback runs before this constructor has returned.
         for topic in ("/pelea/replan_request", "/pelea/status", "/pelea/expected_state"):
             self.publisher(topic)
-        memory = self.recall_memory()
-        if memory is not None:
-            self.emit(self.decisions.resume(memory, time.monotonic()))
         self.listen("/pelea/plan", lambda plan: self.emit(self.decisions.on_plan(plan, time.monotonic())))
         self.listen("/pelea/action_result",
                     lambda result: self.emit(self.decisions.on_result(result, time.monotonic()), keep=True))
         self.listen("/pelea/state", lambda state: self.emit(self.decisions.on_state(state, time.monotonic())))
         self.create_timer(0.05, self.tick)
+        from pelea_py.pddl_input import load_task  # unified-planning
+
+        task = load_task(self.param("domain"), self.param("problem"))
+        usecase = self.param("usecase")
+        monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
+        self.decisions = MonitoringDecisions(
+            monitor, limits, refuse=lambda reason: self.rejections.count("/pelea/action_result", reason),
+            log=self.get_logger().info)
+        self.node_memory()
+        memory = self.recall_memory()
+        if memory is not None:
+            self.emit(self.decisions.resume(memory, time.monotonic()))
 
     def emit(self, messages: list[Outgoing], keep: bool = False) -> None:
         """Publish the decisions' messages in order; the session is kept first if one announces it
