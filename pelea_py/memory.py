@@ -1,11 +1,15 @@
-"""What a node must not forget when it is killed: one small JSON file in the run folder.
+"""What a node must not forget when it is killed: one small journal file in the run folder.
 
 A node stopped by SIGKILL gets no chance to save anything, so the nodes that
 hold session state (monitoring's belief and authorizations, the simulated
 robot's ground truth, decision support's answered requests) write it after
-every change and before they announce it. The write is a temporary file renamed
-over the old one, so a restarted node reads the previous state or the new one,
-never half of one.
+every change and before they announce it. Each write appends the whole memory
+as one line to ``NODE.jsonl`` — one ``write`` on a file kept open, where a
+temporary file renamed over the old one cost a file creation and a rename at
+every action (0.3-1 ms, on the way of every message). A restarted node takes the
+last complete line: the previous state or the new one, never half of one. When
+the journal grows past :data:`COMPACT_BYTES` it is replaced, atomically, by its
+last line.
 """
 
 from __future__ import annotations
@@ -15,12 +19,17 @@ import os
 from pathlib import Path
 from typing import Any
 
+#: A journal larger than this is compacted to its last line (a rename, once in a while).
+COMPACT_BYTES = 1 << 20
+
 
 class NodeMemory:
-    """``FOLDER/NODE.json``; with no folder (a node started by hand) nothing is kept."""
+    """``FOLDER/NODE.jsonl``; with no folder (a node started by hand) nothing is kept."""
 
-    def __init__(self, folder: str, node: str) -> None:
-        self.path = Path(folder) / f"{node}.json" if folder else None
+    def __init__(self, folder: str | Path, node: str) -> None:
+        self.path = Path(folder) / f"{node}.jsonl" if folder else None
+        self._journal: int | None = None  # the open file, appended to
+        self._size = 0
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)  # once: keep() is on every action's path
 
@@ -29,16 +38,50 @@ class NodeMemory:
         if self.path is None or not self.path.is_file():
             return None
         try:
-            data = json.loads(self.path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as error:
+            lines = self.path.read_bytes().splitlines()
+        except OSError as error:
             raise UnreadableMemory(f"{self.path}: unreadable node memory: {error}") from None
-        if not isinstance(data, dict):
-            raise UnreadableMemory(f"{self.path}: node memory is not a JSON object")
-        return data
+        for line in reversed(lines):  # the last complete line: a kill may have cut the one after it
+            try:
+                data = json.loads(line)
+            except ValueError:
+                continue
+            if isinstance(data, dict):
+                return data
+        if any(line.strip() for line in lines):
+            raise UnreadableMemory(f"{self.path}: node memory holds no complete JSON object")
+        return None
 
     def keep(self, data: dict[str, Any]) -> None:
-        if self.path is not None:
-            write_atomically(self.path, json.dumps(data, separators=(",", ":")))
+        if self.path is None:
+            return
+        line = (json.dumps(data, separators=(",", ":")) + "\n").encode("utf-8")
+        if self._journal is None or self._size + len(line) > COMPACT_BYTES:
+            self._start_journal(line)
+            return
+        _write_all(self._journal, line)
+        self._size += len(line)
+
+    def _start_journal(self, line: bytes) -> None:
+        """A journal holding ``line`` alone replaces the old one at once; later lines are appended."""
+        assert self.path is not None
+        if self._journal is not None:
+            os.close(self._journal)
+            self._journal = None
+        write_atomically(self.path, line)
+        self._journal = os.open(self.path, os.O_WRONLY | os.O_APPEND)
+        self._size = len(line)
+
+
+def read_memory(folder: str | Path, node: str) -> dict[str, Any] | None:
+    """What ``node`` last kept in the memory folder of a run (for tests and tools)."""
+    return NodeMemory(folder, node).recall()
+
+
+def _write_all(descriptor: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:  # one write, unless a signal cut it short
+        view = view[os.write(descriptor, view):]
 
 
 def write_atomically(path: Path, content: str | bytes) -> None:

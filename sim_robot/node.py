@@ -239,8 +239,9 @@ class SimRobot(PeleaNode):
             status, message = self.perform(command.dispatch_id, step, message)
         self.completed[command.dispatch_id] = (status, message)
         self.keep()  # before the feedback: once announced, a restart must not do it again
+        # The feedback carries the readings: no sensor message besides it (it was one more message
+        # through lowToHigh and monitoring at every action, on the way of the next one).
         self.send("/robot/feedback", RobotFeedback(command.dispatch_id, step, status, message, self.readings()))
-        self.publish_sensors()
 
     def perform(self, dispatch_id: str, step: Step, report: str) -> tuple[str, str]:
         """Apply the action to the true world, if the world allows it."""
@@ -262,8 +263,8 @@ class SimRobot(PeleaNode):
             self.get_logger().warning(f"rejected event: {error}")
             return
         self.keep()
-        self.get_logger().info(f"exogenous event {event.name} {' '.join(event.args)}")
         self.publish_sensors()
+        self.get_logger().info(f"exogenous event {event.name} {' '.join(event.args)}")
 
 
 def main() -> None:

@@ -16,6 +16,7 @@ import pytest
 import yaml
 
 from pelea_py.launcher import NODES
+from pelea_py.memory import read_memory
 from pelea_py.messages import StateSnapshot, Step, from_dict, state_of
 from pelea_py.pddl_input import load_task
 from tests.system import Session, alive
@@ -35,7 +36,7 @@ def session(tmp_path):
 
 
 def _robot_memory(session: Session) -> dict:
-    return json.loads((session.trace_path().parent / "memory" / "sim_robot.json").read_text())
+    return read_memory(session.trace_path().parent / "memory", "sim_robot")
 
 
 def _kill_when_dispatched(session: Session, node: str, count: int) -> int:

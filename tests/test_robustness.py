@@ -15,6 +15,7 @@ import sys
 
 import pytest
 
+from pelea_py.memory import read_memory
 from pelea_py.messages import TOPICS
 from tests.intruder import FORGERIES
 from tests.system import Session
@@ -41,7 +42,7 @@ def intrude(session: Session, mode: str, seconds: float) -> str:
 
 def performed(session: Session) -> list[tuple[str, str]]:
     """What the robot really did: (dispatch id, step) from its own memory."""
-    memory = json.loads((session.trace_path().parent / "memory" / "sim_robot.json").read_text())
+    memory = read_memory(session.trace_path().parent / "memory", "sim_robot")
     return [(item["dispatch_id"], " ".join([item["step"]["name"], *item["step"]["args"]]))
             for item in memory["performed"]]
 

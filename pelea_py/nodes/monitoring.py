@@ -33,6 +33,7 @@ class Monitoring(PeleaNode):
         self.wiring_done: float | None = None
         self.start_file = self.param("start_file")  # the launcher's word that the trace is wired
         self.started = time.monotonic()
+        self.told: list[str] = []  # the decisions' log lines, written once their messages are out
         # The topics first, the task after: discovery goes on in DDS's own threads while
         # unified-planning is imported and the PDDL read (~0.7 s, more on a busy machine) — the
         # session's start waits for the slower of the two, not for both one after the other.
@@ -51,7 +52,7 @@ class Monitoring(PeleaNode):
         monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
         self.decisions = MonitoringDecisions(
             monitor, limits, refuse=lambda reason: self.rejections.count("/pelea/action_result", reason),
-            log=self.get_logger().info)
+            log=self.told.append)
         self.node_memory()
         memory = self.recall_memory()
         if memory is not None:
@@ -66,6 +67,9 @@ class Monitoring(PeleaNode):
             body = message.body()
             if body is not None:
                 self.send(message.topic, body, again=message.again)
+        for line in self.told:
+            self.get_logger().info(line)
+        self.told.clear()
 
     def tick(self) -> None:
         now = time.monotonic()
