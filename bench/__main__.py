@@ -61,17 +61,27 @@ def report(results: dict) -> str:
                      f"{stats.get('max_ms')} | {', '.join(served)} |")
     first = seen["first_dispatch"]
     lines += ["", f"`pelea run` → first dispatch over the same {first['n']} sessions: p50 {first.get('median_s')} s, "
-              f"worst {first.get('max_s')} s. Where it goes (one session traced by hand): the CLI checks and "
-              "compiles the model and writes the run folder in 0.55 s; six node processes start on two cores — "
-              "rclpy alone is 0.25 s each, and monitoring and the simulated robot import unified-planning "
-              "(0.4 s since its ConfigSpace import is deferred to first use; 1.6 s before) and load the task; "
-              "decision support plans with Kairos and does not import unified-planning at all. Then discovery: "
-              "with Fast DDS's initial announcements over 0.5 s, a participant started later waited for a "
-              "periodic announcement, and the trace matched every topic at 4.0 s; announcing over the first "
-              "3 s, at 2.6 s. Monitoring starts the session 0.25 s later, once the robot has sensed once.", "",
+              f"worst {first.get('max_s')} s. Where it goes (sessions traced by hand): the CLI checks and "
+              "compiles the model and writes the run folder in about 0.6 s, then starts the six nodes before "
+              "its own trace (which is ready in a tenth of a second). On two cores the light nodes have "
+              "imported rclpy and made their topics by about 1.3–1.6 s; monitoring and the simulated robot "
+              "also import unified-planning and read the PDDL (0.7 s alone, 1–1.3 s on a busy machine), so "
+              "they start first and make their topics before that parse: DDS discovery goes on in its own "
+              "threads meanwhile. Monitoring starts the session once every node is discovered, the trace "
+              "has matched every topic (+0.25 s to settle) and the robot has sensed once — it senses every "
+              "50 ms until the session starts (at its usual 0.5 s period, the first reading cost up to "
+              "0.5 s). Before these changes the first dispatch came at 3.2 s (p50 of five runs); Fast DDS "
+              "announces a new participant every 50 ms for 3 s, so a late one is found at once.", "",
               "## Replan latency in decision support (state in → plan out)", "",
               "The same states planned by decision support's planner and by a cold `OneshotPlanner` call, "
-              "with each plan's length.", "",
+              "with each plan's length. Decision support takes Kairos' first plan the moment it is found "
+              "(`Search.wait_first`) and waits for a better one for a quarter of the time the first took "
+              "(at least 1 ms), the window opening again with each better plan; `Planner.solve()` and "
+              "`stop_after_no_improvement` end only on Kairos' 5 ms ticks (a 1.7 ms search returned after "
+              "5.2 ms, IPC tasks after 10 or 15 ms). Where the ratio stays under 50× (IPC blocks 10 and "
+              "12), Kairos' first plan alone takes 5–10 ms against Fast Downward's 330–370 ms; none of "
+              "Kairos' search presets finds a first plan for blocks 12 in under 8.9 ms (`ff`, 64 steps; "
+              "`lama` 10.2 ms, `ehc` 38 ms, `novelty` 28 ms), nor do two search threads help.", "",
               "| case | ours p50 / worst (ms) | served by | steps | OneshotPlanner p50 (ms) | engine | steps | "
               "speed-up (p50) |", "|---|---|---|---|---|---|---|---|"]
     for r in results["replan"]:
@@ -89,7 +99,17 @@ def report(results: dict) -> str:
               f"{overhead['p90_ms_per_action']} ms | {overhead['actions']} |",
               "", "The reaction is measured in a twelve-pose rehabilitation session with instantaneous robot "
               "commands: `patient-left p1` is published at the fourth pose after each recovery, 30 times "
-              "in one session.",
+              "in one session. Its path (every node's send and receive stamped, one session): the robot "
+              "applies the event and senses; monitoring, which waits for the result of the action in "
+              "flight (its sensed state says what that action left behind), asks for a plan when that "
+              "result comes (~5 ms after the event: one robot cycle); decision support plans the 39-step "
+              "recovery (~5 ms in the session, 3.6 ms alone); then status, dispatch and command. A hop "
+              "between two idle processes takes 0.2 ms; here the two cores are shared by seven processes, "
+              "and a hop takes 0.3–2 ms. Measured changes on the way from 41 ms: payloads read and written "
+              "by per-type converters (a 200-fact state: 2.4 → 0.4 ms to read), rclpy's EventsExecutor "
+              "instead of the Python one, no `/rosout`, the predicted state computed after the "
+              "authorization is out and reused for the result, node memory as an appended journal (a "
+              "renamed temporary file cost 0.3–1 ms at every action), log lines after the messages.",
               "", f"Recovery plans served by: {reaction['plans_served_by']}.",
               "", "## What was removed, and why", "",
               "Decision support used to answer from a plan library (recoveries planned ahead by a helper "

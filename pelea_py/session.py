@@ -37,7 +37,7 @@ def run_session(
     domain_id = choose_domain_id()
     os.environ.update(ros_environment(domain_id, log_dir=config.run_dir / "ros-log"))  # before rclpy reads it
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
 
     from pelea_py.observer import Observer
@@ -57,7 +57,7 @@ def run_session(
         info = UseCaseInfo.load(config.usecase) if config.usecase else None
         observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
                             Injector(list(injections), info))
-        executor = SingleThreadedExecutor()
+        executor = EventsExecutor()  # the C++ one: the trace hears every message for less CPU, beside the nodes
         executor.add_node(observer)
         try:
             code = _follow(executor, observer, launcher, timeout, interrupted, echo)
