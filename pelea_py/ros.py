@@ -145,6 +145,7 @@ class PeleaNode(Node):
         self.session = session
         self._publishers_by_topic: dict[str, Any] = {}
         self.rejections = Rejections(self.get_logger().warning)
+        self.keeps_senders = False  # see remember_senders
 
     @property
     def dropped(self) -> int:
@@ -154,6 +155,16 @@ class PeleaNode(Node):
         """This node's memory (``memory_dir`` parameter); what it keeps includes the replay guard."""
         self.memory = NodeMemory(self.param("memory_dir"), self.get_name())
         return self.memory
+
+    def remember_senders(self) -> None:
+        """For a node with no memory of its own: keep the numbers taken from each sender on the latched
+        and re-delivered topics (the ones a new reader is handed again), before the message is acted
+        on. Restarted, the node refuses an older message replayed to it and takes only the newest
+        latched copy once more — as the nodes that keep a memory do. One short line appended per
+        message taken (~0.1 ms)."""
+        self.node_memory()
+        self.recall_memory()
+        self.keeps_senders = True
 
     def keep_memory(self, data: dict[str, Any]) -> None:
         """Keep ``data`` with the numbers already taken from each sender: restarted, the node still
@@ -190,6 +201,8 @@ class PeleaNode(Node):
             except MessageError as error:
                 self.rejections.count(topic, str(error))
                 return
+            if self.keeps_senders and topic in LATCHED_TOPICS | REDELIVERED_TOPICS:
+                self.keep_memory({})  # before acting on it: restarted, this node refuses it if replayed
             try:
                 handler(envelope.body)
             except Exception:  # one bad message must never stop the node

@@ -98,6 +98,9 @@ def test_a_killed_node_is_restarted_and_the_session_reaches_its_goal_without_rep
         (plan,) = plans.values()
         assert performed == [Step(**s) for s in plan["steps"]], "the robot did not perform the plan exactly once"
     assert _true_world_reaches_goals(run, robot)
+    # Every node remembers which messages it took from whom, so a replay to the restarted one is refused.
+    kept = read_memory(run.trace_path().parent / "memory", node)
+    assert kept is not None and kept["replay_guard"], f"{node} kept no replay guard"
 
 
 def _log(session: Session, node: str) -> str:

@@ -1,6 +1,7 @@
 """EXECUTION: sends the action monitoring authorizes, one at a time, and enforces its time-out.
 
-It keeps no memory of its own: restarted, it receives the latched plan and
+It keeps no memory of its own but the numbers of the messages it took (so that a
+replayed one is refused after a restart too): restarted, it receives the latched plan and
 status and sends the authorized action again under the same dispatch id, which
 the robot performs at most once. The same happens when monitoring announces a
 status again (a reader may have lost a message in a flood): the action still
@@ -24,6 +25,7 @@ class Execution(PeleaNode):
 
     def __init__(self) -> None:
         super().__init__("execution")
+        self.remember_senders()  # no other memory: only which messages it took
         self.timeout = float(self.param("action_timeout"))
         self.plans: dict[int, Plan] = {}
         self.status: Status | None = None

@@ -19,6 +19,7 @@ from pelea_py.usecase import UseCaseInfo
 class HighToLowNode(PeleaNode):
     def __init__(self) -> None:
         super().__init__("high_to_low")
+        self.remember_senders()  # no other memory: only which messages it took
         usecase = self.param("usecase")
         info = UseCaseInfo.load(usecase) if usecase else None
         self.catalogue = HighToLow(self.param("catalogue"), info)

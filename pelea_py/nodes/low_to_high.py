@@ -17,6 +17,7 @@ from pelea_py.ros import PeleaNode, run_node
 class LowToHighNode(PeleaNode):
     def __init__(self) -> None:
         super().__init__("low_to_high")
+        self.remember_senders()  # no other memory: only which messages it took
         self.catalogue = LowToHigh(self.param("catalogue"))
         self.listen("/robot/sensors", self.on_sensors)
         self.publisher("/pelea/state")
