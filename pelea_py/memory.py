@@ -14,6 +14,7 @@ last line.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 from pathlib import Path
@@ -29,9 +30,30 @@ class NodeMemory:
     def __init__(self, folder: str | Path, node: str) -> None:
         self.path = Path(folder) / f"{node}.jsonl" if folder else None
         self._journal: int | None = None  # the open file, appended to
+        self._lock: int | None = None
         self._size = 0
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)  # once: keep() is on every action's path
+
+    def claim(self) -> None:
+        """This process is the node: a second live process of it (a restart before the old one
+        ended) would write a journal the other replaces — refused, loudly, instead."""
+        if self.path is None:
+            return
+        lock = os.open(self.path.with_suffix(".lock"), os.O_RDWR | os.O_CREAT, 0o600)
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(lock)
+            raise MemoryInUse(f"{self.path}: another process of this node is still using its memory") from None
+        self._lock = lock  # held until this process ends
+
+    def close(self) -> None:
+        """The journal and the claim let go (a node destroyed; a process that ends lets go anyway)."""
+        for descriptor in (self._journal, self._lock):
+            if descriptor is not None:
+                os.close(descriptor)
+        self._journal = self._lock = None
 
     def recall(self) -> dict[str, Any] | None:
         """What the previous run of this node kept, or None on a first start."""
@@ -102,3 +124,7 @@ def write_atomically(path: Path, content: str | bytes) -> None:
 
 class UnreadableMemory(Exception):
     """A memory file that cannot be read back: the node says so instead of guessing a state."""
+
+
+class MemoryInUse(Exception):
+    """Another live process of the same node holds its memory."""

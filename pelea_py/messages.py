@@ -461,6 +461,12 @@ def _dataclass_reader(kind: Any) -> Callable[[Any], Any]:
     return read
 
 
+def _scalar_list(value: Any) -> list:
+    if isinstance(value, (str, bytes)):  # list("p1") would be ["p", "1"]: a wrong message, well formed
+        raise MessageError(f"expected a list, got {type(value).__name__} {value!r:.40}")
+    return list(value)
+
+
 def to_plain(payload: Any) -> Any:
     """A payload as JSON-ready values (what :func:`dataclasses.asdict` gives, several times faster:
     the writer of each payload type is made once)."""
@@ -478,7 +484,7 @@ def _writer(kind: Any) -> Callable[[Any], Any]:
     if origin is list:
         (item_kind,) = typing.get_args(kind)
         if not is_dataclass(item_kind) and typing.get_origin(item_kind) is None:
-            return list  # a list of scalars: copied as it is
+            return _scalar_list  # a list of scalars: copied as it is
         write_item = _writer(item_kind)
         return lambda value: [write_item(item) for item in value]
     if is_dataclass(kind):

@@ -111,7 +111,8 @@ class ExitGuard:
 
     def _watch(self) -> None:
         while True:
-            self.check(time.monotonic())
+            with contextlib.suppress(Exception):  # the guard itself must never stop watching
+                self.check(time.monotonic())
             time.sleep(self.period)
 
     def check(self, now: float) -> None:
@@ -125,11 +126,13 @@ class ExitGuard:
                 self.stop_seen = now
             return
         if now - self.stop_seen >= self.grace:
-            print(f"still running {self.grace:g} s after the stop began: ending now; where each thread was:",
-                  file=sys.stderr, flush=True)
-            faulthandler.dump_traceback(file=sys.stderr, all_threads=True)
-            stop_children(grace=0.2)
-            os._exit(GUARD_EXIT)
+            try:  # saying where it hung, and stopping its children, may fail (a full disk): the exit may not
+                print(f"still running {self.grace:g} s after the stop began: ending now; where each thread was:",
+                      file=sys.stderr, flush=True)
+                faulthandler.dump_traceback(file=sys.stderr, all_threads=True)
+                stop_children(grace=0.2)
+            finally:
+                os._exit(GUARD_EXIT)
 
 
 def launcher_pid(environ: Mapping[str, str] = os.environ) -> int | None:

@@ -93,10 +93,14 @@ class InProcessPlanner:
         started = time.monotonic()
         search = kairos.Planner().start(problem, anytime=True, timeout=limit)
         try:
-            plan = search.wait_first(limit)
+            plan = search.next_plan(limit)  # the first plan, the moment it is found (None: none, or out of time)
             if plan is None:
-                self.last_status = _why_no_plan(search.wait())
-                return None
+                search.stop()  # out of time by our clock, though Kairos' may not have ended it yet
+                result = search.wait()
+                if result.plan is None:
+                    self.last_status = _why_no_plan(result)
+                    return None
+                plan = result.plan  # found in the moment between the two
             window = max(IMPROVEMENT_FLOOR, IMPROVEMENT_SHARE * (time.monotonic() - started))
             while (better := search.next_plan(window)) is not None:  # None: none in time, or proven optimal
                 plan = better

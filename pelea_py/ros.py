@@ -146,6 +146,7 @@ class PeleaNode(Node):
         self._publishers_by_topic: dict[str, Any] = {}
         self.rejections = Rejections(self.get_logger().warning)
         self.keeps_senders = False  # see remember_senders
+        self.memory = NodeMemory("", name)  # nothing kept until node_memory()
 
     @property
     def dropped(self) -> int:
@@ -154,17 +155,22 @@ class PeleaNode(Node):
     def node_memory(self) -> NodeMemory:
         """This node's memory (``memory_dir`` parameter); what it keeps includes the replay guard."""
         self.memory = NodeMemory(self.param("memory_dir"), self.get_name())
+        self.memory.claim()
         return self.memory
 
     def remember_senders(self) -> None:
         """For a node with no memory of its own: keep the numbers taken from each sender on the latched
         and re-delivered topics (the ones a new reader is handed again), before the message is acted
-        on. Restarted, the node refuses an older message replayed to it and takes only the newest
-        latched copy once more — as the nodes that keep a memory do. One short line appended per
+        on. Restarted, the node refuses an older message replayed to it and takes the last one it took
+        of each topic once more (what DDS hands a new reader) — as the nodes that keep a memory do. One short line appended per
         message taken (~0.1 ms)."""
         self.node_memory()
         self.recall_memory()
         self.keeps_senders = True
+
+    def destroy_node(self) -> None:
+        self.memory.close()
+        super().destroy_node()
 
     def keep_memory(self, data: dict[str, Any]) -> None:
         """Keep ``data`` with the numbers already taken from each sender: restarted, the node still
@@ -202,7 +208,10 @@ class PeleaNode(Node):
                 self.rejections.count(topic, str(error))
                 return
             if self.keeps_senders and topic in LATCHED_TOPICS | REDELIVERED_TOPICS:
-                self.keep_memory({})  # before acting on it: restarted, this node refuses it if replayed
+                try:  # before acting on it: restarted, this node refuses it if replayed
+                    self.keep_memory({})
+                except OSError as error:  # a full disk must not stop the session: only that protection
+                    self.get_logger().warning(f"could not keep which messages it took: {error}", once=True)
             try:
                 handler(envelope.body)
             except Exception:  # one bad message must never stop the node
@@ -212,9 +221,7 @@ class PeleaNode(Node):
 
 
 def spin(node: Node, period: float = 0.05) -> None:
-    """Spin until shutdown, waking up regularly so SIGINT/SIGTERM are always seen; the exit guard
-    ends the process if its launcher is gone or if stopping it takes too long."""
-    ExitGuard(launcher_pid(), stopping=lambda: not rclpy.ok(), request_stop=rclpy.try_shutdown).start()
+    """Spin until shutdown, waking up regularly so SIGINT/SIGTERM are always seen."""
     executor = EventsExecutor()
     executor.add_node(node)
     try:
@@ -237,6 +244,9 @@ def spin(node: Node, period: float = 0.05) -> None:
 def run_node(factory: Callable[[], Node]) -> None:
     """Entry point of a node process: ``python -m pelea_py.nodes.X --ros-args --params-file F``."""
     rclpy.init(args=sys.argv)
+    # From here on the process ends if its launcher is gone or stopping takes too long — also while
+    # the node is still being made (reading the task takes a second or two).
+    ExitGuard(launcher_pid(), stopping=lambda: not rclpy.ok(), request_stop=rclpy.try_shutdown).start()
     try:
         node = factory()
     except Exception as error:  # a node that cannot start says why, in one line

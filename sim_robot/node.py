@@ -138,7 +138,7 @@ class SimRobot(PeleaNode):
         self.send("/robot/sensors", SensorReadings(self.readings()))
         if not self.steady and self.status is not None:  # the session has started: the usual period
             self.steady = True
-            self.sensor_timer.cancel()
+            self.destroy_timer(self.sensor_timer)
             self.sensor_timer = self.create_timer(self.sensor_period, self.publish_sensors)
 
     def recall(self) -> None:

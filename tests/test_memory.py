@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from pelea_py import memory
-from pelea_py.memory import NodeMemory, UnreadableMemory, read_memory
+from pelea_py.memory import MemoryInUse, NodeMemory, UnreadableMemory, read_memory
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -72,3 +72,10 @@ def test_a_node_killed_while_it_keeps_its_memory_finds_a_whole_one(tmp_path):
     found = read_memory(tmp_path, "robot")
     assert found is not None and found["step"] >= 50
     assert found["performed"] == ["execute-pose nao p1 e1"] * (found["step"] % 300)
+
+
+def test_a_second_live_process_of_the_same_node_is_refused(tmp_path):
+    NodeMemory(tmp_path, "robot").claim()  # this one is the node (its lock is held by this test process)
+    with pytest.raises(MemoryInUse, match="another process of this node is still using its memory"):
+        NodeMemory(tmp_path, "robot").claim()
+    NodeMemory(tmp_path, "monitoring").claim()  # another node: its own memory

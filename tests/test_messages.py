@@ -85,6 +85,11 @@ def test_every_payload_type_is_written_as_asdict_would_and_read_back_equal(topic
     assert decode(_sealed(payload, topic=topic), TOPICS[topic], topic=topic, secret=SECRET).body == payload
 
 
+def test_a_string_where_a_list_belongs_is_refused_not_split_into_letters():
+    with pytest.raises(MessageError, match="expected a list, got str 'p1'"):
+        to_plain(Step("greet-patient", "p1"))  # type: ignore[arg-type]
+
+
 def test_world_state_converts_both_ways():
     state = WorldState(frozenset({("at", "p1", "gym"), ("can-continue",)}), {("pose-counter",): 2.0})
     assert state_of(snapshot_of(state)) == state

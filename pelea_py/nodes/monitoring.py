@@ -32,7 +32,6 @@ class Monitoring(PeleaNode):
         self.wait_for_nodes = {n.strip() for n in nodes.split(",") if n.strip()}
         self.wiring_done: float | None = None
         self.start_file = self.param("start_file")  # the launcher's word that the trace is wired
-        self.started = time.monotonic()
         self.told: list[str] = []  # the decisions' log lines, written once their messages are out
         # The topics first, the task after: discovery goes on in DDS's own threads while
         # unified-planning is imported and the PDDL read (~0.7 s, more on a busy machine) — the
@@ -53,6 +52,7 @@ class Monitoring(PeleaNode):
         self.decisions = MonitoringDecisions(
             monitor, limits, refuse=lambda reason: self.rejections.count("/pelea/action_result", reason),
             log=self.told.append)
+        self.started = time.monotonic()  # startup_wait counts from here: the task is read
         self.node_memory()
         memory = self.recall_memory()
         if memory is not None:
@@ -63,13 +63,15 @@ class Monitoring(PeleaNode):
         (``keep``: in any case — a result changes the belief even when nothing is announced)."""
         if keep or any(m.topic == "/pelea/status" and not m.again for m in messages):
             self.keep_memory(self.decisions.memory())  # a restart must resume from what others were told
-        for message in messages:
-            body = message.body()
-            if body is not None:
-                self.send(message.topic, body, again=message.again)
-        for line in self.told:
-            self.get_logger().info(line)
-        self.told.clear()
+        try:
+            for message in messages:
+                body = message.body()
+                if body is not None:
+                    self.send(message.topic, body, again=message.again)
+        finally:
+            for line in self.told:
+                self.get_logger().info(line)
+            self.told.clear()
 
     def tick(self) -> None:
         now = time.monotonic()
