@@ -75,7 +75,7 @@ def report(results: dict) -> str:
               "## Replan latency in decision support (state in → plan out)", "",
               "The same states planned by decision support's planner and by a cold `OneshotPlanner` call, "
               "with each plan's length. Decision support takes Kairos' first plan the moment it is found "
-              "(`Search.wait_first`) and waits for a better one for a quarter of the time the first took "
+              "(`Search.next_plan`) and waits for a better one for a quarter of the time the first took "
               "(at least 1 ms), the window opening again with each better plan; `Planner.solve()` and "
               "`stop_after_no_improvement` end only on Kairos' 5 ms ticks (a 1.7 ms search returned after "
               "5.2 ms, IPC tasks after 10 or 15 ms). Where the ratio stays under 50× (IPC blocks 10 and "
