@@ -184,6 +184,8 @@ LATCHED_TOPICS = frozenset({"/pelea/plan", "/pelea/status", "/pelea/replan_reque
 #: action in flight again (its dispatch id makes it done at most once) and a reader slowed down by a
 #: flood still gets every one (with only the latest kept, a newer dispatch replaced one not yet read).
 REDELIVERED_TOPICS = frozenset({"/pelea/action_dispatch", "/robot/command", "/pelea/action_result", "/robot/feedback"})
+#: Topics whose writers hand a new reader what they kept (a restarted reader gets it again).
+KEPT_TOPICS = LATCHED_TOPICS | REDELIVERED_TOPICS
 #: A message on any other topic is news: one sent before its reader started is a replay.
 REPLAY_GRACE = 2.0
 
@@ -342,7 +344,7 @@ class SessionWire:
         envelope = decode(text, expected or TOPICS[topic], topic=topic, secret=self.secret, guard=self.guard)
         if envelope.session != self.session:
             raise MessageError(f"session '{envelope.session}' is not this run's '{self.session}'")
-        if topic not in LATCHED_TOPICS | REDELIVERED_TOPICS and envelope.sent < self.started - REPLAY_GRACE:
+        if topic not in KEPT_TOPICS and envelope.sent < self.started - REPLAY_GRACE:
             raise MessageError(f"replayed: sent {self.started - envelope.sent:.1f} s before this reader started")
         return envelope
 

@@ -80,6 +80,8 @@ def become_subreaper() -> None:
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_CHILD_SUBREAPER, 1)
 
 
+#: The variable in which the launcher tells its nodes its pid (see :func:`launcher_pid`).
+LAUNCHER_PID_VARIABLE = "PELEA_LAUNCHER_PID"
 #: Exit code of a node the exit guard had to end (128 + SIGTERM, as if the signal had ended it).
 GUARD_EXIT = 143
 
@@ -140,5 +142,3 @@ def launcher_pid(environ: Mapping[str, str] = os.environ) -> int | None:
     value = environ.get(LAUNCHER_PID_VARIABLE, "")
     return int(value) if value.isdigit() else None
 
-
-LAUNCHER_PID_VARIABLE = "PELEA_LAUNCHER_PID"

@@ -28,7 +28,7 @@ from std_msgs.msg import String
 from pelea_py import parameters
 from pelea_py.auth import read_secret
 from pelea_py.memory import NodeMemory
-from pelea_py.messages import LATCHED_TOPICS, REDELIVERED_TOPICS, TOPICS, MessageError, SessionWire
+from pelea_py.messages import KEPT_TOPICS, LATCHED_TOPICS, REDELIVERED_TOPICS, TOPICS, MessageError, SessionWire
 from pelea_py.processes import ExitGuard, launcher_pid, stop_children
 
 #: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
@@ -128,7 +128,7 @@ class PeleaNode(Node):
 
     def __init__(self, name: str) -> None:
         # No parameter or type-description services: there is no ros2 CLI to call them, and each
-        # service is one more entity the Python executor rebuilds its wait set with at every wake-up.
+        # service is one more entity for the executor to wait on.
         # No /rosout either: nobody reads it, and each log line became one more DDS message on the
         # way of the line that logged it (the node's log file keeps every line).
         super().__init__(
@@ -162,8 +162,8 @@ class PeleaNode(Node):
         """For a node with no memory of its own: keep the numbers taken from each sender on the latched
         and re-delivered topics (the ones a new reader is handed again), before the message is acted
         on. Restarted, the node refuses an older message replayed to it and takes the last one it took
-        of each topic once more (what DDS hands a new reader) — as the nodes that keep a memory do. One short line appended per
-        message taken (~0.1 ms)."""
+        of each topic once more (what DDS hands a new reader) — as the nodes that keep a memory do.
+        One short line appended per message taken (~0.1 ms)."""
         self.node_memory()
         self.recall_memory()
         self.keeps_senders = True
@@ -207,7 +207,7 @@ class PeleaNode(Node):
             except MessageError as error:
                 self.rejections.count(topic, str(error))
                 return
-            if self.keeps_senders and topic in LATCHED_TOPICS | REDELIVERED_TOPICS:
+            if self.keeps_senders and topic in KEPT_TOPICS:
                 try:  # before acting on it: restarted, this node refuses it if replayed
                     self.keep_memory({})
                 except OSError as error:  # a full disk must not stop the session: only that protection
