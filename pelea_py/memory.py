@@ -3,13 +3,16 @@
 A node stopped by SIGKILL gets no chance to save anything, so the nodes that
 hold session state (monitoring's belief and authorizations, the simulated
 robot's ground truth, decision support's answered requests) write it after
-every change and before they announce it. Each write appends the whole memory
-as one line to ``NODE.jsonl`` — one ``write`` on a file kept open, where a
-temporary file renamed over the old one cost a file creation and a rename at
-every action (0.3-1 ms, on the way of every message). A restarted node takes the
-last complete line: the previous state or the new one, never half of one. When
-the journal grows past :data:`COMPACT_BYTES` it is replaced, atomically, by its
-last line.
+every change and before they announce it. A memory is a set of named entries;
+each write appends one line to ``NODE.jsonl`` with only the entries that
+changed — one ``write`` on a file kept open. A node whose memory grows with the
+session (every action the robot performed, every plan decision support sent)
+so writes what one action changed, not everything so far: writing the whole
+memory at every action cost the robot milliseconds late in a long session, on
+the way of every feedback. The first line of a journal holds the whole memory; a
+restarted node folds the lines after it, passing over a last line a kill cut
+short. When the journal grows past :data:`COMPACT_BYTES` (and twice the whole
+memory) it is replaced, atomically, by one line holding the whole memory.
 """
 
 from __future__ import annotations
@@ -17,11 +20,14 @@ from __future__ import annotations
 import fcntl
 import json
 import os
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-#: A journal larger than this is compacted to its last line (a rename, once in a while).
+#: A journal larger than this (and than twice the whole memory) is compacted to one line.
 COMPACT_BYTES = 1 << 20
+#: The journal's lines: the whole memory, or the entries set and dropped since the line before.
+WHOLE, SET, DROP = "whole", "set", "drop"
 
 
 class NodeMemory:
@@ -32,6 +38,8 @@ class NodeMemory:
         self._journal: int | None = None  # the open file, appended to
         self._lock: int | None = None
         self._size = 0
+        self._entries: dict[str, str] = {}  # the memory as kept so far, each entry encoded
+        self._whole_size = 0
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)  # once: keep() is on every action's path
 
@@ -63,36 +71,78 @@ class NodeMemory:
             lines = self.path.read_bytes().splitlines()
         except OSError as error:
             raise UnreadableMemory(f"{self.path}: unreadable node memory: {error}") from None
-        for line in reversed(lines):  # the last complete line: a kill may have cut the one after it
-            try:
-                data = json.loads(line)
-            except ValueError:
-                continue
-            if isinstance(data, dict):
-                return data
-        if any(line.strip() for line in lines):
-            raise UnreadableMemory(f"{self.path}: node memory holds no complete JSON object")
-        return None
+        entries = _folded(self.path, lines)
+        if entries is not None:
+            self._entries = {name: _json(value) for name, value in entries.items()}
+        return entries
 
-    def keep(self, data: dict[str, Any]) -> None:
+    def keep(self, changes: Mapping[str, Any], drop: Iterable[str] = ()) -> None:
+        """Set the entries in ``changes`` and remove those named in ``drop``: one line of just these.
+
+        Each entry is encoded as it is kept, so a value the node changes afterwards is not
+        changed in its memory too (and a compaction writes the text kept, not encodes it again).
+        """
         if self.path is None:
             return
-        line = (json.dumps(data, separators=(",", ":")) + "\n").encode("utf-8")
-        if self._journal is None or self._size + len(line) > COMPACT_BYTES:
-            self._start_journal(line)
+        encoded = {name: _json(value) for name, value in changes.items()}
+        dropped = [name for name in drop if name in self._entries]
+        self._entries.update(encoded)
+        for name in dropped:
+            del self._entries[name]
+        line = _record(SET, encoded, dropped)
+        if self._journal is None or self._size + len(line) > max(COMPACT_BYTES, 2 * self._whole_size):
+            self._start_journal()
             return
         _write_all(self._journal, line)
         self._size += len(line)
 
-    def _start_journal(self, line: bytes) -> None:
-        """A journal holding ``line`` alone replaces the old one at once; later lines are appended."""
+    def _start_journal(self) -> None:
+        """A journal holding the whole memory replaces the old one at once; changes are appended."""
         assert self.path is not None
         if self._journal is not None:
             os.close(self._journal)
             self._journal = None
+        line = _record(WHOLE, self._entries, [])
         write_atomically(self.path, line)
         self._journal = os.open(self.path, os.O_WRONLY | os.O_APPEND)
-        self._size = len(line)
+        self._size = self._whole_size = len(line)
+
+
+def _json(value: Any) -> str:
+    return json.dumps(value, separators=(",", ":"))
+
+
+def _record(kind: str, encoded: Mapping[str, str], dropped: list[str]) -> bytes:
+    """One journal line from entries already encoded: ``{"whole": …}`` or ``{"set": …, "drop": […]}``."""
+    body = ",".join(f"{_json(name)}:{text}" for name, text in encoded.items())
+    tail = f',"{DROP}":{_json(dropped)}' if dropped else ""
+    return f'{{"{kind}":{{{body}}}{tail}}}\n'.encode()
+
+
+def _folded(path: Path, lines: list[bytes]) -> dict[str, Any] | None:
+    """The last whole memory with the changes after it; a last line cut by a kill is passed over."""
+    records: list[dict[str, Any]] = []
+    for number, line in enumerate(lines, 1):
+        try:
+            record = json.loads(line)
+        except ValueError:
+            if number == len(lines) or not any(rest.strip() for rest in lines[number:]):
+                break  # the write a kill cut short: the memory as it was before it
+            raise UnreadableMemory(f"{path}:{number}: node memory line is not JSON (the file was changed)") from None
+        if not isinstance(record, dict) or not ({WHOLE, SET, DROP} >= record.keys()):
+            raise UnreadableMemory(f"{path}:{number}: not a node memory line")
+        records.append(record)
+    wholes = [index for index, record in enumerate(records) if WHOLE in record]
+    if not wholes:
+        if any(line.strip() for line in lines):
+            raise UnreadableMemory(f"{path}: node memory holds no complete JSON object")
+        return None
+    entries = dict(records[wholes[-1]][WHOLE])
+    for record in records[wholes[-1] + 1:]:
+        entries.update(record.get(SET, {}))
+        for name in record.get(DROP, []):
+            entries.pop(name, None)
+    return entries
 
 
 def read_memory(folder: str | Path, node: str) -> dict[str, Any] | None:

@@ -278,7 +278,8 @@ class MonitoringDecisions:
 
     # -- memory ----------------------------------------------------------------------------
     def memory(self) -> dict[str, Any]:
-        """What a restart must find (JSON): kept by the node before every announcement."""
+        """What a restart must find (JSON): kept by the node before every announcement. Copies, never
+        the live values: the node compares them with the last ones kept to write only what changed."""
         return {
             "phase": self.phase.value,
             "status": to_plain(self.status) if self.status else None,
@@ -290,7 +291,7 @@ class MonitoringDecisions:
             "awaiting": self.awaiting[0] if self.awaiting else None,
             "pending_events": [list(e) for e in self.pending_events],
             "handled": sorted(self.handled),
-            "authorized": self.authorized,
+            "authorized": dict(self.authorized),
             "belief": to_plain(snapshot_of(self.monitor.belief)),
         }
 

@@ -8,13 +8,14 @@ domain and that state before it is published. Measured here (docs/performance.md
 about 1 ms to plan a rehabilitation recovery and 0.4 ms to validate it, against
 0.3–0.9 s for a planner started through unified-planning.
 
-Three details decide the speed: the search runs in Kairos' own thread and each
-plan is taken the moment it is found (``Search.wait_first``/``next_plan``), where
+Four details decide the speed: the search runs in Kairos' own thread and each
+plan is taken the moment it is found (``Search.next_plan``), where
 ``Planner.solve()`` and ``stop_after_no_improvement`` end only on Kairos' 5 ms
 ticks; the search goes on for better plans for a share of the time the first one
 took (:data:`IMPROVEMENT_SHARE`), so the robot is not sent round a needless detour
-and a task is not held for a fixed time; and nothing but the ``(:init …)`` block
-is rewritten per request.
+and a task is not held for a fixed time; a finished search is destroyed in a
+thread of its own (:class:`_Retirement`), not on the answer's way; and nothing but
+the ``(:init …)`` block is rewritten per request.
 
 Whatever Kairos declines — a domain it cannot read, a search that ends without a
 plan — goes to unified-planning's ``OneshotPlanner`` chain (ENHSP for numeric
@@ -24,7 +25,10 @@ an unsolvability Kairos has proven by exhausting the search is reported as is.
 
 from __future__ import annotations
 
+import atexit
+import queue
 import re
+import threading
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -106,11 +110,51 @@ class InProcessPlanner:
                 plan = better
         finally:
             search.stop()
+            _RETIREMENT.take(search)
+            del search
         if not kairos.validate_plan(self.domain_text, text, plan).valid:
             self.last_status = "invalid_plan"
             return None
         # Kairos, like unified-planning, spells every name in lower case: the steps match the task's.
         return tuple(Step(s.name, list(s.args)) for s in plan.steps)
+
+
+class _Retirement:
+    """Destroys finished searches in a thread of its own, one after the other.
+
+    Kairos frees a search's state space when the search object is destroyed: 1.2 ms for
+    IPC blocks 10, 1.6 ms for blocks 12 — time the answer would wait for. The thread is
+    ended before the interpreter is (``close``, at exit): a daemon thread still holding
+    Kairos objects then makes nanobind report them as leaked.
+    """
+
+    def __init__(self) -> None:
+        self._queue: queue.SimpleQueue = queue.SimpleQueue()
+        self._thread: threading.Thread | None = None
+        self._lock = threading.Lock()
+
+    def take(self, search: kairos.Search) -> None:
+        with self._lock:
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._run, name="kairos-retirement", daemon=True)
+                self._thread.start()
+        self._queue.put(search)
+
+    def _run(self) -> None:
+        while (search := self._queue.get()) is not None:
+            del search  # the last reference: Kairos frees the search here
+
+    def close(self) -> None:
+        """Every search taken is destroyed before this returns."""
+        with self._lock:
+            thread, self._thread = self._thread, None
+        if thread is not None:
+            self._queue.put(None)
+            thread.join()
+
+
+_RETIREMENT = _Retirement()
+atexit.register(_RETIREMENT.close)
 
 
 def _why_no_plan(result: kairos.SolveResult) -> str:

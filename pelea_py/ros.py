@@ -12,7 +12,7 @@ import contextlib
 import os
 import sys
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -172,10 +172,11 @@ class PeleaNode(Node):
         self.memory.close()
         super().destroy_node()
 
-    def keep_memory(self, data: dict[str, Any]) -> None:
-        """Keep ``data`` with the numbers already taken from each sender: restarted, the node still
-        refuses a message it took before (a replay to a new reader)."""
-        self.memory.keep({**data, REPLAY_KEY: self.wire.guard.state()})
+    def keep_memory(self, changes: dict[str, Any], drop: Iterable[str] = ()) -> None:
+        """Keep the entries in ``changes`` (and forget those in ``drop``) with the numbers already
+        taken from each sender: restarted, the node still refuses a message it took before (a
+        replay to a new reader)."""
+        self.memory.keep({**changes, REPLAY_KEY: self.wire.guard.state()}, drop)
 
     def recall_memory(self) -> dict[str, Any] | None:
         data = self.memory.recall()

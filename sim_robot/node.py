@@ -72,6 +72,20 @@ def _delays(text: str) -> dict[str, float]:
     return delays
 
 
+#: The memory entries of the completed dispatches are named this, then their rank.
+DONE = "done "
+
+
+def _completed(memory: dict) -> list[dict]:
+    """The completed dispatches in a robot's memory, in the order it completed them."""
+    return [memory[name] for name in sorted(name for name in memory if name.startswith(DONE))]
+
+
+def performed_in(memory: dict) -> list[tuple[str, Step]]:
+    """What the robot really did, in order: (dispatch id, action), from its memory."""
+    return [(done["dispatch_id"], from_dict(Step, done["performed"])) for done in _completed(memory) if done["performed"]]
+
+
 #: Seconds between sensor readings before the session has started (then ``sensor_period``).
 STARTUP_SENSOR_PERIOD = 0.05
 
@@ -97,6 +111,7 @@ class SimRobot(PeleaNode):
         self.held: dict[str, RobotCommand] = {}  # commands waiting for their authorization
         self.completed: dict[str, tuple[str, str]] = {}  # dispatch id -> (status, message)
         self.performed: list[tuple[str, Step]] = []  # (dispatch id, action): what the robot really did
+        self.done_count = 0  # the dispatches completed, one memory entry each
         # The topics first, the task after: discovery goes on in DDS's own threads while
         # unified-planning reads the PDDL (no callback runs before this constructor has returned).
         self.listen("/pelea/plan", self.on_plan)
@@ -146,22 +161,31 @@ class SimRobot(PeleaNode):
         if memory is None:
             return
         self.world = state_of(from_dict(StateSnapshot, memory["world"]))
-        self.completed = {ident: (status, message) for ident, (status, message) in memory["completed"].items()}
-        self.performed = [(item["dispatch_id"], from_dict(Step, item["step"])) for item in memory["performed"]]
+        done = _completed(memory)
+        self.completed = {entry["dispatch_id"]: (entry["status"], entry["message"]) for entry in done}
+        self.done_count = len(done)
+        self.performed = performed_in(memory)
         self.fail_once = set(memory["fail_once"])
         self.delay_once = dict(memory["delay_once"])
         self.clock_started = memory.get("clock_started")
         self.get_logger().info(f"restarted: {len(self.performed)} action(s) already performed")
 
-    def keep(self) -> None:
-        self.keep_memory({
+    def keep(self, completed: str | None = None) -> None:
+        """The true world and the scripted failures, with the dispatch just ``completed`` (an entry of
+        its own, written once: the memory's line does not grow with the session)."""
+        changes = {
             "world": to_plain(snapshot_of(self.world)),
-            "completed": {ident: list(outcome) for ident, outcome in self.completed.items()},
-            "performed": [{"dispatch_id": ident, "step": to_plain(step)} for ident, step in self.performed],
             "fail_once": sorted(self.fail_once),
             "delay_once": self.delay_once,
             "clock_started": self.clock_started,
-        })
+        }
+        if completed is not None:
+            status, message = self.completed[completed]
+            done = self.performed[-1][1] if self.performed and self.performed[-1][0] == completed else None
+            self.done_count += 1
+            changes[f"{DONE}{self.done_count:08d}"] = {"dispatch_id": completed, "status": status, "message": message,
+                                                      "performed": to_plain(done) if done is not None else None}
+        self.keep_memory(changes)
 
     def on_command(self, command: RobotCommand) -> None:
         if self.clock_started is None:
@@ -238,7 +262,7 @@ class SimRobot(PeleaNode):
         else:
             status, message = self.perform(command.dispatch_id, step, message)
         self.completed[command.dispatch_id] = (status, message)
-        self.keep()  # before the feedback: once announced, a restart must not do it again
+        self.keep(command.dispatch_id)  # before the feedback: once announced, a restart must not do it again
         # The feedback carries the readings: no sensor message besides it (it was one more message
         # through lowToHigh and monitoring at every action, on the way of the next one).
         self.send("/robot/feedback", RobotFeedback(command.dispatch_id, step, status, message, self.readings()))

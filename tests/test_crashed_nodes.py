@@ -19,6 +19,7 @@ from pelea_py.launcher import NODES
 from pelea_py.memory import read_memory
 from pelea_py.messages import StateSnapshot, Step, from_dict, state_of
 from pelea_py.pddl_input import load_task
+from sim_robot.node import performed_in
 from tests.system import Session, alive
 
 
@@ -82,8 +83,8 @@ def test_a_killed_node_is_restarted_and_the_session_reaches_its_goal_without_rep
         outcomes.setdefault(feedback["dispatch_id"], set()).add(feedback["status"])
     assert all(len(statuses) == 1 for statuses in outcomes.values()), f"a command was run again: {outcomes}"
     robot = _robot_memory(run)
-    performed_ids = [p["dispatch_id"] for p in robot["performed"]]
-    performed = [Step(**p["step"]) for p in robot["performed"]]
+    performed_ids = [ident for ident, _ in performed_in(robot)]
+    performed = [step for _, step in performed_in(robot)]
     assert len(performed_ids) == len(set(performed_ids)), f"an action was performed twice: {performed_ids}"
     plans = {p["plan_id"]: p for p in run.plans()}
     if node == "decision_support":

@@ -42,12 +42,38 @@ def test_a_restarted_node_starts_a_journal_of_its_own_and_a_long_one_is_compacte
     again = NodeMemory(tmp_path, "robot")  # restarted: it reads, then replaces the journal as it keeps
     assert again.recall() == {"run": 1}
     again.keep({"run": 2})
-    assert (tmp_path / "robot.jsonl").read_text().splitlines() == ['{"run":2}']
+    assert (tmp_path / "robot.jsonl").read_text().splitlines() == ['{"whole":{"run":2}}']
     monkeypatch.setattr(memory, "COMPACT_BYTES", 200)
     for step in range(50):
         again.keep({"run": 2, "step": step})
     assert (tmp_path / "robot.jsonl").stat().st_size <= 200
     assert read_memory(tmp_path, "robot") == {"run": 2, "step": 49}
+
+
+def test_each_line_holds_only_what_changed_and_a_restart_folds_them(tmp_path):
+    kept = NodeMemory(tmp_path, "decision_support")
+    plan = {"steps": ["greet-patient nao p1"] * 40}
+    for number in range(1, 21):
+        kept.keep({f"answered {number}": plan, "last": number}, drop=[f"answered {number - 16}"])
+    lines = (tmp_path / "decision_support.jsonl").read_bytes().splitlines()
+    assert len(lines) == 20 and len(lines[-1]) < 2 * len(lines[0])  # a line does not grow with the memory
+    found = read_memory(tmp_path, "decision_support")
+    assert found == {"last": 20, **{f"answered {n}": plan for n in range(5, 21)}}
+    again = NodeMemory(tmp_path, "decision_support")  # restarted: its first line is the whole memory
+    again.recall()
+    again.keep({"last": 21}, drop=["answered 5"])
+    assert read_memory(tmp_path, "decision_support") == {"last": 21, **{f"answered {n}": plan for n in range(6, 21)}}
+    assert len((tmp_path / "decision_support.jsonl").read_bytes().splitlines()) == 1
+
+
+def test_a_broken_line_before_the_last_is_refused_not_passed_over(tmp_path):
+    kept = NodeMemory(tmp_path, "robot")
+    kept.keep({"step": 1})
+    kept.keep({"step": 2})
+    lines = (tmp_path / "robot.jsonl").read_bytes().splitlines()
+    (tmp_path / "robot.jsonl").write_bytes(lines[0] + b"\n" + b'{"set": {"st' + b"\n" + lines[1] + b"\n")
+    with pytest.raises(UnreadableMemory, match=r"robot.jsonl:2: node memory line is not JSON"):
+        read_memory(tmp_path, "robot")
 
 
 KEEPER = """

@@ -17,6 +17,7 @@ import pytest
 
 from pelea_py.memory import read_memory
 from pelea_py.messages import TOPICS
+from sim_robot.node import performed_in
 from tests.intruder import FORGERIES
 from tests.system import Session
 
@@ -43,8 +44,7 @@ def intrude(session: Session, mode: str, seconds: float) -> str:
 def performed(session: Session) -> list[tuple[str, str]]:
     """What the robot really did: (dispatch id, step) from its own memory."""
     memory = read_memory(session.trace_path().parent / "memory", "sim_robot")
-    return [(item["dispatch_id"], " ".join([item["step"]["name"], *item["step"]["args"]]))
-            for item in memory["performed"]]
+    return [(ident, step.text()) for ident, step in performed_in(memory)]
 
 
 def assert_the_real_plan_was_done_once(session: Session) -> None:

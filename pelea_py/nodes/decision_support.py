@@ -14,6 +14,8 @@ from pelea_py.ros import PeleaNode, run_node
 
 #: Answered requests whose plans are kept, to be sent again when asked again.
 KEPT_PLANS = 16
+#: The memory entry of one answered request is named this, then the request's number.
+ANSWERED = "answered "
 
 
 class DecisionSupport(PeleaNode):
@@ -26,7 +28,8 @@ class DecisionSupport(PeleaNode):
                                    timeout=float(self.param("planner_timeout")))
         self.node_memory()
         memory = self.recall_memory() or {}
-        self.answered: dict[int, Plan] = {int(k): from_dict(Plan, v) for k, v in memory.get("answered", {}).items()}
+        self.answered: dict[int, Plan] = dict(sorted(
+            (int(name[len(ANSWERED):]), from_dict(Plan, plan)) for name, plan in memory.items() if name.startswith(ANSWERED)))
         self.listen("/pelea/replan_request", self.on_request)
         self.publisher("/pelea/plan")
         if self.answered:  # restarted: the latched plan died with the previous process; readers may need it
@@ -58,9 +61,12 @@ class DecisionSupport(PeleaNode):
         # One plan per request, numbered after it, so a restarted node never reuses an id.
         plan = Plan(request.request_id, request.request_id, status, steps, engine, seconds, message)
         self.answered[request.request_id] = plan
+        forgotten = []
         while len(self.answered) > KEPT_PLANS:
-            del self.answered[min(self.answered)]
-        self.keep_memory({"answered": {str(k): to_plain(v) for k, v in self.answered.items()}})  # before it is out
+            forgotten.append(min(self.answered))
+            del self.answered[forgotten[-1]]
+        # Before it is out; one entry per plan: the line is this plan, not every plan kept.
+        self.keep_memory({f"{ANSWERED}{plan.plan_id}": to_plain(plan)}, drop=[f"{ANSWERED}{k}" for k in forgotten])
         self.send("/pelea/plan", plan)
         self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
 

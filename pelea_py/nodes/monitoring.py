@@ -18,6 +18,8 @@ from pelea_py.monitoring_decisions import Limits, MonitoringDecisions, Outgoing,
 from pelea_py.ros import PeleaNode, run_node
 from pelea_py.usecase import UseCaseInfo
 
+_UNSET = object()  # an entry never kept
+
 
 class Monitoring(PeleaNode):
     def __init__(self) -> None:
@@ -55,6 +57,7 @@ class Monitoring(PeleaNode):
         self.started = time.monotonic()  # startup_wait counts from here: the task is read
         self.node_memory()
         memory = self.recall_memory()
+        self.kept = dict(memory or {})
         if memory is not None:
             self.emit(self.decisions.resume(memory, time.monotonic()))
 
@@ -62,7 +65,7 @@ class Monitoring(PeleaNode):
         """Publish the decisions' messages in order; the session is kept first if one announces it
         (``keep``: in any case — a result changes the belief even when nothing is announced)."""
         if keep or any(m.topic == "/pelea/status" and not m.again for m in messages):
-            self.keep_memory(self.decisions.memory())  # a restart must resume from what others were told
+            self.keep_session()  # a restart must resume from what others were told
         try:
             for message in messages:
                 body = message.body()
@@ -72,6 +75,13 @@ class Monitoring(PeleaNode):
             for line in self.told:
                 self.get_logger().info(line)
             self.told.clear()
+
+    def keep_session(self) -> None:
+        """The decisions' memory, only the entries that changed since the last time (the plan,
+        for one, is written when it is new, not at every action)."""
+        memory = self.decisions.memory()
+        self.keep_memory({name: value for name, value in memory.items() if self.kept.get(name, _UNSET) != value})
+        self.kept = memory
 
     def tick(self) -> None:
         now = time.monotonic()
