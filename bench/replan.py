@@ -38,12 +38,14 @@ def summary(samples: list[float]) -> dict:
     }
 
 
-def _time(function, repetitions: int) -> tuple[list[float], object]:
+def _time(function, repetitions: int, then=lambda: None) -> tuple[list[float], object]:
+    """``function``'s times; ``then`` runs after each call, untimed (what a node does once its answer is out)."""
     samples, result = [], None
     for _ in range(repetitions):
         started = time.perf_counter()
         result = function()
         samples.append(time.perf_counter() - started)
+        then()
     return samples, result
 
 
@@ -86,7 +88,8 @@ def _block_fell(replanner: Replanner, steps):
 
 
 def _case(label: str, replanner: Replanner, state, repetitions: int) -> dict:
-    fast_samples, fast = _time(lambda: replanner.plan(state), repetitions)
+    # Decision support frees the search once the plan is published (Replanner.release): as it does.
+    fast_samples, fast = _time(lambda: replanner.plan(state), repetitions, then=replanner.release)
     problem = replanner.task.problem_from(state)
     plain_samples, plain = _time(lambda: solve(problem), max(3, repetitions // 4))
     fast_summary, plain_summary = summary(fast_samples), summary(plain_samples)

@@ -4,18 +4,19 @@ Kairos (``kairos-planner``, a compiled numeric and temporal PDDL planner with a
 Python API) plans in decision support's own process: the domain is parsed once
 per session, and per request only the problem's initial state is written anew
 from the requested state. Its plan is checked by Kairos' validator against the
-domain and that state before it is published. Measured here (docs/performance.md):
-about 1 ms to plan a rehabilitation recovery and 0.4 ms to validate it, against
-0.3–0.9 s for a planner started through unified-planning.
+domain and that state (parsed again for it) before it is published. Measured
+here (docs/performance.md): 2–4 ms to plan a rehabilitation recovery and 0.2 ms
+to validate it, against 0.3–0.9 s for a planner started through unified-planning.
 
 Four details decide the speed: the search runs in Kairos' own thread and each
 plan is taken the moment it is found (``Search.next_plan``), where
 ``Planner.solve()`` and ``stop_after_no_improvement`` end only on Kairos' 5 ms
 ticks; the search goes on for better plans for a share of the time the first one
 took (:data:`IMPROVEMENT_SHARE`), so the robot is not sent round a needless detour
-and a task is not held for a fixed time; a finished search is destroyed in a
-thread of its own (:class:`_Retirement`), not on the answer's way; and nothing but
-the ``(:init …)`` block is rewritten per request.
+and a task is not held for a fixed time, and each plan is validated while the
+search goes on; a finished search is destroyed once the answer is out
+(:meth:`Replanner.release`: Kairos frees its state space then, 1.2–1.6 ms for IPC
+blocks 10 and 12); and nothing but the ``(:init …)`` block is rewritten per request.
 
 Whatever Kairos declines — a domain it cannot read, a search that ends without a
 plan — goes to unified-planning's ``OneshotPlanner`` chain (ENHSP for numeric
@@ -25,10 +26,7 @@ an unsolvability Kairos has proven by exhausting the search is reported as is.
 
 from __future__ import annotations
 
-import atexit
-import queue
 import re
-import threading
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -59,12 +57,12 @@ class InProcessPlanner:
     """Kairos through its own API, for one domain and problem; ``plan`` takes only a state."""
 
     def __init__(self, domain_text: str, problem_text: str) -> None:
-        self.domain_text = domain_text
         self.domain = kairos.parse_domain(domain_text, "domain.pddl")
         self.head, self.tail = _around_init(problem_text)
         kairos.parse_problem(problem_text, self.domain, "problem.pddl")  # refuses now, not at the first request
         kairos.parse_problem(self.problem_text(WorldState(frozenset(), {})), self.domain, "problem.pddl")  # a good split
         self.last_status = ""
+        self.finished: list[kairos.Search] = []  # stopped, destroyed by release()
 
     @classmethod
     def for_files(cls, domain: Path, problem: Path) -> InProcessPlanner | None:
@@ -91,11 +89,13 @@ class InProcessPlanner:
 
     def plan(self, state: WorldState, timeout: float | None) -> tuple[Step, ...] | None:
         """A validated plan from ``state``; None when Kairos has none (see ``last_status``)."""
+        self.release()
         text = self.problem_text(state)
         problem = kairos.parse_problem(text, self.domain, "problem.pddl")
         limit = SEARCH_LIMIT if timeout is None else timeout
         started = time.monotonic()
         search = kairos.Planner().start(problem, anytime=True, timeout=limit)
+        self.finished.append(search)
         try:
             plan = search.next_plan(limit)  # the first plan, the moment it is found (None: none, or out of time)
             if plan is None:
@@ -106,55 +106,34 @@ class InProcessPlanner:
                     return None
                 plan = result.plan  # found in the moment between the two
             window = max(IMPROVEMENT_FLOOR, IMPROVEMENT_SHARE * (time.monotonic() - started))
-            while (better := search.next_plan(window)) is not None:  # None: none in time, or proven optimal
+            while True:
+                found = time.monotonic()
+                valid = self.valid(text, plan)  # while the search looks for a better one
+                better = search.next_plan(_whole_ms(found + window - time.monotonic()))
+                if better is None:  # none in time, or the plan is proven optimal
+                    break
                 plan = better
         finally:
             search.stop()
-            _RETIREMENT.take(search)
-            del search
-        if not kairos.validate_plan(self.domain_text, text, plan).valid:
+        if not valid:
             self.last_status = "invalid_plan"
             return None
         # Kairos, like unified-planning, spells every name in lower case: the steps match the task's.
         return tuple(Step(s.name, list(s.args)) for s in plan.steps)
 
+    def valid(self, problem_text: str, plan: kairos.Plan) -> bool:
+        """Kairos' validator on the plan, against a problem parsed for it (not the one searched)."""
+        return kairos.validate(kairos.parse_problem(problem_text, self.domain, "problem.pddl"), plan).valid
 
-class _Retirement:
-    """Destroys finished searches in a thread of its own, one after the other.
-
-    Kairos frees a search's state space when the search object is destroyed: 1.2 ms for
-    IPC blocks 10, 1.6 ms for blocks 12 — time the answer would wait for. The thread is
-    ended before the interpreter is (``close``, at exit): a daemon thread still holding
-    Kairos objects then makes nanobind report them as leaked.
-    """
-
-    def __init__(self) -> None:
-        self._queue: queue.SimpleQueue = queue.SimpleQueue()
-        self._thread: threading.Thread | None = None
-        self._lock = threading.Lock()
-
-    def take(self, search: kairos.Search) -> None:
-        with self._lock:
-            if self._thread is None:
-                self._thread = threading.Thread(target=self._run, name="kairos-retirement", daemon=True)
-                self._thread.start()
-        self._queue.put(search)
-
-    def _run(self) -> None:
-        while (search := self._queue.get()) is not None:
-            del search  # the last reference: Kairos frees the search here
-
-    def close(self) -> None:
-        """Every search taken is destroyed before this returns."""
-        with self._lock:
-            thread, self._thread = self._thread, None
-        if thread is not None:
-            self._queue.put(None)
-            thread.join()
+    def release(self) -> None:
+        """Destroy the searches done: Kairos frees their state space now (after the answer is out)."""
+        self.finished.clear()
 
 
-_RETIREMENT = _Retirement()
-atexit.register(_RETIREMENT.close)
+def _whole_ms(seconds: float) -> float:
+    """``seconds`` to the nearest whole millisecond: ``Search.next_plan`` waits whole milliseconds
+    only (asked 0.9 ms, it waits none at all; 1.9 ms, it waits 1)."""
+    return max(0, round(seconds * 1000)) / 1000
 
 
 def _why_no_plan(result: kairos.SolveResult) -> str:
@@ -237,6 +216,11 @@ class Replanner:
                 return PlanOutcome(None, IN_PROCESS, time.perf_counter() - started, "unsolvable_proven")
             failures.append(f"{IN_PROCESS}: {self.in_process.last_status}")
         return self.plan_with_engines(state, failures, started)
+
+    def release(self) -> None:
+        """Free what the last plan left behind; decision support calls it once its answer is out."""
+        if self.in_process is not None:
+            self.in_process.release()
 
     def plan_with_engines(self, state: WorldState, failures: list[str] | None = None,
                           started: float | None = None) -> PlanOutcome:

@@ -99,6 +99,23 @@ def test_what_kairos_declines_goes_to_the_unified_planning_planners(compiled_dir
     assert _valid(replanner, replanner.task.initial_state(), outcome.steps)
 
 
+def test_a_plan_the_validator_refuses_is_never_answered_and_the_next_engine_serves(compiled_dir, monkeypatch):
+    out = compiled_dir("blocksworld", "classical")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+    checked = []
+
+    def refuse(problem_text, plan):
+        checked.append(len(plan.steps))
+        return False
+
+    monkeypatch.setattr(replanner.in_process, "valid", refuse)
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert checked and outcome.engine == CLASSICAL_ENGINE and "kairos: invalid_plan" in outcome.status
+    assert _valid(replanner, replanner.task.initial_state(), outcome.steps)
+    replanner.release()
+    assert replanner.in_process.finished == []  # the search is destroyed once the answer is out
+
+
 def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_dir):
     out = compiled_dir("blocksworld", "classical")
     replanner = Replanner(out / "domain.pddl", out / "problem.pddl", engine="no-such-planner")
