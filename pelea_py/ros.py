@@ -29,6 +29,7 @@ from pelea_py import parameters
 from pelea_py.auth import read_secret
 from pelea_py.memory import NodeMemory
 from pelea_py.messages import KEPT_TOPICS, LATCHED_TOPICS, REDELIVERED_TOPICS, TOPICS, MessageError, SessionWire
+from pelea_py.node_log import NodeLog
 from pelea_py.processes import ExitGuard, launcher_pid, stop_children
 
 #: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
@@ -144,7 +145,8 @@ class PeleaNode(Node):
         self.wire = SessionWire(session, read_secret(secret_file), name)
         self.session = session
         self._publishers_by_topic: dict[str, Any] = {}
-        self.rejections = Rejections(self.get_logger().warning)
+        self.log = NodeLog(self.get_logger().name)  # rclpy's own logger costs 1.7 ms a line here
+        self.rejections = Rejections(self.log.warning)
         self.keeps_senders = False  # see remember_senders
         self.memory = NodeMemory("", name)  # nothing kept until node_memory()
 
@@ -212,7 +214,7 @@ class PeleaNode(Node):
                 try:  # before acting on it: restarted, this node refuses it if replayed
                     self.keep_memory({})
                 except OSError as error:  # a full disk must not stop the session: only that protection
-                    self.get_logger().warning(f"could not keep which messages it took: {error}", once=True)
+                    self.log.warning(f"could not keep which messages it took: {error}", once=True)
             try:
                 handler(envelope.body)
             except Exception:  # one bad message must never stop the node

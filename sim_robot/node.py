@@ -168,7 +168,7 @@ class SimRobot(PeleaNode):
         self.fail_once = set(memory["fail_once"])
         self.delay_once = dict(memory["delay_once"])
         self.clock_started = memory.get("clock_started")
-        self.get_logger().info(f"restarted: {len(self.performed)} action(s) already performed")
+        self.log.info(f"restarted: {len(self.performed)} action(s) already performed")
 
     def keep(self, completed: str | None = None) -> None:
         """The true world and the scripted failures, with the dispatch just ``completed`` (an entry of
@@ -284,11 +284,11 @@ class SimRobot(PeleaNode):
             self.info.event(event.name).check_objects(event.args, self.object_types)
             self.world = self.info.apply_event(self.world, event.name, event.args)
         except UnknownEventError as error:
-            self.get_logger().warning(f"rejected event: {error}")
+            self.log.warning(f"rejected event: {error}")
             return
         self.keep()
         self.publish_sensors()
-        self.get_logger().info(f"exogenous event {event.name} {' '.join(event.args)}")
+        self.log.info(f"exogenous event {event.name} {' '.join(event.args)}")
 
 
 def main() -> None:

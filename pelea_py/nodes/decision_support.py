@@ -34,7 +34,7 @@ class DecisionSupport(PeleaNode):
         self.publisher("/pelea/plan")
         if self.answered:  # restarted: the latched plan died with the previous process; readers may need it
             self.send("/pelea/plan", self.answered[max(self.answered)], again=True)
-        self.get_logger().info(f"ready: planners {', '.join(self.replanner.engine_chain())}")
+        self.log.info(f"ready: planners {', '.join(self.replanner.engine_chain())}")
 
     def on_request(self, request: ReplanRequest) -> None:
         """Plan a request never answered; one already answered gets its plan again, never a new one.
@@ -69,7 +69,7 @@ class DecisionSupport(PeleaNode):
         self.keep_memory({f"{ANSWERED}{plan.plan_id}": to_plain(plan)}, drop=[f"{ANSWERED}{k}" for k in forgotten])
         self.send("/pelea/plan", plan)
         self.replanner.release()  # the search's memory freed once the answer is out, not on its way
-        self.get_logger().info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
+        self.log.info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")
 
 
 def main() -> None:

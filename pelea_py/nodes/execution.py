@@ -93,7 +93,7 @@ class Execution(PeleaNode):
             return
         dispatch, _ = self.in_flight
         self.in_flight = None
-        self.get_logger().warning(f"{dispatch.step.text()} timed out after {self.timeout:g} s")
+        self.log.warning(f"{dispatch.step.text()} timed out after {self.timeout:g} s")
         self.send(
             "/pelea/action_result",
             ActionResult(dispatch.dispatch_id, dispatch.plan_id, dispatch.index, dispatch.step, "timeout",

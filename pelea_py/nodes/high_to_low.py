@@ -34,7 +34,7 @@ class HighToLowNode(PeleaNode):
         try:
             commands = self.catalogue.translate(dispatch.step)
         except CatalogueError as error:
-            self.get_logger().error(str(error))
+            self.log.error(str(error))
             self.send(
                 "/pelea/action_result",
                 ActionResult(dispatch.dispatch_id, dispatch.plan_id, dispatch.index, dispatch.step, "rejected",

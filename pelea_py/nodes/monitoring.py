@@ -73,7 +73,7 @@ class Monitoring(PeleaNode):
                     self.send(message.topic, body, again=message.again)
         finally:
             for line in self.told:
-                self.get_logger().info(line)
+                self.log.info(line)
             self.told.clear()
 
     def keep_session(self) -> None:
