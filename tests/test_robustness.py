@@ -44,7 +44,7 @@ def intrude(session: Session, mode: str, seconds: float) -> str:
 def performed(session: Session) -> list[tuple[str, str]]:
     """What the robot really did: (dispatch id, step) from its own memory."""
     memory = read_memory(session.trace_path().parent / "memory", "sim_robot")
-    return [(ident, step.text()) for ident, step in performed_in(memory)]
+    return [(ident, " ".join([step.name, *step.args])) for ident, step in performed_in(memory)]
 
 
 def assert_the_real_plan_was_done_once(session: Session) -> None:
