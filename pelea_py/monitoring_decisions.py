@@ -111,6 +111,7 @@ class MonitoringDecisions:
         self.sensed_once = False
         self.announced = 0.0
         self.now = 0.0
+        self._plains: dict[str, tuple[Any, Any]] = {}  # see _plain
 
     # -- inputs --------------------------------------------------------------------------
     def start(self, now: float) -> list[Outgoing]:
@@ -278,22 +279,33 @@ class MonitoringDecisions:
 
     # -- memory ----------------------------------------------------------------------------
     def memory(self) -> dict[str, Any]:
-        """What a restart must find (JSON): kept by the node before every announcement. Copies, never
-        the live values: the node compares them with the last ones kept to write only what changed."""
+        """What a restart must find (JSON): kept by the node before every announcement. Never a live
+        value the session changes in place: the node compares each entry with the last one kept, to
+        write only what changed."""
         return {
             "phase": self.phase.value,
-            "status": to_plain(self.status) if self.status else None,
+            "status": self._plain("status", self.status),
             "request_id": self.request_id,
             "replans": self.replans,
             "stalled": self.stalled,
-            "plan": to_plain(self.plan) if self.plan else None,
+            "plan": self._plain("plan", self.plan),
             "next_index": self.next_index,
             "awaiting": self.awaiting[0] if self.awaiting else None,
             "pending_events": [list(e) for e in self.pending_events],
             "handled": sorted(self.handled),
             "authorized": dict(self.authorized),
-            "belief": to_plain(snapshot_of(self.monitor.belief)),
+            "belief": self._plain("belief", self.monitor.belief, snapshot_of),
         }
+
+    def _plain(self, name: str, value: Any, view: Callable[[Any], Any] = lambda value: value) -> Any:
+        """The JSON form of an immutable value, made once per value: the plan is kept at every
+        action, the belief again when a plan comes (one conversion each, 0.1-0.2 ms, spared)."""
+        if value is None:
+            return None
+        made = self._plains.get(name)
+        if made is None or made[0] is not value:
+            made = self._plains[name] = (value, to_plain(view(value)))
+        return made[1]
 
     def resume(self, memory: dict[str, Any], now: float) -> list[Outgoing]:
         """Take the session up where a previous run of monitoring left it; announce it again."""

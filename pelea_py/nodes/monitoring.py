@@ -80,7 +80,8 @@ class Monitoring(PeleaNode):
         """The decisions' memory, only the entries that changed since the last time (the plan,
         for one, is written when it is new, not at every action)."""
         memory = self.decisions.memory()
-        self.keep_memory({name: value for name, value in memory.items() if self.kept.get(name, _UNSET) != value})
+        self.keep_memory({name: value for name, value in memory.items()
+                          if (kept := self.kept.get(name, _UNSET)) is not value and kept != value})
         self.kept = memory
 
     def tick(self) -> None:
