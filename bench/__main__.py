@@ -60,6 +60,7 @@ def report(results: dict) -> str:
         lines.append(f"| {target} | {stats['n']} | {stats.get('median_ms')} | {stats.get('p90_ms')} | "
                      f"{stats.get('max_ms')} | {', '.join(served)} |")
     first = seen["first_dispatch"]
+    under = ", ".join(f"{r['case']} ({r['speedup_median']}×)" for r in results["replan"] if r["speedup_median"] < 50) or "none"
     lines += ["", f"`pelea run` → first dispatch over the same {first['n']} sessions: p50 {first.get('median_s')} s, "
               f"worst {first.get('max_s')} s. Where it goes (sessions traced by hand): the CLI checks and "
               "compiles the model and writes the run folder in about 0.6 s, then starts the six nodes before "
@@ -76,12 +77,22 @@ def report(results: dict) -> str:
               "The same states planned by decision support's planner and by a cold `OneshotPlanner` call, "
               "with each plan's length. Decision support takes Kairos' first plan the moment it is found "
               "(`Search.next_plan`) and waits for a better one for a quarter of the time the first took "
-              "(at least 1 ms), the window opening again with each better plan; `Planner.solve()` and "
-              "`stop_after_no_improvement` end only on Kairos' 5 ms ticks (a 1.7 ms search returned after "
-              "5.2 ms, IPC tasks after 10 or 15 ms). Where the ratio stays under 50× (IPC blocks 10 and "
-              "12), Kairos' first plan alone takes 5–10 ms against Fast Downward's 330–370 ms; none of "
-              "Kairos' search presets finds a first plan for blocks 12 in under 8.9 ms (`ff`, 64 steps; "
-              "`lama` 10.2 ms, `ehc` 38 ms, `novelty` 28 ms), nor do two search threads help.", "",
+              "(at least 1 ms), the window opening again with each better plan, and validates each plan "
+              "meanwhile (`kairos.validate`, 0.15–0.2 ms for a 39-step recovery; `validate_plan`, which "
+              "reads the domain again, took 0.45 ms). `Search.next_plan` waits whole milliseconds only "
+              "(asked 0.9 ms, it waits none at all), so the window is rounded to the nearest one; "
+              "`Planner.solve()` and `stop_after_no_improvement` end only on Kairos' 5 ms ticks (a 1.7 ms "
+              "search returned after 5.2 ms). A search's state space is freed when the search object is "
+              "destroyed — 1.2 ms for IPC blocks 10, 1.6 ms for blocks 12 — so decision support destroys it "
+              "once its answer is published (`Replanner.release`); this table times the answer, as "
+              "decision support gives it, and frees the search after each one, untimed. Under 50× in this "
+              f"run: {under}. On IPC blocks 12, Kairos' first plan alone takes about 10 ms against Fast "
+              "Downward's 400 ms; none of Kairos' search presets finds a first plan for blocks 12 in under "
+              "8.9 ms (`ff`, 64 steps; `lama` 10.2 ms, `eager-lama` 12.7 ms, `ehc` 38 ms, `novelty` 28 ms; "
+              "the seed changes nothing), nor do two search threads help. `eager-lama` finds the 39-step "
+              "recovery of the reaction's model first, where the default finds a 40-step plan and then "
+              "the 39-step one 0.8 ms later, but it is slower on IPC logistics 10 and 12 (12.8 against "
+              "5 ms) and on blocks: the default stays.", "",
               "| case | ours p50 / worst (ms) | served by | steps | OneshotPlanner p50 (ms) | engine | steps | "
               "speed-up (p50) |", "|---|---|---|---|---|---|---|---|"]
     for r in results["replan"]:
@@ -102,14 +113,22 @@ def report(results: dict) -> str:
               "in one session. Its path (every node's send and receive stamped, one session): the robot "
               "applies the event and senses; monitoring, which waits for the result of the action in "
               "flight (its sensed state says what that action left behind), asks for a plan when that "
-              "result comes (~5 ms after the event: one robot cycle); decision support plans the 39-step "
-              "recovery (~5 ms in the session, 3.6 ms alone); then status, dispatch and command. A hop "
-              "between two idle processes takes 0.2 ms; here the two cores are shared by seven processes, "
-              "and a hop takes 0.3–2 ms. Measured changes on the way from 41 ms: payloads read and written "
-              "by per-type converters (a 200-fact state: 2.4 → 0.4 ms to read), rclpy's EventsExecutor "
-              "instead of the Python one, no `/rosout`, the predicted state computed after the "
-              "authorization is out and reused for the result, node memory as an appended journal (a "
-              "renamed temporary file cost 0.3–1 ms at every action), log lines after the messages.",
+              "result comes (~5 ms after the event: the command of that action was on its way when the "
+              "event was published); decision support plans the 39-step recovery (3.5 ms in the session, "
+              "window and validation included; 0.15 ms to read the request, 0.25 ms to keep the answer, "
+              "0.2 ms to write it); monitoring reads the plan (0.3 ms) and authorizes its first step 0.4 ms "
+              "later; then dispatch and command. A hop between two idle processes takes 0.2 ms; here the "
+              "two cores are shared by seven processes, a publish wakes every reader of its topic in turn "
+              "(0.1–1 ms, the publisher preempted by the readers it wakes) and a hop takes 0.3–2 ms. "
+              "Measured changes on the way from 41 ms: payloads read and written by per-type converters "
+              "(a 200-fact state: 2.4 → 0.4 ms to read), rclpy's EventsExecutor instead of the Python one, "
+              "no `/rosout`, the predicted state computed after the authorization is out and reused for "
+              "the result, node memory as an appended journal of what changed (a renamed temporary file "
+              "cost 0.3–1 ms at every action; writing the whole memory at each action cost the robot and "
+              "decision support more as the session grew: 16 kept plans were 2 ms a line), log lines "
+              "written through rcutils directly (rclpy's logger looks its caller up among every loaded "
+              "module: 1.7 ms a line, now 0.008 ms), the plan and belief converted to JSON once per value "
+              "for monitoring's memory, a finished search destroyed after the answer is out.",
               "", f"Recovery plans served by: {reaction['plans_served_by']}.",
               "", "## What was removed, and why", "",
               "Decision support used to answer from a plan library (recoveries planned ahead by a helper "
