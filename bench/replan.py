@@ -89,6 +89,7 @@ def _block_fell(replanner: Replanner, steps):
 
 def _case(label: str, replanner: Replanner, state, repetitions: int) -> dict:
     # Decision support frees the search once the plan is published (Replanner.release): as it does.
+    replanner.release()  # the nominal plan's search, not to be freed inside the first timed call
     fast_samples, fast = _time(lambda: replanner.plan(state), repetitions, then=replanner.release)
     problem = replanner.task.problem_from(state)
     plain_samples, plain = _time(lambda: solve(problem), max(3, repetitions // 4))

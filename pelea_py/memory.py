@@ -93,7 +93,12 @@ class NodeMemory:
         if self._journal is None or self._size + len(line) > max(COMPACT_BYTES, 2 * self._whole_size):
             self._start_journal()
             return
-        _write_all(self._journal, line)
+        try:
+            _write_all(self._journal, line)
+        except OSError:  # a full disk, say: the line may be cut short, and lines after it would be unreadable
+            os.close(self._journal)
+            self._journal = None  # so the next keep writes the whole memory anew, this change included
+            raise
         self._size += len(line)
 
     def _start_journal(self) -> None:
@@ -126,10 +131,10 @@ def _folded(path: Path, lines: list[bytes]) -> dict[str, Any] | None:
         try:
             record = json.loads(line)
         except ValueError:
-            if number == len(lines) or not any(rest.strip() for rest in lines[number:]):
-                break  # the write a kill cut short: the memory as it was before it
+            if not any(rest.strip() for rest in lines[number:]):
+                break  # the last write, cut short by a kill: the memory as it was before it
             raise UnreadableMemory(f"{path}:{number}: node memory line is not JSON (the file was changed)") from None
-        if not isinstance(record, dict) or not ({WHOLE, SET, DROP} >= record.keys()):
+        if not isinstance(record, dict) or not record or not ({WHOLE, SET, DROP} >= record.keys()):
             raise UnreadableMemory(f"{path}:{number}: not a node memory line")
         records.append(record)
     wholes = [index for index, record in enumerate(records) if WHOLE in record]

@@ -6,8 +6,9 @@ dispatched while it is deciding to replan, and every replan has a reason. This
 class holds that session — the phase, the plan, the step, the request awaited,
 the results already judged — and answers each input (a plan, a result, a sensed
 state, the clock) with the messages to publish, in order. The node only wires it
-to topics and keeps :meth:`MonitoringDecisions.memory` in its node memory before
-every announcement, so a restarted monitoring takes the session up where it was.
+to topics and keeps :meth:`MonitoringDecisions.memory_changes` in its node memory
+before every announcement, so a restarted monitoring takes the session up where it
+was (:meth:`MonitoringDecisions.resume`, from the whole memory).
 
 Cross-checks (defence in depth behind the messages' seals): a plan is taken only
 for the request awaited, a result only for a dispatch monitoring authorized, with
@@ -41,6 +42,11 @@ from pelea_py.messages import (
 )
 from pelea_py.monitor import Monitor
 from pelea_py.state import GroundAtom, WorldState, atom_text
+
+#: Monitoring's memory names the entry of each authorization and of each judged result this, then
+#: its dispatch id (and the result's status).
+AUTHORIZED, HANDLED = "authorized ", "handled "
+_UNSET = object()  # an entry never kept
 
 
 class Phase(str, Enum):
@@ -112,6 +118,8 @@ class MonitoringDecisions:
         self.announced = 0.0
         self.now = 0.0
         self._plains: dict[str, tuple[Any, Any]] = {}  # see _plain
+        self._kept: dict[str, Any] = {}  # the session entries as memory_changes last gave them
+        self._added: dict[str, Any] = {}  # authorizations and judged results since then
 
     # -- inputs --------------------------------------------------------------------------
     def start(self, now: float) -> list[Outgoing]:
@@ -141,6 +149,7 @@ class MonitoringDecisions:
                         f"{result.index}), which monitoring never authorized")
             return []
         self.handled.add(key)
+        self._added[HANDLED + key] = True
         sensed = _facts(result.sensed)
         if sensed is not None:
             self.pending_events += self.monitor.new_events(sensed)
@@ -228,7 +237,7 @@ class MonitoringDecisions:
         step = self.plan.steps[index]
         self.phase = Phase.EXECUTING
         ident = dispatch_id(self.plan.plan_id, index)
-        self.authorized[ident] = step.text()
+        self.authorized[ident] = self._added[AUTHORIZED + ident] = step.text()
         self.awaiting = (ident, self.now + self.limits.result_deadline)
         # The authorization first, the prediction made only once it is out: the robot should not
         # wait for introspection (a prediction is one simulated action, ~1 ms).
@@ -279,9 +288,23 @@ class MonitoringDecisions:
 
     # -- memory ----------------------------------------------------------------------------
     def memory(self) -> dict[str, Any]:
-        """What a restart must find (JSON): kept by the node before every announcement. Never a live
-        value the session changes in place: the node compares each entry with the last one kept, to
-        write only what changed."""
+        """What a restart must find (JSON): the session, and one entry per authorization and per
+        judged result (they grow with the session; an entry each, so that a line does not)."""
+        return {**self._session_entries(),
+                **{AUTHORIZED + ident: step for ident, step in self.authorized.items()},
+                **{HANDLED + key: True for key in self.handled}}
+
+    def memory_changes(self) -> dict[str, Any]:
+        """The entries of :meth:`memory` changed since the last call: the node keeps them before
+        every announcement (the plan, for one, is written when it is new, not at every action)."""
+        entries = self._session_entries()
+        changes = {name: value for name, value in entries.items()
+                   if (kept := self._kept.get(name, _UNSET)) is not value and kept != value}
+        changes.update(self._added)
+        self._kept, self._added = entries, {}
+        return changes
+
+    def _session_entries(self) -> dict[str, Any]:
         return {
             "phase": self.phase.value,
             "status": self._plain("status", self.status),
@@ -292,8 +315,6 @@ class MonitoringDecisions:
             "next_index": self.next_index,
             "awaiting": self.awaiting[0] if self.awaiting else None,
             "pending_events": [list(e) for e in self.pending_events],
-            "handled": sorted(self.handled),
-            "authorized": dict(self.authorized),
             "belief": self._plain("belief", self.monitor.belief, snapshot_of),
         }
 
@@ -317,8 +338,8 @@ class MonitoringDecisions:
         if memory["awaiting"]:
             self.awaiting = (memory["awaiting"], now + self.limits.result_deadline)
         self.pending_events = [tuple(e) for e in memory["pending_events"]]
-        self.handled = set(memory["handled"])
-        self.authorized = dict(memory.get("authorized", {}))
+        self.handled = {name[len(HANDLED):] for name in memory if name.startswith(HANDLED)}
+        self.authorized = {name[len(AUTHORIZED):]: step for name, step in memory.items() if name.startswith(AUTHORIZED)}
         self.monitor.belief = state_of(from_dict(StateSnapshot, memory["belief"]))
         self.sensed_once = True
         self.log(f"restarted: resuming the session in phase {self.phase.value}, plan step {self.next_index}")

@@ -12,6 +12,7 @@ and go where rclpy's go (the console the launcher captures, ROS's log files).
 
 from __future__ import annotations
 
+import os
 import sys
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rcutils
@@ -44,5 +45,5 @@ class NodeLog:
             if site in self._said_once:
                 return
             self._said_once.add(site)
-        _rcutils.rclpy_logging_rcutils_log(severity, self.name, message, code.co_name, code.co_filename,
+        _rcutils.rclpy_logging_rcutils_log(severity, self.name, message, code.co_name, os.path.abspath(code.co_filename),
                                            caller.f_lineno)

@@ -43,7 +43,8 @@ if TYPE_CHECKING:
 
 IN_PROCESS = "kairos"
 #: After a plan, the search goes on for a better one for this share of the time the first plan
-#: took (at least IMPROVEMENT_FLOOR seconds), the window opening again with each better plan. A
+#: took (at least IMPROVEMENT_FLOOR seconds; the plan's validation counts toward it, and the wait is
+#: rounded to Kairos' whole milliseconds), the window opening again with each better plan. A
 #: first plan can carry a stray step (a greeting again after the exercise was restored): the
 #: rehabilitation recoveries are improved and proven optimal within 0.5 ms of the first plan. A
 #: share, not a fixed time: a bigger task, or a busy machine, gets a window in proportion.
@@ -58,6 +59,7 @@ class InProcessPlanner:
 
     def __init__(self, domain_text: str, problem_text: str) -> None:
         self.domain = kairos.parse_domain(domain_text, "domain.pddl")
+        self.checking_domain = kairos.parse_domain(domain_text, "domain.pddl")  # the validator's (see valid)
         self.head, self.tail = _around_init(problem_text)
         kairos.parse_problem(problem_text, self.domain, "problem.pddl")  # refuses now, not at the first request
         kairos.parse_problem(self.problem_text(WorldState(frozenset(), {})), self.domain, "problem.pddl")  # a good split
@@ -104,15 +106,10 @@ class InProcessPlanner:
                 if result.plan is None:
                     self.last_status = _why_no_plan(result)
                     return None
-                plan = result.plan  # found in the moment between the two
-            window = max(IMPROVEMENT_FLOOR, IMPROVEMENT_SHARE * (time.monotonic() - started))
-            while True:
-                found = time.monotonic()
-                valid = self.valid(text, plan)  # while the search looks for a better one
-                better = search.next_plan(_whole_ms(found + window - time.monotonic()))
-                if better is None:  # none in time, or the plan is proven optimal
-                    break
-                plan = better
+                plan, valid = result.plan, self.valid(text, result.plan)  # the search is over: no better one
+            else:
+                window = max(IMPROVEMENT_FLOOR, IMPROVEMENT_SHARE * (time.monotonic() - started))
+                plan, valid = self._improved(search, text, plan, window)
         finally:
             search.stop()
         if not valid:
@@ -121,9 +118,21 @@ class InProcessPlanner:
         # Kairos, like unified-planning, spells every name in lower case: the steps match the task's.
         return tuple(Step(s.name, list(s.args)) for s in plan.steps)
 
+    def _improved(self, search: kairos.Search, text: str, plan: kairos.Plan, window: float) -> tuple[kairos.Plan, bool]:
+        """The last of the plans that come within ``window`` of each other, and whether it is valid;
+        each plan is validated while the search looks for a better one."""
+        while True:
+            found = time.monotonic()
+            valid = self.valid(text, plan)
+            better = search.next_plan(_whole_ms(found + window - time.monotonic()))
+            if better is None:  # none in time, or the plan is proven optimal
+                return plan, valid
+            plan = better
+
     def valid(self, problem_text: str, plan: kairos.Plan) -> bool:
-        """Kairos' validator on the plan, against a problem parsed for it (not the one searched)."""
-        return kairos.validate(kairos.parse_problem(problem_text, self.domain, "problem.pddl"), plan).valid
+        """Kairos' validator on the plan, against the problem parsed again with a domain of its own:
+        it runs while the search goes on, and shares nothing with it."""
+        return kairos.validate(kairos.parse_problem(problem_text, self.checking_domain, "problem.pddl"), plan).valid
 
     def release(self) -> None:
         """Destroy the searches done: Kairos frees their state space now (after the answer is out)."""

@@ -163,7 +163,7 @@ class SimRobot(PeleaNode):
         self.world = state_of(from_dict(StateSnapshot, memory["world"]))
         done = _completed(memory)
         self.completed = {entry["dispatch_id"]: (entry["status"], entry["message"]) for entry in done}
-        self.done_count = len(done)
+        self.done_count = max((int(name[len(DONE):]) for name in memory if name.startswith(DONE)), default=0)
         self.performed = performed_in(memory)
         self.fail_once = set(memory["fail_once"])
         self.delay_once = dict(memory["delay_once"])

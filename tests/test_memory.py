@@ -76,6 +76,23 @@ def test_a_broken_line_before_the_last_is_refused_not_passed_over(tmp_path):
         read_memory(tmp_path, "robot")
 
 
+def test_a_write_that_fails_midway_is_mended_by_the_next_keep(tmp_path, monkeypatch):
+    kept = NodeMemory(tmp_path, "robot")
+    kept.keep({"step": 1})
+
+    def cut_short(descriptor, data):  # a full disk: part of the line written, then an error
+        os.write(descriptor, data[:7])
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(memory, "_write_all", cut_short)
+    with pytest.raises(OSError):
+        kept.keep({"step": 2, "done 00000002": "x"})
+    monkeypatch.undo()
+    kept.keep({"step": 3})
+    kept.keep({"world": "w"})
+    assert read_memory(tmp_path, "robot") == {"step": 3, "done 00000002": "x", "world": "w"}
+
+
 KEEPER = """
 import sys
 from pelea_py.memory import NodeMemory

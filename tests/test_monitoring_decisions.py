@@ -164,6 +164,21 @@ def test_a_silent_session_announces_its_status_again_and_its_pending_request(rig
     assert rig.decisions.on_timer(10.0) == []  # a finished session says nothing more
 
 
+def test_the_memory_changes_kept_at_each_announcement_add_up_to_the_whole_memory(rig):
+    _started(rig)
+    kept = rig.decisions.memory_changes()
+    lines = []
+    status = rig.answer(rig.last("/pelea/replan_request"))[0].payload
+    for _ in range(6):  # a few actions: each line holds what it changed, not the session so far
+        lines.append(rig.decisions.memory_changes())
+        kept.update(lines[-1])
+        status = rig.perform(status)[0].payload
+    kept.update(rig.decisions.memory_changes())
+    assert kept == rig.decisions.memory()
+    assert "plan" in lines[0] and all("plan" not in line for line in lines[1:])  # the plan when it is new
+    assert all(sum(name.startswith("authorized ") for name in line) == 1 for line in lines[1:])
+
+
 def test_memory_resumes_the_session_where_it_was(compiled_dir, rig):
     _started(rig)
     rig.answer(rig.last("/pelea/replan_request"))

@@ -112,8 +112,17 @@ def test_a_plan_the_validator_refuses_is_never_answered_and_the_next_engine_serv
     outcome = replanner.plan(replanner.task.initial_state())
     assert checked and outcome.engine == CLASSICAL_ENGINE and "kairos: invalid_plan" in outcome.status
     assert _valid(replanner, replanner.task.initial_state(), outcome.steps)
-    replanner.release()
-    assert replanner.in_process.finished == []  # the search is destroyed once the answer is out
+
+
+def test_a_search_is_kept_until_released_and_the_next_plan_releases_the_last(compiled_dir):
+    out = compiled_dir("blocksworld", "classical")
+    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+    first = replanner.plan(replanner.task.initial_state())
+    assert first.engine == IN_PROCESS and len(replanner.in_process.finished) == 1  # its state space still held
+    replanner.plan(replanner.task.initial_state())
+    assert len(replanner.in_process.finished) == 1  # the first search was destroyed before the second began
+    replanner.release()  # decision support, once its answer is out
+    assert replanner.in_process.finished == []
 
 
 def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_dir):

@@ -66,7 +66,7 @@ class DecisionSupport(PeleaNode):
             forgotten.append(min(self.answered))
             del self.answered[forgotten[-1]]
         # Before it is out; one entry per plan: the line is this plan, not every plan kept.
-        self.keep_memory({f"{ANSWERED}{plan.plan_id}": to_plain(plan)}, drop=[f"{ANSWERED}{k}" for k in forgotten])
+        self.keep_memory({f"{ANSWERED}{request.request_id}": to_plain(plan)}, drop=[f"{ANSWERED}{k}" for k in forgotten])
         self.send("/pelea/plan", plan)
         self.replanner.release()  # the search's memory freed once the answer is out, not on its way
         self.log.info(f"plan {plan.plan_id}: {status}, {len(steps)} steps by {engine} in {seconds:.4f} s")

@@ -18,8 +18,6 @@ from pelea_py.monitoring_decisions import Limits, MonitoringDecisions, Outgoing,
 from pelea_py.ros import PeleaNode, run_node
 from pelea_py.usecase import UseCaseInfo
 
-_UNSET = object()  # an entry never kept
-
 
 class Monitoring(PeleaNode):
     def __init__(self) -> None:
@@ -57,7 +55,6 @@ class Monitoring(PeleaNode):
         self.started = time.monotonic()  # startup_wait counts from here: the task is read
         self.node_memory()
         memory = self.recall_memory()
-        self.kept = dict(memory or {})
         if memory is not None:
             self.emit(self.decisions.resume(memory, time.monotonic()))
 
@@ -77,12 +74,8 @@ class Monitoring(PeleaNode):
             self.told.clear()
 
     def keep_session(self) -> None:
-        """The decisions' memory, only the entries that changed since the last time (the plan,
-        for one, is written when it is new, not at every action)."""
-        memory = self.decisions.memory()
-        self.keep_memory({name: value for name, value in memory.items()
-                          if (kept := self.kept.get(name, _UNSET)) is not value and kept != value})
-        self.kept = memory
+        """What changed in the session since it was last kept (never the whole of it again)."""
+        self.keep_memory(self.decisions.memory_changes())
 
     def tick(self) -> None:
         now = time.monotonic()
