@@ -170,8 +170,8 @@ class SimRobot(PeleaNode):
         self.clock_started = memory.get("clock_started")
         self.log.info(f"restarted: {len(self.performed)} action(s) already performed")
 
-    def keep(self, completed: str | None = None) -> None:
-        """The true world and the scripted failures, with the dispatch just ``completed`` (an entry of
+    def keep(self, completed: RobotCommand | None = None) -> None:
+        """The true world and the scripted failures, with the command just ``completed`` (an entry of
         its own, written once: the memory's line does not grow with the session)."""
         changes = {
             "world": to_plain(snapshot_of(self.world)),
@@ -180,11 +180,11 @@ class SimRobot(PeleaNode):
             "clock_started": self.clock_started,
         }
         if completed is not None:
-            status, message = self.completed[completed]
-            done = self.performed[-1][1] if self.performed and self.performed[-1][0] == completed else None
-            self.done_count += 1
-            changes[f"{DONE}{self.done_count:08d}"] = {"dispatch_id": completed, "status": status, "message": message,
-                                                      "performed": to_plain(done) if done is not None else None}
+            status, message = self.completed[completed.dispatch_id]
+            self.done_count += 1  # only a command that succeeded was performed (see complete)
+            changes[f"{DONE}{self.done_count:08d}"] = {
+                "dispatch_id": completed.dispatch_id, "status": status, "message": message,
+                "performed": to_plain(completed.step) if status == "succeeded" else None}
         self.keep_memory(changes)
 
     def on_command(self, command: RobotCommand) -> None:
@@ -262,7 +262,7 @@ class SimRobot(PeleaNode):
         else:
             status, message = self.perform(command.dispatch_id, step, message)
         self.completed[command.dispatch_id] = (status, message)
-        self.keep(command.dispatch_id)  # before the feedback: once announced, a restart must not do it again
+        self.keep(command)  # before the feedback: once announced, a restart must not do it again
         # The feedback carries the readings: no sensor message besides it (it was one more message
         # through lowToHigh and monitoring at every action, on the way of the next one).
         self.send("/robot/feedback", RobotFeedback(command.dispatch_id, step, status, message, self.readings()))
