@@ -66,7 +66,9 @@ class Session:
         path = self.trace_path()
         if path is None:
             return []
-        lines = path.read_text(encoding="utf-8").splitlines()
+        text = path.read_text(encoding="utf-8")
+        # A live run's trace: its last line may be half written yet; only the lines it has ended are read.
+        lines = text[: text.rfind("\n") + 1].splitlines()
         return [json.loads(line) for line in lines if line.strip()]
 
     def bodies(self, topic: str) -> list[dict]:
