@@ -15,6 +15,7 @@ from typing import NoReturn
 from compiler.errors import ModelError, ModelWarning, SourceRef
 from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, Signature, UseCase
 from compiler.names import check_names
+from compiler.problems import loop_counters
 from compiler.slips import slips
 
 
@@ -282,7 +283,25 @@ def _check_problem(model: UseCase, problem) -> None:
     for value in problem.init_values:
         signature = _check_function(model, value.function, value.args, value.where)
         _check_objects(model, signature, value.args, objects, value.where)
+    _check_values_given(model, problem)
     _check_goals_producible(model, problem)
+
+
+def _check_values_given(model: UseCase, problem) -> None:
+    """Every number the model declares has a value in the problem, for each of its objects (loop
+    counters start at 0): monitoring and the robot simulate the session action by action, and a
+    number without a value would stop them at the start (a plan could not use it either)."""
+    given = {(v.function, v.args) for v in problem.init_values}
+    counters = loop_counters(model)
+    missing = [(name, args) for name, signature in model.functions.items() if name not in counters
+               for args in model.ground_args(signature, problem) if (name, args) not in given]
+    if missing:
+        name, args = missing[0]
+        more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+        arguments = f' args="{" ".join(args)}"' if args else ""
+        _fail(problem.where, f"problem '{problem.name}' gives no value to ({' '.join((name, *args))}){more}, and "
+                             f"every function needs one in each problem (only loop counters start at 0); add "
+                             f'<value function="{name}"{arguments} value="..."/> to its <init>')
 
 
 def _check_objects(model, signature: Signature, args, objects, where: SourceRef) -> None:

@@ -8,6 +8,8 @@ point at it. Nothing here knows PDDL; :mod:`compiler.formalize` does.
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from enum import Enum
 from functools import cached_property
@@ -248,6 +250,11 @@ class UseCase:
 
     def actions_in(self, island: int) -> list[Action]:
         return self._actions_by_island.get(island, [])
+
+    def ground_args(self, signature: Signature, problem: Problem) -> Iterator[tuple[str, ...]]:
+        """Every argument tuple of ``signature`` over the problem's objects (each of its slot's type)."""
+        slots = [[o.name for o in problem.objects if self.is_subtype(o.type, param.type)] for param in signature.params]
+        return itertools.product(*slots)
 
     def is_subtype(self, child: str | None, ancestor: str | None) -> bool:
         """True when ``child`` is ``ancestor`` or below it (None is ``object``)."""

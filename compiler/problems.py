@@ -13,15 +13,20 @@ from compiler.syntax import Atom, Fluent
 from compiler.syntax import Problem as PddlProblem
 
 
+def loop_counters(model: UseCase) -> set[str]:
+    """The functions for-loops count with: every value of theirs the expert leaves unset starts at 0."""
+    return {loop.counter for loop in model.for_loops}
+
+
 def numeric_problem(model: UseCase, problem: Problem) -> PddlProblem:
     init: list[Atom | tuple[Fluent, float]] = [Atom(f.predicate, f.args) for f in problem.init_facts]
     values = {(v.function, v.args): v.value for v in problem.init_values}
     if model.has_recovery:
         init.append(CAN_CONTINUE)
         values.setdefault((ISLAND_NUMBER.function, ()), 0)
-    for loop in model.for_loops:
-        if not loop.counter_args:
-            values.setdefault((loop.counter, ()), 0)
+    for counter in loop_counters(model):
+        for args in model.ground_args(model.functions[counter], problem):
+            values.setdefault((counter, args), 0)
     init += [(Fluent(name, args), value) for (name, args), value in values.items()]
     return PddlProblem(
         name=problem.name,

@@ -279,11 +279,34 @@ def _check_executable(read: Problem, domain: str | Path, problem: str | Path) ->
             raise PddlInputError(f"{path}:{line}: {words} cannot be executed: pelea runs one instantaneous action "
                                  f"at a time (monitoring and the simulated robot use unified-planning's sequential "
                                  f"simulator); write the domain with (:action ...) only")
+    if "UNDEFINED_INITIAL_NUMERIC" in missing:
+        unset = _numbers_without_value(read)
+        more = f" (and {len(unset) - 1} more)" if len(unset) > 1 else ""
+        found = _first_keyword(problem, (":init",)) or (problem, 1)
+        raise PddlInputError(f"{found[0]}:{found[1]}: {unset[0]} has no initial value{more}: monitoring and the "
+                             f"simulated robot apply the actions to the state, and need every number the domain "
+                             f"declares; give it one in (:init ...), like (= {unset[0]} 0)")
     from pelea_py.planning import describe_features
 
     names = describe_features(missing)
     raise PddlInputError(f"{domain}:1: this task cannot be executed: unified-planning's sequential simulator, "
                          f"which monitoring and the simulated robot use, does not support {names}")
+
+
+def _numbers_without_value(read: Problem) -> list[str]:
+    """The numeric fluents of the task, over its objects, that its initial state leaves undefined."""
+    import itertools
+
+    given = read.explicit_initial_values
+    unset = []
+    for fluent in read.fluents:
+        numeric = fluent.type.is_int_type() or fluent.type.is_real_type()
+        if not numeric or fluent in read.fluents_defaults:
+            continue
+        for objects in itertools.product(*(list(read.objects(p.type)) for p in fluent.signature)):
+            if fluent(*objects) not in given:
+                unset.append(f"({' '.join([fluent.name, *(o.name for o in objects)])})")
+    return unset or ["a number"]
 
 
 _TIME = {"CONTINUOUS_TIME", "DISCRETE_TIME", "INTERMEDIATE_CONDITIONS_AND_EFFECTS", "EXTERNAL_CONDITIONS_AND_EFFECTS",

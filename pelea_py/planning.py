@@ -9,7 +9,7 @@ Kairos and loads unified-planning (~1.6 s) only if it has to fall back.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -62,15 +62,34 @@ def solve(problem: Problem, engine: str | None = None, timeout: float | None = N
     refusal = declines(problem, name)
     if refusal is not None:  # UP would only warn, then fail without a word (or plan for another task)
         return PlanOutcome(None, name, time.perf_counter() - started, refusal)
+    given, map_back = _as_engine_reads_it(problem, name)
     with problem.environment.factory.OneshotPlanner(name=name) as planner:
-        result = planner.solve(problem, timeout=timeout)
+        result = planner.solve(given, timeout=timeout)
     seconds = time.perf_counter() - started
     solved = (PlanGenerationResultStatus.SOLVED_SATISFICING, PlanGenerationResultStatus.SOLVED_OPTIMALLY)
     if result.status not in solved or result.plan is None:
         return PlanOutcome(None, name, seconds, result.status.name.lower())
-    if not is_valid(problem, result.plan):
+    plan = result.plan if map_back is None else result.plan.replace_action_instances(map_back)
+    if not is_valid(problem, plan):
         return PlanOutcome(None, name, seconds, "invalid_plan")
-    return PlanOutcome(steps_of(result.plan), name, seconds, "solved")
+    return PlanOutcome(steps_of(plan), name, seconds, "solved")
+
+
+def _as_engine_reads_it(problem: Problem, engine: str) -> tuple[Problem, Callable | None]:
+    """The problem as ``engine`` plans it right, and how to map its plan back (None: as it is).
+
+    ENHSP reads a quantified effect on a number — ``(forall (?p - person) (assign (waves ?p) 0))``,
+    the restorer of an island whose loop counts per object — wrongly: it proved such tasks unsolvable.
+    With the quantifiers expanded over the objects first (unified-planning's own compiler), it plans them.
+    """
+    if not engine.startswith("enhsp") or "FORALL_EFFECTS" not in problem.kind.features:
+        return problem, None
+    from unified_planning.engines import CompilationKind
+
+    kind = CompilationKind.QUANTIFIERS_REMOVING
+    with problem.environment.factory.Compiler(problem_kind=problem.kind, compilation_kind=kind) as compiler:
+        compiled = compiler.compile(problem, kind)
+    return compiled.problem, compiled.map_back_action_instance
 
 
 def declines(problem: Problem, engine: str) -> str | None:

@@ -62,6 +62,7 @@ EXPECTED = {
     "type-named-object": (7, "'object' is reserved by the compiler; rename the type"),
     "function-like-action": (24, "the action 'waves' has the name of the function at line 15; types, predicates, functions, actions and objects share one name space: rename one"),
     "corrective-like-keyword": (33, "'forall' is a PDDL keyword; rename the corrective action"),
+    "function-without-value": (39, "problem 'one' gives no value to (wave-goal ann), and every function needs one in each problem (only loop counters start at 0); add <value function=\"wave-goal\" args=\"ann\" value=\"...\"/> to its <init>"),
     "event-param-undefined-type": (30, "event 'person-left' uses undefined type 'human'; declare it in <types>"),
     # recovery that a model makes impossible
     "event-breaks-restoration-point": (32, "event 'person-left' deletes (seen ?r ?p), which island 'meeting' needs at its restoration point 'seen-person', and no corrective action of 'person-left' adds it back: after 'person-left' in that island the session could not be recovered; add it to a corrective action's effects"),

@@ -83,3 +83,14 @@ def test_blocks_game_plan_alternates_child_and_robot(compiled_dir, target):
     assert len(movers) >= 3
     assert all(a != b for a, b in zip(movers, movers[1:]))
     assert outcome.steps[-1].name == "finish-exercise"
+
+
+@pytest.mark.parametrize("target", ["numeric", "classical"])
+def test_a_counter_per_object_starts_at_0_for_each_object_the_problem_leaves_unset(tmp_path, target):
+    """(waves ?p): no problem gives its start, each person's count starts at 0 and the loop runs
+    ann's two rounds (without those values the robot and monitoring could not simulate the task)."""
+    out = tmp_path / target
+    write_outputs(out, compile_file(MODELS / "counted-per-person.xml", target=target).files)
+    task = Task.from_files(out / "domain.pddl", out / "problem.pddl")
+    outcome = solve(task.problem_from(task.initial_state()))
+    assert [name for name, _ in outcome.steps] == ["look", "wave", "wave", "finish"]

@@ -85,6 +85,11 @@ CASES = {
     "problem: an object of the wrong type": (_d("(:types room)", "(:types room door)"),
                                              _p("hall kitchen - room", "hall - room kitchen - door"), "problem", 4,
                                              "'linked(hall, kitchen)' is not well-formed"),
+    "problem: a number with no initial value": (
+        _d("(linked ?a - room ?b - room))", "(linked ?a - room ?b - room))\n  (:functions (visits ?r - room))")
+        .replace("(not (at ?from))", "(not (at ?from)) (increase (visits ?to) 1)"),
+        _p("(linked hall kitchen))", "(linked hall kitchen) (= (visits hall) 0))"), "problem", 4,
+        "(visits kitchen) has no initial value: monitoring and the simulated robot"),
     "problem: an object the domain declares as a constant": (
         _d("(:types room)", "(:types room)\n  (:constants hall - room)"), PROBLEM, "problem", 3,
         "'hall' is already declared (in the domain, or earlier in this file)"),

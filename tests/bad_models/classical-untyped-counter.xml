@@ -34,7 +34,7 @@
   <problems>
     <problem name="one">
       <objects><object name="robbie"/><object name="ann"/></objects>
-      <init><value function="wave-goal" args="ann" value="2"/></init>
+      <init><value function="wave-goal" args="ann" value="2"/><value function="wave-goal" args="robbie" value="0"/></init>
       <goal><fact predicate="done" args="ann"/></goal>
     </problem>
   </problems>
