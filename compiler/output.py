@@ -2,7 +2,8 @@
 
 Everything is first written into a fresh temporary folder beside the target;
 only when every file is complete is it moved into place. Catalogues the
-engineer may already have edited are never overwritten.
+engineer has edited are never overwritten; a skeleton nobody touched is written
+anew, for the model as it is now.
 """
 
 from __future__ import annotations
@@ -12,8 +13,20 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from compiler.catalogue_skeleton import unedited
+
 #: Files the user is expected to edit after the first compilation.
 EDITABLE = frozenset({"high_to_low.yaml", "low_to_high.yaml"})
+
+
+def _edited(path: Path) -> bool:
+    """Whether ``path`` is a catalogue someone wrote or edited (kept), not an untouched skeleton."""
+    try:
+        return not unedited(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return False
+    except (OSError, UnicodeDecodeError):
+        return True  # unreadable as ours: someone's file, left alone
 
 
 def write_outputs(outdir: Path, files: dict[str, str]) -> list[str]:
@@ -33,7 +46,7 @@ def write_outputs(outdir: Path, files: dict[str, str]) -> list[str]:
     staging = Path(tempfile.mkdtemp(prefix=f".{outdir.name}-staging-", dir=outdir.parent))
     os.chmod(staging, outdir.stat().st_mode & 0o7777 if outdir.is_dir() else 0o777 & ~_umask())  # not mkdtemp's 0700
     try:
-        kept = [n for n in files if n in EDITABLE and (outdir / n).exists()]
+        kept = [n for n in files if n in EDITABLE and _edited(outdir / n)]
         for name, text in files.items():
             if name not in kept:
                 (staging / name).write_text(text, encoding="utf-8")
@@ -58,7 +71,7 @@ def _write_in_place(outdir: Path, files: dict[str, str]) -> list[str]:
     try:
         written = []
         for name, text in files.items():
-            if name in EDITABLE and (outdir / name).exists():
+            if name in EDITABLE and _edited(outdir / name):
                 continue
             (staging / name).write_text(text, encoding="utf-8")
             os.replace(staging / name, outdir / name)

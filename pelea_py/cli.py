@@ -56,7 +56,7 @@ def _compile(args: argparse.Namespace) -> int:
     kept = sorted(set(checked.compiled.files) - set(written))
     print(f"{args.model}: {args.target} target -> {args.output}/ ({', '.join(written)})")
     if kept:
-        print(f"kept your edited {', '.join(kept)} (delete them to regenerate)")
+        print(f"kept your edited {', '.join(kept)} (delete {'it' if len(kept) == 1 else 'them'} to regenerate)")
     return 0
 
 

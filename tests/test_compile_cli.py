@@ -38,6 +38,23 @@ def test_recompiling_keeps_edited_catalogues(tmp_path, capsys):
     assert "kept your edited high_to_low.yaml" in capsys.readouterr().out
 
 
+def test_an_untouched_skeleton_follows_the_model_and_only_the_edited_one_is_kept(tmp_path, capsys):
+    """A new action after the first compile reaches an untouched high_to_low.yaml; an edited
+    low_to_high.yaml stays as the engineer left it, and only it is said to be kept."""
+    out, model = tmp_path / "out", tmp_path / "model.xml"
+    assert main(["compile", str(MINI), "-o", str(out)]) == 0
+    edited = (out / "low_to_high.yaml").read_text() + "# the lab's sensor names\n"
+    (out / "low_to_high.yaml").write_text(edited)
+    look = '<action name="look" from="idle" to="seen-person"><add predicate="seen" args="?r ?p"/></action>'
+    model.write_text(MINI.read_text().replace(look, look + look.replace('"look"', '"look-around"'), 1))
+    capsys.readouterr()
+    assert main(["compile", str(model), "-o", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "look-around" in yaml.safe_load((out / "high_to_low.yaml").read_text())["actions"]
+    assert (out / "low_to_high.yaml").read_text() == edited
+    assert "kept your edited low_to_high.yaml (delete it to regenerate)" in printed, printed
+
+
 def test_several_problems_get_one_file_each_and_can_be_selected(tmp_path):
     model = tmp_path / "two.xml"
     text = MINI.read_text()
