@@ -40,6 +40,7 @@ EXPECTED = {
     "undefined-predicate": (22, "undefined predicate 'spotted'; declare it in <predicates>"),
     "undefined-state": (20, "action 'look' to='seen-persn' names no state; define <state id='seen-persn'>"),
     "undefined-type": (12, "'gone' uses undefined type 'human'; declare it in <types>"),
+    "loop-in-island": (26, "invalid model: <for-loop> cannot be inside <island>: it goes directly in <workflow>; see docs/model-format.md for the expected structure"),
     "unknown-element": (20, "invalid model: Element 'transition': This element is not expected; see docs/model-format.md for the expected structure"),
     "unknown-fact-kind": (11, "invalid model: Element 'predicate', attribute 'kind': [facet 'enumeration'] The value 'remembered' is not an element of the set 'sensed', 'internal', 'static'; see docs/model-format.md for the expected structure"),
     "unreachable-state": (20, "no action reaches state 'forgotten' from start 'idle'; connect it or remove it"),
