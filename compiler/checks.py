@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator
 from typing import NoReturn
 
-from compiler.errors import ModelError, ModelWarning, SourceRef
+from compiler.errors import ModelError, ModelWarning, SourceRef, did_you_mean
 from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, Signature, UseCase
 from compiler.names import check_names
 from compiler.problems import loop_counters
@@ -76,7 +76,8 @@ def _check_signatures(model: UseCase) -> None:
             )
         for param in signature.params:
             if not _known_type(model, param.type):
-                _fail(signature.where, f"'{signature.name}' uses undefined type '{param.type}'; declare it in <types>")
+                _fail(signature.where, f"'{signature.name}' uses undefined type '{param.type}'{_near_type(model, param.type)}; "
+                                       "declare it in <types>")
     clash = set(model.predicates) & set(model.functions)
     if clash:
         name = sorted(clash)[0]
@@ -86,7 +87,8 @@ def _check_signatures(model: UseCase) -> None:
 def _check_fact(model: UseCase, fact: Fact, *, variables: bool) -> Signature:
     signature = model.predicates.get(fact.predicate)
     if signature is None:
-        _fail(fact.where, f"undefined predicate '{fact.predicate}'; declare it in <predicates>")
+        _fail(fact.where, f"undefined predicate '{fact.predicate}'{did_you_mean(fact.predicate, model.predicates)}; "
+                         "declare it in <predicates>")
     _check_arity(signature, fact.args, fact.where)
     if variables:
         for arg in fact.args:
@@ -105,10 +107,14 @@ def _check_arity(signature: Signature, args: tuple[str, ...], where: SourceRef) 
         )
 
 
+def _near_type(model: UseCase, name: str | None) -> str:
+    return did_you_mean(name or "", [t.name for t in model.types])
+
+
 def _check_function(model: UseCase, name: str, args: tuple[str, ...], where: SourceRef) -> Signature:
     signature = model.functions.get(name)
     if signature is None:
-        _fail(where, f"undefined function '{name}'; declare it in <functions>")
+        _fail(where, f"undefined function '{name}'{did_you_mean(name, model.functions)}; declare it in <functions>")
     _check_arity(signature, args, where)
     return signature
 
@@ -155,7 +161,8 @@ def _check_actions(model: UseCase) -> None:
     for action in model.actions:
         for end, label in ((action.source, "from"), (action.target, "to")):
             if end is not None and end not in model.states:
-                _fail(action.where, f"action '{action.name}' {label}='{end}' names no state; define <state id='{end}'>")
+                _fail(action.where, f"action '{action.name}' {label}='{end}' names no state{did_you_mean(end, model.states)}; "
+                                      f"define <state id='{end}'>")
 
 
 def _check_islands(model: UseCase) -> None:
@@ -175,7 +182,8 @@ def _check_reachability(model: UseCase) -> None:
     if model.start is None:
         return
     if model.start not in model.states:
-        _fail(model.where, f"workflow start='{model.start}' names no state; define it")
+        _fail(model.where, f"workflow start='{model.start}' names no state{did_you_mean(model.start, model.states)}; "
+                           "define it")
     reached = {model.start}
     frontier = [model.start]
     while frontier:
@@ -233,11 +241,12 @@ def _check_until_reachable(model: UseCase, loop) -> None:
 
 def _check_loop_state(model: UseCase, state: str, exit_name: str, where: SourceRef) -> None:
     if state not in model.states:
-        _fail(where, f"loop state '{state}' names no state; define it")
+        _fail(where, f"loop state '{state}' names no state{did_you_mean(state, model.states)}; define it")
     leaving = model.actions_from(state)
     exit_action = model.action(exit_name)
     if exit_action is None or exit_action.source != state or exit_action.target == state:
-        _fail(where, f"the loop at state '{state}' has no exit: exit='{exit_name}' must be an action leaving it")
+        unknown = "" if exit_action else f"; no action is named '{exit_name}'{did_you_mean(exit_name, (a.name for a in leaving))}"
+        _fail(where, f"the loop at state '{state}' has no exit: exit='{exit_name}' must be an action leaving it{unknown}")
     if len(leaving) < 2:
         _fail(where, f"the loop at state '{state}' has no body: add an action besides '{exit_name}' leaving it")
 
@@ -253,7 +262,8 @@ def _check_events(model: UseCase) -> None:
         params = {f"?{p.name}" for p in event.params}
         for param in event.params:
             if not _known_type(model, param.type):
-                _fail(event.where, f"event '{event.name}' uses undefined type '{param.type}'; declare it in <types>")
+                _fail(event.where, f"event '{event.name}' uses undefined type '{param.type}'"
+                                  f"{_near_type(model, param.type)}; declare it in <types>")
         for fact in (*event.adds, *event.deletes):
             _check_fact(model, fact, variables=True)
         if not any(model.predicates[f.predicate].kind is FactKind.SENSED for f in event.adds):
@@ -275,7 +285,8 @@ def _check_problem(model: UseCase, problem) -> None:
         if obj.name in objects:
             _fail(obj.where, f"object '{obj.name}' is declared twice in problem '{problem.name}'")
         if not _known_type(model, obj.type):
-            _fail(obj.where, f"object '{obj.name}' has undefined type '{obj.type}'; declare it in <types>")
+            _fail(obj.where, f"object '{obj.name}' has undefined type '{obj.type}'{_near_type(model, obj.type)}; "
+                             "declare it in <types>")
         objects[obj.name] = obj.type
     for fact in (*problem.init_facts, *problem.goals):
         signature = _check_fact(model, fact, variables=False)
@@ -307,7 +318,7 @@ def _check_values_given(model: UseCase, problem) -> None:
 def _check_objects(model, signature: Signature, args, objects, where: SourceRef) -> None:
     for arg, param in zip(args, signature.params):
         if arg not in objects:
-            _fail(where, f"'{arg}' is not an object of the problem; add <object name='{arg}'>")
+            _fail(where, f"'{arg}' is not an object of the problem{did_you_mean(arg, objects)}; add <object name='{arg}'>")
         if not model.is_subtype(objects[arg], param.type):
             _fail(where, f"'{arg}' is a {objects[arg]}, but '{signature.name}' expects a {param.type} there")
 

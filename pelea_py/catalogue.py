@@ -13,7 +13,6 @@ error names the file and line.
 
 from __future__ import annotations
 
-import difflib
 import string
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +21,7 @@ from typing import Any
 import yaml
 
 from compiler import yaml_text
+from compiler.errors import closest
 from pelea_py.messages import Command, Reading, Step
 from pelea_py.state import GroundAtom
 from pelea_py.usecase import UseCaseInfo
@@ -87,8 +87,8 @@ class _Located:
 
 
 def _suggest(name: str, known) -> str:
-    close = difflib.get_close_matches(name, list(known), n=1)
-    return f"; did you mean '{close[0]}'?" if close else ""
+    close = closest(name, known)
+    return f"; did you mean '{close}'?" if close else ""
 
 
 def _header(doc: _Located, keys: tuple[str, ...], section: str, info: UseCaseInfo | None) -> dict:
