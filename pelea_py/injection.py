@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from compiler.errors import did_you_mean
 from pelea_py.messages import RobotEvent
 from pelea_py.usecase import UnknownEventError, UseCaseInfo
 
@@ -71,8 +72,8 @@ def check_injections(injections: list[Injection], info: UseCaseInfo, objects: di
         target = injection.after
         where = f"pelea run: --inject-after {target.text()}"
         if actions is not None and target.name not in actions:
-            raise ValueError(f"{where}: '{target.name}' is not an action of the domain (actions: "
-                             f"{', '.join(sorted(actions))})")
+            raise ValueError(f"{where}: '{target.name}' is not an action of the domain"
+                             f"{did_you_mean(target.name, actions)} (actions: {', '.join(sorted(actions))})")
         if actions is not None and target.args is not None and len(target.args) != actions[target.name]:
             raise ValueError(f"{where}: '{target.name}' takes {actions[target.name]} argument(s), got "
                              f"{len(target.args)}")

@@ -65,7 +65,8 @@ def _pelea(*args: str) -> subprocess.CompletedProcess:
 
 
 @pytest.mark.parametrize(("target", "message"), [
-    ("lead-activty", "pelea run: --inject-after lead-activty: 'lead-activty' is not an action of the domain (actions: "
+    ("lead-activty", "pelea run: --inject-after lead-activty: 'lead-activty' is not an action of the domain (did you "
+                     "mean 'lead-activity'?) (actions: "
                      "comfort-child, end-play, invite-child, lead-activity, open-play, restore-island-1, "
                      "resume-nominal-flow, say-goodbye)"),
     ("lead-activity ana dance", "pelea run: --inject-after lead-activity ana dance: 'lead-activity' takes 3 "
