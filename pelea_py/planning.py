@@ -30,6 +30,7 @@ class PlanOutcome:
     engine: str
     seconds: float
     status: str
+    why: str = ""  # with no plan: the planner's own words on why (which goal can never be reached)
 
     @property
     def solved(self) -> bool:

@@ -64,6 +64,7 @@ class InProcessPlanner:
         kairos.parse_problem(problem_text, self.domain, "problem.pddl")  # refuses now, not at the first request
         kairos.parse_problem(self.problem_text(WorldState(frozenset(), {})), self.domain, "problem.pddl")  # a good split
         self.last_status = ""
+        self.last_reason = ""  # Kairos' words on why it found no plan
         self.finished: list[kairos.Search] = []  # stopped, destroyed by release()
 
     @classmethod
@@ -104,7 +105,7 @@ class InProcessPlanner:
                 search.stop()  # out of time by our clock, though Kairos' may not have ended it yet
                 result = search.wait()
                 if result.plan is None:
-                    self.last_status = _why_no_plan(result)
+                    self.last_status, self.last_reason = _why_no_plan(result), _diagnosis(result)
                     return None
                 plan, valid = result.plan, self.valid(text, result.plan)  # the search is over: no better one
             else:
@@ -152,6 +153,13 @@ def _why_no_plan(result: kairos.SolveResult) -> str:
     if result.stop_reason is kairos.StopReason.TIMEOUT:
         return "timeout"
     return result.status.name.lower()
+
+
+def _diagnosis(result: kairos.SolveResult) -> str:
+    """Kairos' own account of a search without a plan, on one line: which goal can never be reached
+    and why, or how many states it searched."""
+    lines = (" ".join(line.split()).rstrip(":.") for d in result.diagnostics for line in d.message.splitlines())
+    return "; ".join(line.removeprefix("no plan: ") for line in lines if line)
 
 
 _INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)
@@ -222,7 +230,8 @@ class Replanner:
             if steps is not None:
                 return PlanOutcome(steps, IN_PROCESS, time.perf_counter() - started, "solved")
             if self.in_process.last_status == "unsolvable_proven":
-                return PlanOutcome(None, IN_PROCESS, time.perf_counter() - started, "unsolvable_proven")
+                return PlanOutcome(None, IN_PROCESS, time.perf_counter() - started, "unsolvable_proven",
+                                   self.in_process.last_reason)
             failures.append(f"{IN_PROCESS}: {self.in_process.last_status}")
         return self.plan_with_engines(state, failures, started)
 

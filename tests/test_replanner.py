@@ -141,6 +141,19 @@ def test_an_unsolvable_problem_is_a_definite_no_plan():
     assert outcome.steps is None and outcome.status == "unsolvable_proven" and outcome.engine == IN_PROCESS
 
 
+def test_a_goal_no_action_can_reach_is_named_with_why(tmp_path):
+    """No plan, and the user is told which goal can never hold and what it would need."""
+    (tmp_path / "domain.pddl").write_text("""(define (domain chores) (:requirements :strips :typing) (:types job)
+  (:predicates (done ?j - job) (ready))
+  (:action do :parameters (?j - job) :precondition (ready) :effect (done ?j)))""")
+    (tmp_path / "problem.pddl").write_text("""(define (problem p) (:domain chores) (:objects a b - job)
+  (:init (done a)) (:goal (and (done a) (done b))))""")
+    replanner = Replanner(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    outcome = replanner.plan(replanner.task.initial_state())
+    assert outcome.status == "unsolvable_proven"
+    assert "(done b) can never be reached" in outcome.why and "(ready)" in outcome.why
+
+
 def test_a_comment_that_mentions_init_does_not_move_the_rewritten_state(tmp_path, compiled_dir):
     out = compiled_dir("rehabilitation")
     problem = tmp_path / "problem.pddl"

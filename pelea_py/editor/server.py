@@ -459,5 +459,5 @@ def _solve(domain: str, problem: str) -> dict[str, Any]:
         replanner = Replanner(*paths, timeout=30.0)
         outcome = replanner.plan(replanner.task.initial_state())
     steps = [{"action": action, "args": list(args)} for action, args in outcome.steps or ()]
-    return {"solved": outcome.steps is not None, "status": outcome.status, "engine": outcome.engine,
-            "seconds": round(outcome.seconds, 3), "steps": steps}
+    return {"solved": outcome.steps is not None, "status": outcome.status, "why": outcome.why,
+            "engine": outcome.engine, "seconds": round(outcome.seconds, 3), "steps": steps}

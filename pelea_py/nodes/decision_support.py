@@ -51,7 +51,7 @@ class DecisionSupport(PeleaNode):
             self.answer(request, "error", [], self.replanner.engine or "auto", 0.0, f"planner failed: {describe_error(error)}")
             return
         if outcome.steps is None:
-            self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"no plan: {outcome.status}")
+            self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"no plan: {outcome.why or outcome.status}")
             return
         steps = list(outcome.steps)
         self.answer(request, "solved", steps, outcome.engine, outcome.seconds, request.reason)

@@ -817,7 +817,7 @@ function renderPlan() {
   const panel = document.getElementById('plan-panel');
   if (!S.plan) return;
   const bookkeeping = name => /^restore-island-\d+$|^resume-nominal-flow$/.test(name);
-  panel.replaceChildren(h('h3', {}, S.plan.solved ? `Plan: ${S.plan.steps.length} steps (${S.plan.engine}, ${S.plan.seconds} s)` : `No plan: ${S.plan.status}`),
+  panel.replaceChildren(h('h3', {}, S.plan.solved ? `Plan: ${S.plan.steps.length} steps (${S.plan.engine}, ${S.plan.seconds} s)` : `No plan: ${S.plan.why || S.plan.status}`),
     ...S.plan.steps.map((s, i) => h('div', {class: `plan-step${i === S.planStep ? ' active' : ''}${bookkeeping(s.action) ? ' bookkeeping' : ''}`,
       'data-step': i, onclick: () => { S.planStep = i; showStep(s); }}, `${i + 1}. (${[s.action, ...s.args].join(' ')})`)));
 }
@@ -973,7 +973,7 @@ async function plan() {
   S.plan = answer; S.planStep = null;
   render();
   showPanel('plan-panel');
-  setStatus(answer.solved ? `plan found: ${answer.steps.length} steps` : `no plan: ${answer.status}`, !answer.solved);
+  setStatus(answer.solved ? `plan found: ${answer.steps.length} steps` : `no plan: ${answer.why || answer.status}`, !answer.solved);
 }
 async function exportPddl() {
   const target = document.getElementById('pddl-target').value;
