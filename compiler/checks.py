@@ -93,7 +93,8 @@ def _check_fact(model: UseCase, fact: Fact, *, variables: bool) -> Signature:
     if variables:
         for arg in fact.args:
             if not arg.startswith("?"):
-                _fail(fact.where, f"'{arg}' in ({fact.predicate} ...) must be a variable like ?{arg}")
+                _fail(fact.where, f"'{arg}' in ({fact.predicate} ...) must be a variable like ?{arg}: the workflow "
+                                  "speaks of any objects, and each problem says which ones (name the object there)")
     return signature
 
 

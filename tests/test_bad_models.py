@@ -28,7 +28,7 @@ EXPECTED = {
     "loop-exit-undefined": (27, "the loop at state 'seen-person' has no exit: exit='leave' must be an action leaving it; no action is named 'leave' (did you mean 'wave'?)"),
     "loop-without-exit": (27, "the loop at state 'seen-person' has no exit: exit='wave' must be an action leaving it"),
     "not-a-model": (2, '<project> is not a use-case model: the root element must be <use-case name=... format="1">'),
-    "object-in-state": (22, "'ann' in (seen ...) must be a variable like ?ann"),
+    "object-in-state": (22, "'ann' in (seen ...) must be a variable like ?ann: the workflow speaks of any objects, and each problem says which ones (name the object there)"),
     "object-of-wrong-type": (42, "'robbie' is a robot, but 'done' expects a person there"),
     "reserved-name": (11, "'restore' is reserved by the compiler; rename the predicate"),
     "restoration-point-outside-island": (21, "restoration point 'idle' of island 'meeting' must be a state inside that island"),
