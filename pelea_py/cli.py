@@ -130,18 +130,17 @@ def _run(args: argparse.Namespace) -> int:
             if args.catalogue or overrides:
                 catalogues = find_catalogues(Path(args.domain), "", _path(args.catalogue), overrides)
             check_injections(injections, UseCaseInfo.plain("pddl"), {})  # a PDDL pair has no events
-            config = pddl_config(Path(args.domain), Path(args.problem), root, catalogues)
+            config = pddl_config(Path(args.domain), Path(args.problem), root, catalogues, settings)
         else:
             checked = check_scenario(args.scenario, args.target, args.problem, _path(args.catalogue), overrides)
             actions = {name: len(spec.robot_parameters) for name, spec in checked.info.actions.items()}
             actions.update(dict.fromkeys(checked.info.bookkeeping, 0))
             check_injections(injections, checked.info, object_types(checked.compiled.model, args.problem), actions)
-            config = scenario_config(checked, root)
+            config = scenario_config(checked, root, settings)
             _warn(checked.warnings)
             print(checked.catalogues.describe())
     except (ModelError, LaunchError, PddlInputError, PreflightError, ValueError) as error:
         return _fail(str(error))
-    config.settings = settings
     return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import yaml
 
+from compiler.errors import did_you_mean
 from compiler.inputs import InputError, read_regular
 from compiler.output import write_outputs
 from pelea_py.auth import SECRET_NAME, make_secret
@@ -33,6 +34,7 @@ from pelea_py.ros import ros_environment
 from pelea_py.runs import prune_runs
 from pelea_py.shared_memory import clean_stale
 from pelea_py.usecase import UseCaseInfo
+from sim_robot.script import ACTION_SCRIPTS
 
 #: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
 #: Started in this order: the two that load the task with unified-planning (the longest start) first.
@@ -117,8 +119,24 @@ def model_config(scenario: str, runs_root: Path, target: str = "numeric", proble
     return scenario_config(check_scenario(scenario, target, problem, catalogue_dir, overrides), runs_root)
 
 
-def scenario_config(checked: CheckedModel, runs_root: Path) -> RunConfig:
-    """A checked model's files (compiled PDDL, use case, catalogues) in a fresh run folder."""
+def check_robot_script(settings: dict[str, dict], info: UseCaseInfo) -> None:
+    """The actions ``sim_robot.fail_once`` / ``delay_once`` name are the robot's: a misspelt one (or
+    the architecture's bookkeeping, which never fails) would let a failure test pass without it."""
+    actions = sorted(info.actions)
+    for parameter, read in ACTION_SCRIPTS.items():
+        for name in read(settings.get("sim_robot", {}).get(parameter, "")):
+            if name in info.bookkeeping:
+                raise LaunchError(f"--set sim_robot.{parameter}: '{name}' is the architecture's bookkeeping, which "
+                                  f"the robot never performs, so it never fails nor waits")
+            if name not in info.actions:
+                raise LaunchError(f"--set sim_robot.{parameter}: '{name}' is not an action of the robot"
+                                  f"{did_you_mean(name, actions)} (actions: {', '.join(actions)})")
+
+
+def scenario_config(checked: CheckedModel, runs_root: Path, settings: dict[str, dict] | None = None) -> RunConfig:
+    """A checked model's files (compiled PDDL, use case, catalogues) in a fresh run folder, with the
+    nodes' ``settings`` (checked first: nothing is made for a run that cannot be)."""
+    check_robot_script(settings or {}, checked.info)
     name = checked.compiled.model.name
     run_dir = new_run_dir(runs_root, name)
     out = run_dir / "compiled"
@@ -135,10 +153,12 @@ def scenario_config(checked: CheckedModel, runs_root: Path) -> RunConfig:
         low_to_high=catalogues.low_to_high or out / "low_to_high.yaml",
         objects=object_types(checked.compiled.model, checked.problem),
         model=Path(checked.compiled.model.file).resolve(),
+        settings=settings or {},
     )
 
 
-def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalogues = Catalogues()) -> RunConfig:
+def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalogues = Catalogues(),
+                settings: dict[str, dict] | None = None) -> RunConfig:
     """Any domain/problem pair: loaded and its catalogues checked before any node starts.
 
     The run folder gets a ``usecase.yaml`` of the pair (every predicate sensed, no
@@ -157,13 +177,14 @@ def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalo
         check_catalogues(info, catalogues.high_to_low, catalogues.low_to_high)
     except CatalogueError as error:
         raise LaunchError(str(error)) from None
+    check_robot_script(settings or {}, info)
     run_dir = new_run_dir(runs_root, Path(problem).stem)
     usecase = run_dir / "usecase.yaml"
     usecase.write_text(info.manifest(), encoding="utf-8")
     return RunConfig(name=Path(problem).stem, run_dir=run_dir, domain=Path(domain).resolve(),
                      problem=Path(problem).resolve(), usecase=usecase,
                      high_to_low=catalogues.high_to_low, low_to_high=catalogues.low_to_high,
-                     objects=task.object_types())
+                     objects=task.object_types(), settings=settings or {})
 
 
 def choose_domain_id() -> int:

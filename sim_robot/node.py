@@ -46,6 +46,7 @@ from pelea_py.messages import (
 from pelea_py.ros import PeleaNode, run_node
 from pelea_py.state import WorldState
 from pelea_py.usecase import UnknownEventError, UseCaseInfo
+from sim_robot.script import delays, names
 
 #: Commands waiting for their authorization at most (only the next one can be real).
 HELD = 8
@@ -57,19 +58,6 @@ def _ahead(ident: str, authorized: str) -> bool:
         return dispatch_parts(ident) > dispatch_parts(authorized)
     except MessageError:
         return False
-
-
-def _names(text: str) -> set[str]:
-    return {part.strip() for part in text.split(",") if part.strip()}
-
-
-def _delays(text: str) -> dict[str, float]:
-    """``"execute-pose=5, correct-pose=1"`` -> extra seconds for the first run of each action."""
-    delays = {}
-    for part in _names(text):
-        name, _, seconds = part.partition("=")
-        delays[name.strip()] = float(seconds)
-    return delays
 
 
 #: The memory entries of the completed dispatches are named this, then their rank.
@@ -98,9 +86,9 @@ class SimRobot(PeleaNode):
         self.sensors = LowToHigh(self.param("catalogue"))
         self.duration = float(self.param("command_duration"))
         self.failure_probability = float(self.param("failure_probability"))
-        self.fail_once = _names(self.param("fail_once"))
-        self.delay_once = _delays(self.param("delay_once"))
-        self.clock = _delays(self.param("clock"))  # "time-over=600": true 600 s after the first command
+        self.fail_once = names(self.param("fail_once"))
+        self.delay_once = delays(self.param("delay_once"))
+        self.clock = delays(self.param("clock"))  # "time-over=600": true 600 s after the first command
         self.clock_started: float | None = None  # wall time, so that a restarted robot keeps the same clock
         self.random = random.Random(int(self.param("seed")))
         self.sensor_period = float(self.param("sensor_period"))

@@ -301,6 +301,21 @@ def test_a_setting_is_read_as_the_parameters_type(setting, value):
     assert parsed == value and type(parsed) is type(value)
 
 
+@pytest.mark.parametrize(("setting", "message"), [
+    ("sim_robot.fail_once=corect-pose", "--set sim_robot.fail_once: 'corect-pose' is not an action of the robot (did "
+                                        "you mean 'correct-pose'?) (actions: correct-pose, detect-patient, "),
+    ("sim_robot.delay_once=correct-pose=1, finish-pos=2", "--set sim_robot.delay_once: 'finish-pos' is not an action"),
+    ("sim_robot.fail_once=restore-island-1", "--set sim_robot.fail_once: 'restore-island-1' is the architecture's "
+                                             "bookkeeping, which the robot never performs"),
+])
+def test_a_scripted_action_the_robot_does_not_have_is_refused_before_the_run(tmp_path, setting, message):
+    """A failure test whose failure names no action of the robot would pass without its failure."""
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set", setting,
+                           "--runs-dir", str(tmp_path / "runs")], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and done.stderr.startswith(message), done.stderr
+    assert not list((tmp_path / "runs").glob("*"))  # no run folder: nothing made
+
+
 @pytest.mark.parametrize("setting", ["execution.action_timeout=soon", "execution.action_timeout=nan",
                                      "execution.action_timeout=", "monitoring.max_replans=2.5",
                                      "sim_robot.seed=0x1f"])
