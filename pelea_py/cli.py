@@ -111,7 +111,7 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
 def _run(args: argparse.Namespace) -> int:
     from pelea_py.injection import check_injections, parse_injections
     from pelea_py.launcher import LaunchError, pddl_config, scenario_config
-    from pelea_py.pddl_input import PddlInputError
+    from pelea_py.pddl_input import PddlInputError, domain_mismatch
     from pelea_py.preflight import Catalogues, PreflightError, check_scenario, find_catalogues, object_types
     from pelea_py.session import run_session
     from pelea_py.usecase import UseCaseInfo
@@ -131,6 +131,8 @@ def _run(args: argparse.Namespace) -> int:
                 catalogues = find_catalogues(Path(args.domain), "", _path(args.catalogue), overrides)
             check_injections(injections, UseCaseInfo.plain("pddl"), {})  # a PDDL pair has no events
             config = pddl_config(Path(args.domain), Path(args.problem), root, catalogues, settings)
+            mismatch = domain_mismatch(args.domain, args.problem)
+            _warn([f"{mismatch[0]}: warning: {mismatch[1]}: planned for the domain given, as planners do"] if mismatch else [])
         else:
             checked = check_scenario(args.scenario, args.target, args.problem, _path(args.catalogue), overrides)
             actions = {name: len(spec.robot_parameters) for name, spec in checked.info.actions.items()}

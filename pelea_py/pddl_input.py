@@ -136,7 +136,9 @@ def _describe(domain: str | Path, problem: str | Path, error: Exception, domain_
         text = text.replace("undeclared name", "undeclared type", 1)
     if culprit == domain:
         text = text.replace("(in the domain, or earlier in this file)", "(earlier in this file)")
-    return f"{culprit}:{line}: cannot load this PDDL: {_explain(text, domain)}{text}"
+    mismatch = domain_mismatch(domain, problem) if culprit == problem else None
+    other = f" (is it the right domain? {mismatch[1]})" if mismatch else ""
+    return f"{culprit}:{line}: cannot load this PDDL: {_explain(text, domain)}{text}{other}"
 
 
 _SPAN = re.compile(r"line:?\s*(\d+),\s*col:?\s*(\d+)\s+to\s+line:?\s*(\d+),\s*col:?\s*(\d+)", re.IGNORECASE)
@@ -184,11 +186,10 @@ def _explain(text: str, domain: str | Path) -> str:
 
 def _declared_names(domain: str | Path) -> set[str] | None:
     """The predicates and functions of the domain, as UP reads it alone (None: it does not read)."""
-    from unified_planning.environment import Environment
     from unified_planning.io import PDDLReader
 
-    try:
-        read = PDDLReader(environment=Environment()).parse_problem(str(domain), None)
+    try:  # the shared environment: in one of its own, UP refuses a quantified effect's variable
+        read = PDDLReader().parse_problem(str(domain), None)
     except Exception:
         return None
     return {fluent.name.lower() for fluent in read.fluents}
@@ -205,11 +206,10 @@ def _text(error: Exception) -> str:
 
 def _domain_error(domain: str | Path) -> Exception | None:
     """What UP says of the domain read without the problem (None: the domain reads fine)."""
-    from unified_planning.environment import Environment
     from unified_planning.io import PDDLReader
 
-    try:
-        PDDLReader(environment=Environment()).parse_problem(str(domain), None)
+    try:  # the shared environment: in one of its own, UP refuses a quantified effect's variable
+        PDDLReader().parse_problem(str(domain), None)
     except Exception as error:
         return error
     return None
@@ -245,6 +245,26 @@ def _is_type_at(path: str | Path, line: str, text: str) -> bool:
     except (OSError, IndexError, ValueError):
         return False
     return bool(name and re.search(rf"-\s*{re.escape(name.group(1))}(?![\w-])", source, re.IGNORECASE))
+
+
+_NAMES_DOMAIN = re.compile(r"\(\s*:domain\s+([^\s()]+)", re.IGNORECASE)
+
+
+def domain_mismatch(domain: str | Path, problem: str | Path) -> tuple[str, str] | None:
+    """(``PROBLEM:LINE``, what) when the problem names another domain than the domain file defines
+    (planners plan it all the same: a warning, or a hint beside an error it may explain)."""
+    from pelea_py.preflight import pddl_domain_name
+
+    try:
+        defined = pddl_domain_name(Path(domain))
+        text = Path(problem).read_text(encoding="utf-8-sig", errors="replace")
+    except OSError:
+        return None
+    named = _NAMES_DOMAIN.search(text)
+    if named is None or defined == named.group(1).lower():
+        return None
+    line = text.count("\n", 0, named.start()) + 1
+    return f"{problem}:{line}", f"the problem is written for domain '{named.group(1)}', and {domain} defines domain '{defined}'"
 
 
 def _swapped(domain: str | Path, problem: str | Path) -> str | None:

@@ -19,7 +19,7 @@ import pytest
 
 from compiler import compile_file
 from compiler.output import write_outputs
-from pelea_py.pddl_input import PddlInputError, load_task
+from pelea_py.pddl_input import PddlInputError, domain_mismatch, load_task
 from pelea_py.planning import describe_error, solve
 from pelea_py.replanner import Replanner
 from tests.conftest import IPC, SCENARIO_NAMES, model_path
@@ -90,6 +90,9 @@ CASES = {
         .replace("(not (at ?from))", "(not (at ?from)) (increase (visits ?to) 1)"),
         _p("(linked hall kitchen))", "(linked hall kitchen) (= (visits hall) 0))"), "problem", 4,
         "(visits kitchen) has no initial value: monitoring and the simulated robot"),
+    "problem: written for another domain": (DOMAIN, _p("(:domain corridor)", "(:domain kitchen)").replace("- room)", "- place)"),
+                                             "problem", 3, "undeclared type 'place' (is it the right domain? the problem "
+                                             "is written for domain 'kitchen', and "),
     "problem: an object the domain declares as a constant": (
         _d("(:types room)", "(:types room)\n  (:constants hall - room)"), PROBLEM, "problem", 3,
         "'hall' is already declared (in the domain, or earlier in this file)"),
@@ -187,6 +190,18 @@ def test_sloppy_but_common_requirements_are_accepted(tmp_path, requirements, pre
     domain.write_text(_d(":strips :typing", requirements).replace("(and (at ?from) (linked ?from ?to))", precondition))
     (tmp_path / "problem.pddl").write_text(_p("(:domain corridor)", "(:domain another-name)"))
     load_task(domain, tmp_path / "problem.pddl")
+
+
+def test_a_problem_naming_another_domain_is_said_and_still_planned(tmp_path):
+    """Planners take a problem whose (:domain …) names another domain: pelea too, with a warning."""
+    (tmp_path / "domain.pddl").write_text(DOMAIN)
+    (tmp_path / "problem.pddl").write_text(_p("(:domain corridor)", "(:domain Kitchen)"))
+    assert domain_mismatch(tmp_path / "domain.pddl", tmp_path / "problem.pddl") == (
+        f"{tmp_path / 'problem.pddl'}:2",
+        f"the problem is written for domain 'Kitchen', and {tmp_path / 'domain.pddl'} defines domain 'corridor'")
+    load_task(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    (tmp_path / "problem.pddl").write_text(_p("(:domain corridor)", "(:domain CORRIDOR)"))
+    assert domain_mismatch(tmp_path / "domain.pddl", tmp_path / "problem.pddl") is None  # PDDL names ignore case
 
 
 def test_a_pair_read_in_process_says_the_same(tmp_path):
