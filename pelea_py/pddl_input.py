@@ -124,6 +124,9 @@ def _describe(domain: str | Path, problem: str | Path, error: Exception, domain_
     swapped = _swapped(domain, problem)
     if swapped:
         return swapped
+    unread = _unread_construct(domain, problem)
+    if unread:
+        return unread
     alone = _domain_error(domain_read)
     culprit, fault = (domain, alone) if alone is not None else (problem, error)
     text = _text(fault)
@@ -247,6 +250,29 @@ def _is_type_at(path: str | Path, line: str, text: str) -> bool:
     return bool(name and re.search(rf"-\s*{re.escape(name.group(1))}(?![\w-])", source, re.IGNORECASE))
 
 
+def _cannot_execute(words: str) -> str:
+    return (f"{words} cannot be executed: pelea runs one instantaneous action at a time (monitoring and the "
+            f"simulated robot use unified-planning's sequential simulator); write the domain with (:action ...) only")
+
+
+#: Constructs unified-planning's reader chokes on with a parser's message: (keyword, what to say).
+_UNREAD = (
+    (":derived", _cannot_execute("derived predicates")),
+    ("either", "'either' types are not read by unified-planning, which monitoring and the simulated robot use; "
+               "give those types a common parent type, and use it instead"),
+)
+
+
+def _unread_construct(domain: str | Path, problem: str | Path) -> str | None:
+    """For a pair that does not read, the construct the reader does not take, if one is there: a
+    user told that, and where, rather than where the parser choked."""
+    for keyword, words in _UNREAD:
+        found = _first_keyword(domain, (keyword,)) or _first_keyword(problem, (keyword,))
+        if found is not None:
+            return f"{found[0]}:{found[1]}: {words}"
+    return None
+
+
 _NAMES_DOMAIN = re.compile(r"\(\s*:domain\s+([^\s()]+)", re.IGNORECASE)
 
 
@@ -296,9 +322,7 @@ def _check_executable(read: Problem, domain: str | Path, problem: str | Path) ->
         found = _first_keyword(domain, keywords) or _first_keyword(problem, keywords) if missing & features else None
         if found is not None:
             path, line = found
-            raise PddlInputError(f"{path}:{line}: {words} cannot be executed: pelea runs one instantaneous action "
-                                 f"at a time (monitoring and the simulated robot use unified-planning's sequential "
-                                 f"simulator); write the domain with (:action ...) only")
+            raise PddlInputError(f"{path}:{line}: {_cannot_execute(words)}")
     if "UNDEFINED_INITIAL_NUMERIC" in missing:
         unset = _numbers_without_value(read)
         more = f" (and {len(unset) - 1} more)" if len(unset) > 1 else ""

@@ -109,6 +109,12 @@ CASES = {
         (LOGISTICS / "probLOGISTICS-4-0.pddl").read_text(),
         "domain", _line_of(LOGISTICS / "domain.pddl", "(at ?truck ?loc-to)"),  # the user's line, not the copy's
         "at has arity 2 but 1 parameters were passed"),
+    "derived predicates": (_d("(:predicates (at ?r - room) (linked ?a - room ?b - room))",
+                              "(:predicates (at ?r - room) (linked ?a - room ?b - room) (seen ?r - room))\n"
+                              "  (:derived (seen ?r - room) (at ?r))"), PROBLEM, "domain", 5,
+                           "derived predicates cannot be executed: pelea runs one instantaneous action at a time"),
+    "either types": (_d("(at ?r - room)", "(at ?r - (either room))"), PROBLEM, "domain", 4,
+                     "'either' types are not read by unified-planning"),
     "durative actions": (DURATIVE, PROBLEM, "domain", 5,
                          "durative actions cannot be executed: pelea runs one instantaneous action at a time"),
 }
