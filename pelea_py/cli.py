@@ -272,8 +272,8 @@ def _status(args: argparse.Namespace) -> int:
     def show(text: str) -> None:
         body = json.loads(text)["body"]
         outcome = f" outcome={body['outcome']}" if body["outcome"] else ""
-        print(f"phase={body['phase']} plan={body['plan_id']} next={body['next_index']} "
-              f"replans={body['replans']}{outcome} {body['message']}")
+        step = f" step={body['next_index'] + 1}" if body["phase"] == "executing" else ""  # numbered as the plan prints
+        print(f"phase={body['phase']} plan={body['plan_id']}{step} replans={body['replans']}{outcome} {body['message']}")
 
     return _listen(args, "/pelea/status", 1, args.timeout, show)
 

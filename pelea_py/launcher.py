@@ -239,6 +239,12 @@ class Launcher:
     def may_restart(self, name: str, code: int) -> bool:
         return code != CANNOT_START and self.restarts.get(name, 0) < self.max_restarts
 
+    def why_not_restarted(self, name: str, code: int) -> str:
+        """Why a dead node is not started again, for the run's last line."""
+        if code == CANNOT_START:
+            return ": it could not start, and would fail the same way again"
+        return f", and was restarted {self.restarts.get(name, 0)} time(s) already (--max-restarts {self.max_restarts})"
+
     def restart_node(self, name: str) -> int:
         """Start a dead node again; returns how many times it has been restarted."""
         self.restarts[name] = self.restarts.get(name, 0) + 1

@@ -24,6 +24,7 @@ from std_msgs.msg import String
 
 from pelea_py.injection import Injector
 from pelea_py.messages import TOPICS, RobotEvent, SessionWire, is_real, trace_record
+from pelea_py.processes import exit_cause
 from pelea_py.ros import Rejections, qos_for, reader_qos
 
 #: The trace of one run stops growing here (a flood of garbage for hours would fill the disk).
@@ -77,7 +78,7 @@ class Observer(Node):
 
     def note_restart(self, node: str, code: int, count: int, pid: int) -> None:
         """The launcher restarted a dead node: in the trace and on the timeline."""
-        cause = f"killed by signal {-code}" if code < 0 else f"exited with code {code}"
+        cause = exit_cause(code)
         restart = {"node": node, "code": code, "count": count, "pid": pid}
         self._write({"t": round(time.time(), 6), "topic": "launcher", "restart": restart})
         self.say(f"NODE {node} {cause}: restarted ({count})")

@@ -142,3 +142,7 @@ def launcher_pid(environ: Mapping[str, str] = os.environ) -> int | None:
     value = environ.get(LAUNCHER_PID_VARIABLE, "")
     return int(value) if value.isdigit() else None
 
+
+def exit_cause(code: int) -> str:
+    """How a process ended, as a person says it: ``killed by signal 9`` or ``exited with code 2``."""
+    return f"killed by signal {-code}" if code < 0 else f"exited with code {code}"

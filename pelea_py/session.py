@@ -16,6 +16,7 @@ from pathlib import Path
 from pelea_py.auth import read_secret
 from pelea_py.injection import Injection, Injector
 from pelea_py.launcher import Launcher, RunConfig, choose_domain_id
+from pelea_py.processes import exit_cause
 from pelea_py.ros import ros_environment
 from pelea_py.usecase import UseCaseInfo
 
@@ -100,7 +101,8 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
             return EXIT_INTERRUPTED
         for name, code in launcher.dead_nodes().items():
             if not launcher.may_restart(name, code):
-                echo(f"FAILED: node {name} exited with code {code}:\n{launcher.log_tail(name)}")
+                echo(f"FAILED: node {name} {exit_cause(code)}{launcher.why_not_restarted(name, code)}"
+                     + "".join(f"\n{line}" for line in launcher.log_tail(name).splitlines()))
                 return EXIT_NODE_DIED
             count = launcher.restart_node(name)
             launcher.update_current_run()

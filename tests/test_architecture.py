@@ -176,6 +176,7 @@ def test_inject_rejects_bad_events_and_status_and_echo_show_the_session(run):
 
     status = session.cli("status")
     assert status.returncode == 0 and "phase=executing" in status.stdout and "next: (greet-patient nao p1)" in status.stdout
+    assert " step=3 " in status.stdout  # the step as the plan is printed: detect, identify, greet
     echo = session.cli("echo", "/robot/sensors", "--count", "1", "--timeout", "10")
     assert echo.returncode == 0 and "person-tracker/in-zone" in echo.stdout
 

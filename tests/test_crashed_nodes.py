@@ -119,5 +119,6 @@ def test_a_node_that_keeps_dying_ends_the_run_once_its_restarts_are_used_up(sess
                   "--set", "sim_robot.command_duration=0.15")
     _kill_when_dispatched(run, "high_to_low", 2)
     assert run.wait(timeout=60) == 4
-    assert "FAILED: node high_to_low exited with code -9" in run.output()
+    assert "FAILED: node high_to_low killed by signal 9, and was restarted 0 time(s) already (--max-restarts 0)" \
+        in run.output()
     assert not [name for name, pid in run.node_pids().items() if alive(pid)]
