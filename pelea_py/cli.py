@@ -238,12 +238,14 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
     from pelea_py.ros import reader_qos
 
     if topic not in TOPICS:
-        return _fail(f"unknown topic '{topic}' (topics: {', '.join(TOPICS)})")
+        return _fail(f"pelea {args.command}: unknown topic '{topic}' (topics: {', '.join(TOPICS)})")
     try:
         wire = _wire(run, "pelea_echo")
     except SecretError as error:
         return _fail(str(error))
     rclpy = _ros_context(run)
+    from rclpy.executors import ExternalShutdownException
+
     received: list[str] = []
     try:
         node = rclpy.create_node("pelea_echo")
@@ -262,7 +264,7 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
                 show(text)
                 shown += 1
         return 0 if shown else _fail(f"nothing on {topic} within {timeout:g} s")
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C, or SIGTERM (rclpy's handler): a normal end
         return 0
     finally:
         rclpy.try_shutdown()
