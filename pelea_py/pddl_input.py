@@ -139,9 +139,24 @@ def _describe(domain: str | Path, problem: str | Path, error: Exception, domain_
         text = text.replace("undeclared name", "undeclared type", 1)
     if culprit == domain:
         text = text.replace("(in the domain, or earlier in this file)", "(earlier in this file)")
+    if "found end of text" in text:  # the parser is at the end: the file's last line, where a ')' is missing
+        line, text = str(_last_line(culprit) or line), "a parenthesis is never closed: the file ends before its ')'"
     mismatch = domain_mismatch(domain, problem) if culprit == problem else None
     other = f" (is it the right domain? {mismatch[1]})" if mismatch else ""
-    return f"{culprit}:{line}: cannot load this PDDL: {_explain(text, domain)}{text}{other}"
+    shown = _CHAR.sub(r" (column \1)", text).strip()  # the line is said in front: only the column
+    return f"{culprit}:{line}: cannot load this PDDL: {_explain(text, domain)}{shown}{other}"
+
+
+_CHAR = re.compile(r"\s*\(at char \d+\),?\s*\(line:?\s*\d+,\s*col:?\s*(\d+)\)")
+
+
+def _last_line(path: str | Path) -> int | None:
+    """The number of the file's last line with something on it (None: unreadable)."""
+    try:
+        lines = Path(path).read_text(encoding="utf-8-sig", errors="replace").splitlines()
+    except OSError:
+        return None
+    return max((n for n, line in enumerate(lines, start=1) if line.split(";", 1)[0].strip()), default=1)
 
 
 _SPAN = re.compile(r"line:?\s*(\d+),\s*col:?\s*(\d+)\s+to\s+line:?\s*(\d+),\s*col:?\s*(\d+)", re.IGNORECASE)

@@ -58,7 +58,8 @@ def _line_of(path: Path, text: str) -> int:
 #: name: (domain text, problem text, the file at fault, its line, what the message says)
 CASES = {
     # the domain
-    "domain: a parenthesis never closed": (_d("(at ?to) (not", "(at ?to (not"), PROBLEM, "domain", 9, "Expected ')'"),
+    "domain: a parenthesis never closed": (_d("(at ?to) (not", "(at ?to (not"), PROBLEM, "domain", 8,
+                                           "a parenthesis is never closed: the file ends before its ')'"),
     "domain: one parenthesis too many": (DOMAIN + ")", PROBLEM, "domain", 9, "Expected end of text"),
     "domain: an undeclared predicate": (_d("(and (at ?to)", "(and (where ?to)"), PROBLEM, "domain", 8,
                                         "'where' is no predicate or function of the domain"),
@@ -71,7 +72,8 @@ CASES = {
         _d("(linked ?a - room ?b - room))", "(linked ?a - room ?b - room)\n (at ?x))"), PROBLEM, "domain", 5,
         "'at' is already declared (earlier in this file)"),
     # the problem
-    "problem: a parenthesis never closed": (DOMAIN, _p("(at hall)", "(at hall"), "problem", 6, "Expected ')'"),
+    "problem: a parenthesis never closed": (DOMAIN, _p("(at hall)", "(at hall"), "problem", 5,
+                                            "a parenthesis is never closed: the file ends before its ')'"),
     "problem: one parenthesis too many": (DOMAIN, PROBLEM + ")", "problem", 6, "Expected end of text"),
     "problem: an undeclared predicate": (DOMAIN, _p("(at hall)", "(near hall)"), "problem", 4,
                                          "'near' is no predicate or function of the domain"),
