@@ -17,7 +17,7 @@ HEADER_LOW = "# lowToHigh catalogue: each sensor reading -> the predicate it mak
 #: The second line of a skeleton: what it was written as, so that a new compilation can tell a
 #: skeleton nobody touched (rewritten for the model as it is now) from one edited (kept as it is).
 _STAMP = "# Written by pelea compile ({fingerprint}); rewritten at each compile until you edit it, then kept.\n"
-_STAMPED = re.compile(r"\A[^\n]*\n# Written by pelea compile \(([0-9a-f]{16})\)[^\n]*\n")
+_STAMPED = re.compile(r"\A([^\n]*\n)# Written by pelea compile \(([0-9a-f]{16})\)[^\n]*\n")
 
 
 def _fingerprint(text: str) -> str:
@@ -26,13 +26,14 @@ def _fingerprint(text: str) -> str:
 
 def _stamped(header: str, body: dict) -> str:
     text = dump(body)
-    return header + _STAMP.format(fingerprint=_fingerprint(text)) + text
+    return header + _STAMP.format(fingerprint=_fingerprint(header + text)) + text
 
 
 def unedited(text: str) -> bool:
-    """Whether ``text`` is a skeleton exactly as pelea compile wrote it (no line changed since)."""
+    """Whether ``text`` is a skeleton exactly as pelea compile wrote it: no line changed since but
+    the stamp's own, whose words after the fingerprint are not the user's to change."""
     stamp = _STAMPED.match(text)
-    return stamp is not None and stamp.group(1) == _fingerprint(text[stamp.end():])
+    return stamp is not None and stamp.group(2) == _fingerprint(stamp.group(1) + text[stamp.end():])
 
 
 def high_to_low(domain_name: str, robot_actions: dict[str, list[str]]) -> str:

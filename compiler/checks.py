@@ -93,7 +93,7 @@ def _check_fact(model: UseCase, fact: Fact, *, variables: bool) -> Signature:
     if variables:
         for arg in fact.args:
             if not arg.startswith("?"):
-                _fail(fact.where, f"'{arg}' in ({fact.predicate} ...) must be a variable like ?{arg}: the workflow "
+                _fail(fact.where, f"'{arg}' in ({fact.predicate} ...) must be a variable like ?{arg}: the model "
                                   "speaks of any objects, and each problem says which ones (name the object there)")
     return signature
 
@@ -246,7 +246,8 @@ def _check_loop_state(model: UseCase, state: str, exit_name: str, where: SourceR
     leaving = model.actions_from(state)
     exit_action = model.action(exit_name)
     if exit_action is None or exit_action.source != state or exit_action.target == state:
-        unknown = "" if exit_action else f"; no action is named '{exit_name}'{did_you_mean(exit_name, (a.name for a in leaving))}"
+        exits = (a.name for a in leaving if a.target != state)
+        unknown = "" if exit_action else f"; no action is named '{exit_name}'{did_you_mean(exit_name, exits)}"
         _fail(where, f"the loop at state '{state}' has no exit: exit='{exit_name}' must be an action leaving it{unknown}")
     if len(leaving) < 2:
         _fail(where, f"the loop at state '{state}' has no body: add an action besides '{exit_name}' leaving it")
@@ -311,7 +312,8 @@ def _check_values_given(model: UseCase, problem) -> None:
         name, args = missing[0]
         more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
         arguments = f' args="{" ".join(args)}"' if args else ""
-        _fail(problem.where, f"problem '{problem.name}' gives no value to ({' '.join((name, *args))}){more}, and "
+        untyped = "" if model.typed or not args else " (in a model without <types>, any object can be its argument)"
+        _fail(problem.where, f"problem '{problem.name}' gives no value to ({' '.join((name, *args))}){more}{untyped}, and "
                              f"every function needs one in each problem (only loop counters start at 0); add "
                              f'<value function="{name}"{arguments} value="..."/> to its <init>')
 

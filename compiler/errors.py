@@ -11,17 +11,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 
-def closest(name: str, known: Iterable[str]) -> str | None:
-    """The known name ``name`` is most likely a typo of (None: none is close)."""
-    close = difflib.get_close_matches(name, [k for k in known if k != name], n=1)
-    return close[0] if close else None
-
-
 def did_you_mean(name: str, known: Iterable[str]) -> str:
-    """`` (did you mean 'greeted'?)`` for a name close to one the model has, else nothing: a typo
-    is the likeliest reason a name is unknown."""
-    close = closest(name, known)
-    return f" (did you mean '{close}'?)" if close else ""
+    """`` (did you mean 'greeted'?)`` for a name close to one the model (or catalogue) has, else
+    nothing: a typo is the likeliest reason a name is unknown."""
+    close = difflib.get_close_matches(name, [k for k in known if k != name], n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ from compiler.catalogue_skeleton import unedited
 EDITABLE = frozenset({"high_to_low.yaml", "low_to_high.yaml"})
 
 
-def _edited(path: Path) -> bool:
+def is_edited(path: Path) -> bool:
     """Whether ``path`` is a catalogue someone wrote or edited (kept), not an untouched skeleton."""
     try:
         return not unedited(path.read_text(encoding="utf-8"))
@@ -46,7 +46,7 @@ def write_outputs(outdir: Path, files: dict[str, str]) -> list[str]:
     staging = Path(tempfile.mkdtemp(prefix=f".{outdir.name}-staging-", dir=outdir.parent))
     os.chmod(staging, outdir.stat().st_mode & 0o7777 if outdir.is_dir() else 0o777 & ~_umask())  # not mkdtemp's 0700
     try:
-        kept = [n for n in files if n in EDITABLE and _edited(outdir / n)]
+        kept = [n for n in files if n in EDITABLE and is_edited(outdir / n)]
         for name, text in files.items():
             if name not in kept:
                 (staging / name).write_text(text, encoding="utf-8")
@@ -71,7 +71,7 @@ def _write_in_place(outdir: Path, files: dict[str, str]) -> list[str]:
     try:
         written = []
         for name, text in files.items():
-            if name in EDITABLE and _edited(outdir / name):
+            if name in EDITABLE and is_edited(outdir / name):
                 continue
             (staging / name).write_text(text, encoding="utf-8")
             os.replace(staging / name, outdir / name)

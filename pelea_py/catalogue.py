@@ -21,7 +21,7 @@ from typing import Any
 import yaml
 
 from compiler import yaml_text
-from compiler.errors import closest
+from compiler.errors import did_you_mean
 from pelea_py.messages import Command, Reading, Step
 from pelea_py.state import GroundAtom
 from pelea_py.usecase import UseCaseInfo
@@ -86,11 +86,6 @@ class _Located:
         return f"{self.path}:{self.line(path)}: warning: {message}"
 
 
-def _suggest(name: str, known) -> str:
-    close = closest(name, known)
-    return f"; did you mean '{close}'?" if close else ""
-
-
 def _header(doc: _Located, keys: tuple[str, ...], section: str, info: UseCaseInfo | None) -> dict:
     data = doc.data
     if data is None:
@@ -99,7 +94,7 @@ def _header(doc: _Located, keys: tuple[str, ...], section: str, info: UseCaseInf
         raise doc.error((), f"a catalogue is a mapping with the keys {', '.join(keys)} (see docs/catalogues.md)")
     for key in data:
         if key not in keys:
-            raise doc.error((key,), f"unknown key '{key}'{_suggest(str(key), keys)} (keys: {', '.join(keys)})")
+            raise doc.error((key,), f"unknown key '{key}'{did_you_mean(str(key), keys)} (keys: {', '.join(keys)})")
     if data.get("format", 1) != 1:
         raise doc.error(("format",), f"format {data['format']!r} is not known: this version reads format 1")
     if data.get("default", "identity") not in DEFAULTS:
@@ -162,7 +157,7 @@ class HighToLow:
             raise doc.error(where, f"'{name}' is the architecture's own bookkeeping (it restores the flow), never "
                                    "sent to the robot: remove it")
         if info is not None and info.actions and name not in info.actions:
-            raise doc.error(where, f"'{name}' is not an action of the use case{_suggest(name, info.actions)}")
+            raise doc.error(where, f"'{name}' is not an action of the use case{did_you_mean(name, info.actions)}")
         if not isinstance(entry, dict) or not isinstance(entry.get("commands"), list):
             raise doc.error(where, f"action '{name}' needs 'parameters' and a list of 'commands'")
         for key in entry:
@@ -194,7 +189,7 @@ class HighToLow:
         unknown = [p for p in given if p not in real]
         if unknown:
             raise doc.error(where, f"'{unknown[0]}' is not a parameter of '{name}', which takes {expected}"
-                                   f"{_suggest(unknown[0], real)}")
+                                   f"{did_you_mean(unknown[0], real)}")
         raise doc.error(where, f"'{name}' takes {len(real)} parameter(s) {expected}, the catalogue lists "
                                f"{len(given)}: list them all, in that order")
 
@@ -219,7 +214,7 @@ class HighToLow:
                 if field not in params:
                     raise doc.error((*where, "args"), f"placeholder {{{field}}} in a command of '{name}' names no "
                                                       f"parameter (parameters: {', '.join(params) or 'none'})"
-                                                      f"{_suggest(field, params)}")
+                                                      f"{did_you_mean(field, params)}")
         return _CommandTemplate(command["command"], tuple(str(a) for a in args))
 
     def _coverage(self, doc: _Located, data: dict) -> None:
@@ -293,7 +288,7 @@ class LowToHigh:
         if info is not None and info.predicates:
             if predicate not in info.predicates:
                 raise doc.error(where, f"'{predicate}' is not a predicate of the use case"
-                                       f"{_suggest(predicate, info.predicates)}")
+                                       f"{did_you_mean(predicate, info.predicates)}")
             if not info.is_sensed(predicate):
                 raise doc.error(where, f"'{predicate}' is not sensed (the model marks it internal or static), so the "
                                        "robot never reports it: remove it, or mark it sensed in the model")

@@ -230,7 +230,7 @@ def _wait_for_robot(rclpy, node, publisher, topic: str, timeout: float) -> bool:
 def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, show) -> int:
     run = _current_run(args)
     if run is None:
-        return _fail("no running session found (start one with 'pelea run')")
+        return _fail(f"pelea {args.command}: no running session found (start one with 'pelea run')")
     from std_msgs.msg import String
 
     from pelea_py.auth import SecretError
@@ -263,7 +263,7 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
                     continue
                 show(text)
                 shown += 1
-        return 0 if shown else _fail(f"nothing on {topic} within {timeout:g} s")
+        return 0 if shown else _fail(f"pelea {args.command}: nothing on {topic} within {timeout:g} s")
     except (KeyboardInterrupt, ExternalShutdownException):  # Ctrl-C, or SIGTERM (rclpy's handler): a normal end
         return 0
     finally:

@@ -124,7 +124,11 @@ def check_robot_script(settings: dict[str, dict], info: UseCaseInfo) -> None:
     the architecture's bookkeeping, which never fails) would let a failure test pass without it."""
     actions = sorted(info.actions)
     for parameter, read in ACTION_SCRIPTS.items():
-        for name in read(settings.get("sim_robot", {}).get(parameter, "")):
+        try:
+            script = read(settings.get("sim_robot", {}).get(parameter, ""))
+        except ValueError as error:
+            raise LaunchError(f"--set sim_robot.{parameter}: {error}") from None
+        for name in script:
             if name in info.bookkeeping:
                 raise LaunchError(f"--set sim_robot.{parameter}: '{name}' is the architecture's bookkeeping, which "
                                   f"the robot never performs, so it never fails nor waits")

@@ -342,7 +342,7 @@ class MonitoringDecisions:
         self.authorized = {name[len(AUTHORIZED):]: step for name, step in memory.items() if name.startswith(AUTHORIZED)}
         self.monitor.belief = state_of(from_dict(StateSnapshot, memory["belief"]))
         self.sensed_once = True
-        self.log(f"restarted: resuming the session in phase {self.phase.value}, plan step {self.next_index}")
+        self.log(f"restarted: resuming the session in phase {self.phase.value}, plan step {self.next_index + 1}")
         out = []
         if memory["status"]:
             self.status = from_dict(Status, memory["status"])

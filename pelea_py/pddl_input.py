@@ -143,7 +143,7 @@ def _describe(domain: str | Path, problem: str | Path, error: Exception, domain_
         line, text = str(_last_line(culprit) or line), "a parenthesis is never closed: the file ends before its ')'"
     mismatch = domain_mismatch(domain, problem) if culprit == problem else None
     other = f" (is it the right domain? {mismatch[1]})" if mismatch else ""
-    shown = _CHAR.sub(r" (column \1)", text).strip()  # the line is said in front: only the column
+    shown = _POSITION.sub("", _CHAR.sub(r" (column \1)", text)).strip()  # the line is said in front: only the column
     return f"{culprit}:{line}: cannot load this PDDL: {_explain(text, domain)}{shown}{other}"
 
 
@@ -270,19 +270,20 @@ def _cannot_execute(words: str) -> str:
             f"simulated robot use unified-planning's sequential simulator); write the domain with (:action ...) only")
 
 
-#: Constructs unified-planning's reader chokes on with a parser's message: (keyword, what to say).
+#: Constructs unified-planning's reader chokes on with a parser's message: (where one is, what to say).
 _UNREAD = (
-    (":derived", _cannot_execute("derived predicates")),
-    ("either", "'either' types are not read by unified-planning, which monitoring and the simulated robot use; "
-               "give those types a common parent type, and use it instead"),
+    (re.compile(r"\(\s*:derived(?![\w-])", re.IGNORECASE), _cannot_execute("derived predicates")),
+    (re.compile(r"-\s*\(\s*either(?![\w-])", re.IGNORECASE),
+     "'either' types are not read by unified-planning, which monitoring and the simulated robot use; "
+     "give those types a common parent type, and use it instead"),
 )
 
 
 def _unread_construct(domain: str | Path, problem: str | Path) -> str | None:
     """For a pair that does not read, the construct the reader does not take, if one is there: a
     user told that, and where, rather than where the parser choked."""
-    for keyword, words in _UNREAD:
-        found = _first_keyword(domain, (keyword,)) or _first_keyword(problem, (keyword,))
+    for pattern, words in _UNREAD:
+        found = _first_line(domain, pattern) or _first_line(problem, pattern)
         if found is not None:
             return f"{found[0]}:{found[1]}: {words}"
     return None
@@ -301,6 +302,7 @@ def domain_mismatch(domain: str | Path, problem: str | Path) -> tuple[str, str] 
         text = Path(problem).read_text(encoding="utf-8-sig", errors="replace")
     except OSError:
         return None
+    text = re.sub(r";[^\n]*", "", text)  # comments out, lines kept
     named = _NAMES_DOMAIN.search(text)
     if named is None or defined == named.group(1).lower():
         return None
@@ -338,8 +340,8 @@ def _check_executable(read: Problem, domain: str | Path, problem: str | Path) ->
         if found is not None:
             path, line = found
             raise PddlInputError(f"{path}:{line}: {_cannot_execute(words)}")
-    if "UNDEFINED_INITIAL_NUMERIC" in missing:
-        unset = _numbers_without_value(read)
+    unset = _numbers_without_value(read) if "UNDEFINED_INITIAL_NUMERIC" in missing else []
+    if unset:
         more = f" (and {len(unset) - 1} more)" if len(unset) > 1 else ""
         found = _first_keyword(problem, (":init",)) or (problem, 1)
         raise PddlInputError(f"{found[0]}:{found[1]}: {unset[0]} has no initial value{more}: monitoring and the "
@@ -365,7 +367,7 @@ def _numbers_without_value(read: Problem) -> list[str]:
         for objects in itertools.product(*(list(read.objects(p.type)) for p in fluent.signature)):
             if fluent(*objects) not in given:
                 unset.append(f"({' '.join([fluent.name, *(o.name for o in objects)])})")
-    return unset or ["a number"]
+    return unset
 
 
 _TIME = {"CONTINUOUS_TIME", "DISCRETE_TIME", "INTERMEDIATE_CONDITIONS_AND_EFFECTS", "EXTERNAL_CONDITIONS_AND_EFFECTS",
@@ -380,7 +382,12 @@ _UNEXECUTABLE = (
 
 
 def _first_keyword(path: str | Path, keywords: tuple[str, ...]) -> tuple[str | Path, int] | None:
-    pattern = re.compile(r"\(\s*(" + "|".join(re.escape(k) for k in keywords) + r")\b", re.IGNORECASE)
+    """The file and line of the first ``(keyword`` outside comments (a whole keyword: not ``(either-side``)."""
+    return _first_line(path, re.compile(r"\(\s*(" + "|".join(re.escape(k) for k in keywords) + r")(?![\w-])",
+                                        re.IGNORECASE))
+
+
+def _first_line(path: str | Path, pattern: re.Pattern[str]) -> tuple[str | Path, int] | None:
     try:
         lines = Path(path).read_text(encoding="utf-8-sig", errors="replace").splitlines()
     except OSError:

@@ -157,9 +157,18 @@ def _why_no_plan(result: kairos.SolveResult) -> str:
 
 def _diagnosis(result: kairos.SolveResult) -> str:
     """Kairos' own account of a search without a plan, on one line: which goal can never be reached
-    and why, or how many states it searched."""
-    lines = (" ".join(line.split()).rstrip(":.") for d in result.diagnostics for line in d.message.splitlines())
-    return "; ".join(line.removeprefix("no plan: ") for line in lines if line)
+    and why, or how many states it searched. Its lines nest (a reason under what it explains): a
+    deeper line follows a colon, a line as deep as the last a semicolon."""
+    said, depth = "", 0
+    for diagnostic in result.diagnostics:
+        for line in diagnostic.message.splitlines():
+            words = " ".join(line.split()).rstrip(":.").removeprefix("no plan: ")
+            if not words:
+                continue
+            indent = len(line) - len(line.lstrip())
+            said += (": " if indent > depth else "; ") * bool(said) + words
+            depth = indent
+    return said
 
 
 _INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)

@@ -14,11 +14,18 @@ def names(text: str) -> set[str]:
 
 
 def delays(text: str) -> dict[str, float]:
-    """``"execute-pose=5, correct-pose=1"`` -> extra seconds for the first run of each action."""
+    """``"execute-pose=5, correct-pose=1"`` -> extra seconds for the first run of each action
+    (ValueError naming the part that is not ``action=seconds``, seconds a number from 0)."""
     found = {}
     for part in names(text):
         name, _, seconds = part.partition("=")
-        found[name.strip()] = float(seconds)
+        try:
+            value = float(seconds)
+        except ValueError:
+            value = -1.0
+        if not name.strip() or not value >= 0 or value == float("inf"):
+            raise ValueError(f"'{part}' is not action=seconds (seconds a number from 0)")
+        found[name.strip()] = value
     return found
 
 

@@ -7,6 +7,8 @@ import shutil
 import yaml
 from unified_planning.io import PDDLReader
 
+from compiler.catalogue_skeleton import unedited
+from compiler.output import is_edited
 from pelea_py.cli import main
 from tests.conftest import model_path
 
@@ -53,6 +55,19 @@ def test_an_untouched_skeleton_follows_the_model_and_only_the_edited_one_is_kept
     assert "look-around" in yaml.safe_load((out / "high_to_low.yaml").read_text())["actions"]
     assert (out / "low_to_high.yaml").read_text() == edited
     assert "kept your edited low_to_high.yaml (delete it to regenerate)" in printed, printed
+
+
+def test_a_skeleton_counts_as_edited_when_any_line_but_its_stamp_changed(tmp_path):
+    assert main(["compile", str(MINI), "-o", str(tmp_path / "out")]) == 0
+    text = (tmp_path / "out" / "high_to_low.yaml").read_text()
+    header, stamp, body = text.split("\n", 2)
+    crlf = tmp_path / "saved-on-windows.yaml"
+    crlf.write_bytes(text.replace("\n", "\r\n").encode())
+    assert unedited(text) and not is_edited(crlf)  # line ends are no edit
+    assert unedited(f"{header}\n{stamp} (reworded)\n{body}")  # the stamp's words are not the user's
+    assert not unedited(f"{header} Lab A.\n{stamp}\n{body}")
+    assert not unedited(f"{header}\n{stamp}\n{body}# a note\n")
+    assert not unedited(f"{header}\n{body}")  # no stamp: someone's own file
 
 
 def test_several_problems_get_one_file_each_and_can_be_selected(tmp_path):

@@ -92,6 +92,9 @@ CASES = {
         .replace("(not (at ?from))", "(not (at ?from)) (increase (visits ?to) 1)"),
         _p("(linked hall kitchen))", "(linked hall kitchen) (= (visits hall) 0))"), "problem", 4,
         "(visits kitchen) has no initial value: monitoring and the simulated robot"),
+    "problem: a slip, with a predicate of the domain named like a keyword": (
+        _d("(at ?r - room)", "(either-side ?r - room) (at ?r - room)"), _p("(linked hall kitchen)", "(linked hall garden)"),
+        "problem", 4, "'garden' is not declared"),
     "problem: written for another domain": (DOMAIN, _p("(:domain corridor)", "(:domain kitchen)").replace("- room)", "- place)"),
                                              "problem", 3, "undeclared type 'place' (is it the right domain? the problem "
                                              "is written for domain 'kitchen', and "),
@@ -208,8 +211,16 @@ def test_a_problem_naming_another_domain_is_said_and_still_planned(tmp_path):
         f"{tmp_path / 'problem.pddl'}:2",
         f"the problem is written for domain 'Kitchen', and {tmp_path / 'domain.pddl'} defines domain 'corridor'")
     load_task(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "--domain", str(tmp_path / "domain.pddl"),
+                           "--problem", str(tmp_path / "problem.pddl"), "--runs-dir", str(tmp_path / "runs"),
+                           "--timeout", "120"], env=session_env(tmp_path / "runs", private_domain_id()),
+                          capture_output=True, text=True, timeout=180, stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert done.stderr.startswith(f"{tmp_path / 'problem.pddl'}:2: warning: the problem is written for domain 'Kitchen'")
     (tmp_path / "problem.pddl").write_text(_p("(:domain corridor)", "(:domain CORRIDOR)"))
     assert domain_mismatch(tmp_path / "domain.pddl", tmp_path / "problem.pddl") is None  # PDDL names ignore case
+    (tmp_path / "problem.pddl").write_text("; once for (:domain old-name)\n" + PROBLEM)
+    assert domain_mismatch(tmp_path / "domain.pddl", tmp_path / "problem.pddl") is None  # a comment is no name
 
 
 def test_a_pair_read_in_process_says_the_same(tmp_path):

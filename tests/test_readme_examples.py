@@ -307,6 +307,8 @@ def test_a_setting_is_read_as_the_parameters_type(setting, value):
     ("sim_robot.delay_once=correct-pose=1, finish-pos=2", "--set sim_robot.delay_once: 'finish-pos' is not an action"),
     ("sim_robot.fail_once=restore-island-1", "--set sim_robot.fail_once: 'restore-island-1' is the architecture's "
                                              "bookkeeping, which the robot never performs"),
+    ("sim_robot.delay_once=correct-pose", "--set sim_robot.delay_once: 'correct-pose' is not action=seconds"),
+    ("sim_robot.delay_once=correct-pose=-1", "--set sim_robot.delay_once: 'correct-pose=-1' is not action=seconds"),
 ])
 def test_a_scripted_action_the_robot_does_not_have_is_refused_before_the_run(tmp_path, setting, message):
     """A failure test whose failure names no action of the robot would pass without its failure."""
