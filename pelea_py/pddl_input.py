@@ -144,7 +144,8 @@ def _describe(domain: str | Path, problem: str | Path, error: Exception, domain_
     mismatch = domain_mismatch(domain, problem) if culprit == problem else None
     other = f" (is it the right domain? {mismatch[1]})" if mismatch else ""
     shown = _POSITION.sub("", _CHAR.sub(r" (column \1)", text)).strip()  # the line is said in front: only the column
-    return f"{culprit}:{line}: cannot load this PDDL: {_explain(text, domain)}{shown}{other}"
+    explained = _explain(text, domain) or (_wrong_argument(text, domain, problem) if culprit == problem else "")
+    return f"{culprit}:{line}: cannot load this PDDL: {explained}{shown}{other}"
 
 
 _CHAR = re.compile(r"\s*\(at char \d+\),?\s*\(line:?\s*\d+,\s*col:?\s*(\d+)\)")
@@ -200,6 +201,41 @@ def _explain(text: str, domain: str | Path) -> str:
     if invalid:
         return f"'{invalid.group(1)}' is not declared (no object, constant or parameter has that name): "
     return ""
+
+
+_ILL_FORMED = re.compile(r"'([^'\s(]+)\(([^)]*)\)' is not well-formed")
+
+
+def _wrong_argument(text: str, domain: str | Path, problem: str | Path) -> str:
+    """For UP's "'linked(hall, kitchen)' is not well-formed" in a problem: which argument is of a
+    type the predicate does not take there ("" when that cannot be told)."""
+    found = _ILL_FORMED.search(text)
+    if found is None:
+        return ""
+    from unified_planning.io import PDDLReader
+
+    name, args = found.group(1), [a.strip() for a in found.group(2).split(",")]
+    try:  # the domain alone reads (else it would be the culprit); the problem's objects with their types
+        read = PDDLReader().parse_problem(str(domain), None)
+        slots = read.fluent(name).signature
+        kinds = {o.name.lower(): {str(t) for t in o.type_tags} for o in pddl.parse_problem(str(problem)).objects}
+    except Exception:
+        return ""
+    types = {t.name.lower(): t for t in read.user_types}
+    for place, (arg, slot) in enumerate(zip(args, slots), start=1):
+        kind = kinds.get(arg.lower())
+        if kind and slot.type.is_user_type() and not any(_is_a(types.get(k.lower()), slot.type) for k in kind):
+            return f"'{arg}' is a {' or '.join(sorted(kind))}, but '{name}' takes a {slot.type.name} as argument {place}: "
+    return ""
+
+
+def _is_a(kind, wanted) -> bool:
+    """Whether a unified-planning type ``kind`` is ``wanted`` or one of its kinds (through its fathers)."""
+    while kind is not None:
+        if kind == wanted:
+            return True
+        kind = kind.father
+    return False
 
 
 def _declared_names(domain: str | Path) -> set[str] | None:

@@ -86,7 +86,8 @@ CASES = {
     "problem: an unknown type": (DOMAIN, _p("- room)", "- place)"), "problem", 3, "undeclared type 'place'"),
     "problem: an object of the wrong type": (_d("(:types room)", "(:types room door)"),
                                              _p("hall kitchen - room", "hall - room kitchen - door"), "problem", 4,
-                                             "'linked(hall, kitchen)' is not well-formed"),
+                                             "'kitchen' is a door, but 'linked' takes a room as argument 2: The "
+                                             "expression 'linked(hall, kitchen)' is not well-formed"),
     "problem: a number with no initial value": (
         _d("(linked ?a - room ?b - room))", "(linked ?a - room ?b - room))\n  (:functions (visits ?r - room))")
         .replace("(not (at ?from))", "(not (at ?from)) (increase (visits ?to) 1)"),
