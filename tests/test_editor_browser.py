@@ -195,6 +195,25 @@ def test_an_error_is_shown_on_its_element(editor):
     page.wait_for(lambda d: page.css("#message-count").text == "0")
 
 
+def test_a_rename_to_a_name_already_taken_is_refused_and_changes_nothing(editor):
+    """Two elements of one name would be one on the diagram, and renaming back would move the other."""
+    page = editor()
+    before = page.js("return JSON.stringify(S.tree)")
+    _rename_refused(page, "action:greet-patient", "name", "identify-patient", "an action")
+    _rename_refused(page, "state:greeted", "id", "detected", "a state")
+    assert page.js("return JSON.stringify(S.tree)") == before
+    page.shot("rename-refused")
+
+
+def _rename_refused(page: Editor, element: str, field: str, taken: str, what: str) -> None:
+    page.tap(element)
+    page.type_into(page.css(f'#inspector input[data-attr="{field}"]'), taken)
+    page.wait_for(lambda d: f"there is already {what} named '{taken}'" in page.css("#status").text)
+    assert page.js("return cy.getElementById(arguments[0]).length", element) == 1
+    kept = element.split(":")[1]  # the field shows the name kept
+    page.wait_for(lambda d: page.css(f'#inspector input[data-attr="{field}"]').get_attribute("value") == kept)
+
+
 @pytest.mark.parametrize("target", ["numeric", "classical"])
 def test_the_pddl_pane_is_what_pelea_compile_writes(editor, target):
     page = editor()

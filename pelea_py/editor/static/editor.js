@@ -537,17 +537,30 @@ function renameUses(kind, old, value) {
   };
   walk(S.tree);
 }
+// A name is how the diagram and the model find an element: renaming one to a name another already has
+// would make the two one (and renaming it back would move the other), so the rename is refused.
+function nameTaken(value, current, names, what) {
+  if (value === current || !names.includes(value)) return false;
+  setStatus(`there is already ${what} named '${value}': choose another name`, true);
+  setTimeout(render);  // the field shows the name kept
+  return true;
+}
+function siblingNames(node) {
+  const parentOf = under => under.children.includes(node) ? under : under.children.map(parentOf).find(Boolean);
+  const parent = parentOf(S.tree);
+  return parent ? parent.children.filter(c => c.tag === node.tag && c !== node).map(c => c.attrs.name) : [];
+}
 function nameInput(node, kind) {
   return h('input', {type: 'text', value: node.attrs.name || '', 'data-attr': 'name', placeholder: 'name', onchange: e => edit(() => {
     const value = e.target.value.trim(), old = node.attrs.name;
-    if (!value) return;
+    if (!value || nameTaken(value, old, siblingNames(node), `a ${node.tag}`)) return;
     node.attrs.name = value;
     if (old) renameUses(kind, old, value);
   })});
 }
 function renameState(node, value) {
   const old = node.attrs.id;
-  if (!value || value === old) return;
+  if (!value || value === old || nameTaken(value, old, states().map(st => st.node.attrs.id), 'a state')) return;
   node.attrs.id = value;
   for (const {node: a} of actions()) { if (a.attrs.from === old) a.attrs.from = value; if (a.attrs.to === old) a.attrs.to = value; }
   for (const {node: i} of islands()) if (i.attrs['restoration-point'] === old) i.attrs['restoration-point'] = value;
@@ -595,7 +608,8 @@ function actionForm(node) {
   const params = S.analysis.parameters[node.attrs.name] || [];
   return [h('h3', {}, 'Action'),
     field('name', h('input', {type: 'text', value: node.attrs.name, 'data-attr': 'name', onchange: e => edit(() => {
-      const value = e.target.value.trim(); if (!value) return;
+      const value = e.target.value.trim();
+      if (!value || nameTaken(value, node.attrs.name, allActionNames(), 'an action')) return;
       for (const {node: l} of loops()) { for (const a of ['last', 'exit']) if (l.attrs[a] === node.attrs.name) l.attrs[a] = value; }
       const catalogue = S.catalogues.high_to_low && S.catalogues.high_to_low.actions;
       if (catalogue && catalogue[node.attrs.name]) { catalogue[value] = catalogue[node.attrs.name]; delete catalogue[node.attrs.name]; }
@@ -639,7 +653,8 @@ function eventForm(node) {
   const unexpected = ghost(node, 'unexpected', EVENT_ORDER);
   return [h('h3', {}, 'Exogenous event'),
     field('name', h('input', {type: 'text', value: node.attrs.name, 'data-attr': 'name', onchange: e => edit(() => {
-      const value = e.target.value.trim(); if (!value) return;
+      const value = e.target.value.trim();
+      if (!value || nameTaken(value, node.attrs.name, events().map(ev => ev.attrs.name), 'an event')) return;
       node.attrs.name = value; S.selected = `event:${value}`; S.tab = `event:${value}`;
     })})),
     h('h4', {}, 'parameters'),
@@ -662,7 +677,8 @@ function correctiveForm(node) {
   const event = events().find(e => e.children.includes(node));
   return [h('h3', {}, `Corrective action of ${event.attrs.name}`),
     field('name', h('input', {type: 'text', value: node.attrs.name, 'data-attr': 'name', onchange: e => edit(() => {
-      const value = e.target.value.trim(); if (!value) return;
+      const value = e.target.value.trim();
+      if (!value || nameTaken(value, node.attrs.name, allActionNames(), 'an action')) return;
       node.attrs.name = value; S.selected = `corrective:${event.attrs.name}/${value}`;
     })})),
     field('parameters', h('span', {class: 'chips'}, (S.analysis.parameters[node.attrs.name] || []).map(p => `?${p[0]} - ${p[1]}`).join('  '))),
