@@ -151,6 +151,7 @@ def test_the_rehabilitation_model_is_all_on_the_diagram(editor):
     shown = set(page.js("return cy.nodes().map(n => n.id())"))
     assert shown == {"event:patient-left", "corrective:patient-left/search-patient"}
     assert "− at-training-area ?p ?tr" in page.js("return cy.getElementById('event:patient-left').data('label')")
+    assert page.css("#inspector h3").text == "Exogenous event"  # the tab's event beside it, not the nominal flow
     page.shot("rehabilitation-patient-left-tab")
 
 

@@ -497,7 +497,8 @@ const field = (label, input) => h('div', {class: 'field'}, h('label', {}, label)
 function renderInspector() {
   const panel = document.getElementById('inspector');
   panel.replaceChildren();
-  const key = S.selected;
+  // Nothing selected: what the tab shows (an event's tab, its event; the nominal flow's, the flow).
+  const key = S.selected || (S.tab.startsWith('event:') ? S.tab : null);
   const node = key ? nodeFor(key) : null;
   if (!node) { panel.append(...workflowForm()); return; }
   const f = flags();
