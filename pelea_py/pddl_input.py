@@ -16,6 +16,7 @@ planners, pelea takes what a domain uses without declaring it in its
 
 from __future__ import annotations
 
+import functools
 import re
 import tempfile
 from pathlib import Path
@@ -212,11 +213,11 @@ def _wrong_argument(text: str, domain: str | Path, problem: str | Path) -> str:
     found = _ILL_FORMED.search(text)
     if found is None:
         return ""
-    from unified_planning.io import PDDLReader
-
     name, args = found.group(1), [a.strip() for a in found.group(2).split(",")]
-    try:  # the domain alone reads (else it would be the culprit); the problem's objects with their types
-        read = PDDLReader().parse_problem(str(domain), None)
+    read, _ = _domain_alone(domain)  # it reads (else the domain would be the culprit)
+    if read is None:
+        return ""
+    try:  # the predicate's slots; the problem's objects with their types
         slots = read.fluent(name).signature
         kinds = {o.name.lower(): {str(t) for t in o.type_tags} for o in pddl.parse_problem(str(problem)).objects}
     except Exception:
@@ -240,13 +241,8 @@ def _is_a(kind, wanted) -> bool:
 
 def _declared_names(domain: str | Path) -> set[str] | None:
     """The predicates and functions of the domain, as UP reads it alone (None: it does not read)."""
-    from unified_planning.io import PDDLReader
-
-    try:  # the shared environment: in one of its own, UP refuses a quantified effect's variable
-        read = PDDLReader().parse_problem(str(domain), None)
-    except Exception:
-        return None
-    return {fluent.name.lower() for fluent in read.fluents}
+    read, _ = _domain_alone(domain)
+    return None if read is None else {fluent.name.lower() for fluent in read.fluents}
 
 
 def _text(error: Exception) -> str:
@@ -260,13 +256,27 @@ def _text(error: Exception) -> str:
 
 def _domain_error(domain: str | Path) -> Exception | None:
     """What UP says of the domain read without the problem (None: the domain reads fine)."""
+    return _domain_alone(domain)[1]
+
+
+def _domain_alone(domain: str | Path) -> tuple[Problem | None, Exception | None]:
+    """The domain as UP reads it without a problem, or why it does not: read once per version of
+    the file, though telling one slip asks up to three times."""
+    try:
+        version = Path(domain).stat().st_mtime_ns
+    except OSError as error:
+        return None, error
+    return _read_alone(str(domain), version)
+
+
+@functools.lru_cache(maxsize=4)
+def _read_alone(domain: str, version: int) -> tuple[Problem | None, Exception | None]:
     from unified_planning.io import PDDLReader
 
     try:  # the shared environment: in one of its own, UP refuses a quantified effect's variable
-        PDDLReader().parse_problem(str(domain), None)
+        return PDDLReader().parse_problem(domain, None), None
     except Exception as error:
-        return error
-    return None
+        return None, error
 
 
 _ALREADY = re.compile(r"^Name (\S+) already defined")
