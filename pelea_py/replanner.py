@@ -166,9 +166,23 @@ def _diagnosis(result: kairos.SolveResult) -> str:
             if not words:
                 continue
             indent = len(line) - len(line.lstrip())
-            said += (": " if indent > depth else "; ") * bool(said) + words
+            said += (": " if indent > depth else "; ") * bool(said) + _searched_all(words)
             depth = indent
     return said
+
+
+_EXHAUSTED = re.compile(r"every state reachable from the initial one was searched \((\d+) states?\) and none "
+                        r"satisfies the goal")
+
+
+def _searched_all(words: str) -> str:
+    """Kairos' "every state reachable … (N states)" in a model's words: its states are the search's
+    situations, not the boxes a use case draws (a ten-state workflow read "(3 states)")."""
+    match = _EXHAUSTED.fullmatch(words)
+    if match is None:
+        return words
+    return f"the planner searched every situation reachable from the start ({match.group(1)} in all) and none " \
+           "satisfies the goal"
 
 
 _INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)
