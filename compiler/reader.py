@@ -7,7 +7,6 @@ lxml keeps the source line of every element, so each later check can say
 
 from __future__ import annotations
 
-import re
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -36,6 +35,7 @@ from compiler.model import (
     UseCase,
     WhileLoop,
 )
+from compiler.schema_words import in_model_words
 
 _FORMAT_HINT = "see docs/model-format.md for the expected structure"
 
@@ -82,57 +82,8 @@ def _validate(file: str, root: etree._Element) -> None:
         return
     first = schema.error_log[0]
     message = first.message.replace("{", "").replace("}", "").rstrip(".")
-    misplaced = _misplaced(root, first.line, message)
-    if misplaced:
-        raise ModelError(SourceRef(file, first.line or 1), f"invalid model: {misplaced}; {_FORMAT_HINT}")
-    raise ModelError(SourceRef(file, first.line or 1), f"invalid model: {message}; {_FORMAT_HINT}")
-
-
-_UNEXPECTED = re.compile(r"^Element '([\w-]+)': This element is not expected")
-
-
-def _misplaced(root: etree._Element, line: int, message: str) -> str | None:
-    """For an element of the format in the wrong place, where it goes (None: not that slip)."""
-    unexpected = _UNEXPECTED.match(message)
-    if unexpected is None:
-        return None
-    name = unexpected.group(1)
-    found = next((e for e in root.iter(name) if e.sourceline == line), None)
-    homes = _homes().get(name, set())
-    if found is None or found.getparent() is None or not homes or found.getparent().tag in homes:
-        return None  # an element the format does not have, or one out of order where it may be
-    places = ", ".join(f"<{home}>" for home in sorted(homes))
-    return f"<{name}> cannot be inside <{found.getparent().tag}>: it goes directly in {'one of ' * (len(homes) > 1)}{places}"
-
-
-@lru_cache(maxsize=1)
-def _homes() -> dict[str, set[str]]:
-    """Each element of the format -> the elements it may be directly inside, read from the schema."""
-    xs = "{http://www.w3.org/2001/XMLSchema}"
-    schema = etree.fromstring(resources.files("compiler").joinpath("schema/usecase.xsd").read_bytes())
-    named_type_users: dict[str, set[str]] = {}
-    for element in schema.iter(f"{xs}element"):
-        if element.get("name") and element.get("type"):
-            named_type_users.setdefault(element.get("type"), set()).add(element.get("name"))
-
-    def owners(node: etree._Element) -> set[str]:
-        """The elements whose content ``node`` (an element declaration or a group use) is part of."""
-        for ancestor in node.iterancestors():
-            if ancestor.tag == f"{xs}complexType":
-                if ancestor.get("name"):
-                    return named_type_users.get(ancestor.get("name"), set())
-                holder = ancestor.getparent()
-                return {holder.get("name")} if holder is not None and holder.get("name") else set()
-            if ancestor.tag == f"{xs}group" and ancestor.get("name"):
-                uses = schema.iter(f"{xs}group")
-                return set().union(*(owners(use) for use in uses if use.get("ref") == ancestor.get("name")))
-        return set()
-
-    homes: dict[str, set[str]] = {}
-    for element in schema.iter(f"{xs}element"):
-        if element.get("name"):
-            homes.setdefault(element.get("name"), set()).update(owners(element))
-    return homes
+    said = in_model_words(root, first.line or 1, message)
+    raise ModelError(SourceRef(file, first.line or 1), f"{said}; {_FORMAT_HINT}")
 
 
 def _args(element: etree._Element, attribute: str = "args") -> tuple[str, ...]:

@@ -15,8 +15,8 @@ import pytest
 BAD = Path(__file__).resolve().parent / "bad_models"
 
 EXPECTED = {
-    "action-without-from": (20, "invalid model: Element 'action': The attribute 'from' is required but missing; see docs/model-format.md for the expected structure"),
-    "bad-name": (20, "invalid model: Element 'action', attribute 'name': [facet 'pattern'] The value 'look around' is not accepted by the pattern '[A-Za-z][A-Za-z0-9_\\-]*'; see docs/model-format.md for the expected structure"),
+    "action-without-from": (20, '<action name="look"> needs from="…", which it does not have; see docs/model-format.md for the expected structure'),
+    "bad-name": (20, '<action name="look around">: name="look around" is not a name: a name starts with a letter and has only letters, digits, \'-\' and \'_\', and no spaces; see docs/model-format.md for the expected structure'),
     "counter-not-internal": (27, 'for-loop counter \'waves\' must be an internal function; declare it kind="internal"'),
     "duplicate-action": (24, "action 'wave' is defined twice (first at line 23); rename one"),
     "duplicate-predicate": (12, "'seen' is declared twice (first at line 9); keep one"),
@@ -41,9 +41,17 @@ EXPECTED = {
     "undefined-predicate": (22, "undefined predicate 'spotted'; declare it in <predicates>"),
     "undefined-state": (20, "action 'look' to='seen-persn' names no state (did you mean 'seen-person'?); define <state id='seen-persn'>"),
     "undefined-type": (12, "'gone' uses undefined type 'human'; declare it in <types>"),
-    "loop-in-island": (26, "invalid model: <for-loop> cannot be inside <island>: it goes directly in <workflow>; see docs/model-format.md for the expected structure"),
-    "unknown-element": (20, "invalid model: Element 'transition': This element is not expected; see docs/model-format.md for the expected structure"),
-    "unknown-fact-kind": (11, "invalid model: Element 'predicate', attribute 'kind': [facet 'enumeration'] The value 'remembered' is not an element of the set 'sensed', 'internal', 'static'; see docs/model-format.md for the expected structure"),
+    "loop-in-island": (26, "<for-loop> cannot be inside <island>: it goes directly in <workflow>; see docs/model-format.md for the expected structure"),
+    "unknown-element": (20, "<transition> is not an element of the format (did you mean 'action'?); see docs/model-format.md for the expected structure"),
+    "unknown-fact-kind": (11, '<predicate name="done">: kind="remembered" is not one of sensed, internal, static; see docs/model-format.md for the expected structure'),
+    # the schema's slips, said of the element in the model's words (libxml2 said "[facet 'pattern']", "xs:boolean")
+    "blank-goal-fact": (42, '<fact> in <goal> of <problem name="one"> has an empty predicate="": fill it in; see docs/model-format.md for the expected structure'),
+    "goal-fact-without-predicate": (42, '<fact> in <goal> of <problem name="one"> needs predicate="…", which it does not have; see docs/model-format.md for the expected structure'),
+    "misspelt-attribute": (20, '<action name="look"> has form="…", which the format does not have (did you mean \'from\'?); its attributes are from, name, to, x, y; see docs/model-format.md for the expected structure'),
+    "not-a-boolean": (10, '<predicate name="greeted">: persistent="yes" must be true or false; see docs/model-format.md for the expected structure'),
+    "not-a-number": (41, '<value> in <init> of <problem name="one">: value="two" must be a number (such as 3 or 0.5); see docs/model-format.md for the expected structure'),
+    "args-with-commas": (20, '<add> in <action name="look">: args="?r, ?p" is not a list of names or ?variables separated by spaces, such as "?r p1" (a name starts with a letter and has only letters, digits, \'-\' and \'_\'); see docs/model-format.md for the expected structure'),
+    "misspelt-element": (19, "<stat> is not an element of the format (did you mean 'state'?); see docs/model-format.md for the expected structure"),
     "unreachable-state": (20, "no action reaches state 'forgotten' from start 'idle'; connect it or remove it"),
     "variable-type-conflict": (24, "in 'finish', ?r is a robot in (seen ...) but a person in (done ...); use two variables or fix the predicate types"),
     "wrong-arity": (24, "'done' takes 1 argument(s) (done ?p), got 2; fix the args"),
