@@ -44,6 +44,8 @@ class Observer(Node):
         self.create_timer(0.1, self.flush)  # written in batches: a flood must not cost a system call per message
         self.echo = echo
         self.started = time.monotonic()
+        # The console counts from here: the report and the timelines count from the same moment.
+        self._write({"t": round(time.time(), 6), "topic": "launcher", "started": True})
         self.outcome: dict | None = None
         self.refused: str = ""  # why the session must stop before its first action
         self.injector = injector or Injector([])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import signal
 import subprocess
 import sys
@@ -11,6 +12,7 @@ import pytest
 
 from compiler import compile_file
 from compiler.output import write_outputs
+from pelea_py.editor.story import tell
 from tests.conftest import IPC, model_path
 from tests.system import alive, private_domain_id, session_env
 
@@ -31,6 +33,11 @@ def test_nominal_session_performs_every_plan_action_once_in_order(run):
     assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
     output = session.output()
     assert f"by {plan['engine']} in" in output and "GOAL REACHED" in output
+    # The report and the console count from the same moment: the first action starts at the same second.
+    first = tell(session.records()).spans[0]
+    report_time = first.start - tell(session.records()).start
+    console = re.search(rf"\[\s*([\d.]+)s\] -> \({first.action}\b", output)
+    assert console and abs(float(console.group(1)) - report_time) < 0.05, (report_time, output)
 
 
 @pytest.mark.parametrize(

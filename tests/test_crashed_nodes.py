@@ -48,7 +48,7 @@ def _kill_when_dispatched(session: Session, node: str, count: int) -> int:
 
 
 def _restarts(session: Session) -> list[dict]:
-    return [r["restart"] for r in session.records() if r["topic"] == "launcher"]
+    return [r["restart"] for r in session.records() if r["topic"] == "launcher" and "restart" in r]
 
 
 #: How each node is caught: what the session is given, and at which dispatch the node dies.

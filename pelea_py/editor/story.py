@@ -95,6 +95,8 @@ def tell(records: list[dict[str, Any]], session: str | None = None) -> Story:
         message: Any = record.get("message")  # any JSON: one not a message of its topic is told as rejected below
         t, topic = float(record["t"]), str(record.get("topic"))
         if topic in ("launcher", "observer"):
+            if record.get("started") and story.start is None:  # the console's time zero
+                story.start = t
             continue
         if not is_real(record, session or ""):
             story.rejected.append((t, topic, _why_rejected(record, session)))
