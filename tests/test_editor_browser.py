@@ -155,6 +155,24 @@ def test_the_rehabilitation_model_is_all_on_the_diagram(editor):
     page.shot("rehabilitation-patient-left-tab")
 
 
+def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor):
+    """The rehabilitation flow fitted whole is drawn at a third of its size: it opens at a zoom that
+    reads, from its start, saying the rest is out of view; Fit shows it all and the hint goes."""
+    page = editor()
+    readable = page.js("return READABLE_ZOOM")
+    assert page.js("return cy.zoom()") >= readable
+    inside = "const v = cy.extent(), p = cy.getElementById(arguments[0]).position(); " \
+             "return p.x >= v.x1 && p.x <= v.x2 && p.y >= v.y1 && p.y <= v.y2"
+    assert page.js(inside, "state:waiting")  # the start state, where the session begins
+    assert page.css("#view-hint").is_displayed()
+    page.shot("rehabilitation-opened-readable")
+    page.css("#fit").click()
+    assert page.js("return cy.zoom()") < readable  # all of it, on request
+    assert all(page.js(inside, node) for node in page.js("return cy.nodes('.state').map(n => n.id())"))
+    assert not page.css("#view-hint").is_displayed()
+    page.shot("rehabilitation-fit-all")
+
+
 def test_ticking_a_category_changes_exactly_that_line(editor, tmp_path):
     page = editor()
     before = (tmp_path / "model.xml").read_text()

@@ -336,7 +336,7 @@ function drawCanvas(fit = false) {
   spread(elements);
   const pan = cy.pan(), zoom = cy.zoom();
   cy.batch(() => { cy.elements().remove(); cy.add(elements); });
-  if (layoutAll || positioned === 0) runLayout(); else if (fit) fitView(); else { cy.zoom(zoom); cy.pan(pan); }
+  if (layoutAll || positioned === 0) runLayout(); else if (fit) readableView(); else { cy.zoom(zoom); cy.pan(pan); }
   if (S.selected) cy.getElementById(S.selected).select();
   paintLive();
 }
@@ -368,9 +368,30 @@ function fitView() {
   cy.fit(undefined, 30);
   if (cy.zoom() > 1.2) { cy.zoom(1.2); cy.center(); }
 }
+// Below this zoom a box's text is a few pixels high: drawn, but not read.
+const READABLE_ZOOM = 0.7;
+// How a diagram opens (and after Layout): all of it when its text still reads at that size; else
+// its beginning — the start state's side — at a size that reads, the rest a drag away (Fit shows
+// all of it, on request). A long nominal flow fitted whole was drawn at a third of its size.
+function readableView() {
+  fitView();
+  if (cy.zoom() >= READABLE_ZOOM || cy.elements().empty()) return;
+  const box = cy.elements().boundingBox();
+  const start = cy.nodes('.start');
+  const middle = start.nonempty() ? start.position('y') : (box.y1 + box.y2) / 2;
+  cy.zoom(READABLE_ZOOM);
+  cy.pan({x: 30 - box.x1 * READABLE_ZOOM, y: cy.height() / 2 - middle * READABLE_ZOOM});
+}
+// Says so when part of the diagram is out of view, so nothing drawn is missed.
+function showViewHint() {
+  const view = cy.extent(), box = cy.elements().boundingBox();
+  const hidden = cy.elements().nonempty() && (box.x1 < view.x1 - 1 || box.x2 > view.x2 + 1 || box.y1 < view.y1 - 1 ||
+                                              box.y2 > view.y2 + 1);
+  document.getElementById('view-hint').hidden = !hidden;
+}
 function runLayout() {
   cy.layout({name: 'dagre', rankDir: 'LR', nodeSep: 30, rankSep: 110, fit: false}).run();
-  fitView();
+  readableView();
 }
 // Keep the diagram's layout in the model (x/y of states and corrective actions).
 function keepLayout() {
@@ -873,7 +894,7 @@ function render(fit = false) {
   document.getElementById('title').textContent = `${S.tree.attrs.name || 'use case'} — ${S.file || 'new, not saved yet'}`;
   renderTabs();
   const pddl = S.tab === 'pddl';
-  document.getElementById('cy').hidden = pddl;
+  document.getElementById('cy-area').hidden = pddl;
   document.getElementById('pddl-view').hidden = !pddl;
   if (pddl) renderPddl(); else { cy.resize(); drawCanvas(fit); }
   renderInspector(); renderTypes(); renderPredicates(); renderFunctions(); renderProblems(); renderCatalogue();
@@ -1183,6 +1204,7 @@ function replayMove() {
 
 async function start() {
   cy = cytoscape({container: document.getElementById('cy'), style: STYLE, maxZoom: 2.5, minZoom: 0.1, boxSelectionEnabled: false});
+  cy.on('viewport add remove position', showViewHint);
   cy.on('tap', 'node, edge', e => {
     const id = e.target.id();
     if (S.connectFrom !== null && id.startsWith('state:')) {
