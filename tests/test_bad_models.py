@@ -12,6 +12,9 @@ from pathlib import Path
 
 import pytest
 
+from compiler.errors import ModelError
+from pelea_py.editor.drawing import draw_file
+
 BAD = Path(__file__).resolve().parent / "bad_models"
 
 EXPECTED = {
@@ -145,6 +148,26 @@ def test_pelea_check_reports_the_same_line_and_writes_nothing(name, tmp_path, mo
     assert (result.returncode, result.stdout) == (2, "")
     assert result.stderr == f"{BAD / name}.xml:{line}: {message}\n"
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_pelea_draw_of_a_bad_model_says_what_check_says_or_draws_it(name, tmp_path):
+    """A slip is the message ``pelea check`` gives, never a crash of the drawing (a misspelt fact was a
+    KeyError traceback); a model whose slip is in its recovery only can still be drawn."""
+    line, message = EXPECTED[name]
+    try:
+        draw_file(BAD / f"{name}.xml", tmp_path / "picture.svg")
+    except ModelError as error:
+        assert str(error) == f"{BAD / name}.xml:{line}: {message}"
+    else:
+        assert (tmp_path / "picture.svg").read_text().startswith("<svg")
+
+
+def test_pelea_draw_of_a_misspelt_fact_is_one_line_and_exit_2(tmp_path):
+    result = _pelea("draw", str(BAD / "mistyped-predicate.xml"), "-o", str(tmp_path / "picture.svg"))
+    assert (result.returncode, result.stdout) == (2, "")
+    assert result.stderr == f"{BAD / 'mistyped-predicate'}.xml:22: {EXPECTED['mistyped-predicate'][1]}\n"
+    assert not (tmp_path / "picture.svg").exists()
 
 
 @pytest.mark.parametrize("name", sorted(CLASSICAL_ONLY))

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from html import escape
 from pathlib import Path
 
+from compiler import checks
 from compiler.formalize import Formalizer
 from compiler.reader import read_model
 from pelea_py.editor.document import ModelDocument, Tree
@@ -99,8 +100,10 @@ def _flow(node: Tree, groups: tuple[Tree, ...] = ()):
 
 
 def panels(model: Path) -> list[Panel]:
-    """The nominal flow and one panel per event, laid out; the model is checked like any read."""
+    """The nominal flow and one panel per event, laid out; the model is checked as ``pelea check``
+    checks it first (a misspelt fact is its message, never a crash of the drawing)."""
     use_case = read_model(model)
+    checks.check(use_case)
     parameters = {a.name: " ".join(p for p, _ in a.parameters) for a in Formalizer(use_case).domain().actions}
     tree = ModelDocument.parse(model.read_bytes(), str(model)).page_tree()
     result = [_nominal_flow(tree, parameters)]
