@@ -186,6 +186,13 @@ def test_inject_rejects_bad_events_and_status_and_echo_show_the_session(run):
     assert " step=3 " in status.stdout  # the step as the plan is printed: detect, identify, greet
     echo = session.cli("echo", "/robot/sensors", "--count", "1", "--timeout", "10")
     assert echo.returncode == 0 and "person-tracker/in-zone" in echo.stdout
+    # `pelea echo ... | head -1`: the reader closes the pipe once it has its line; echo ends quietly
+    piped = subprocess.Popen([sys.executable, "-m", "pelea_py.cli", "echo", "/robot/sensors", "--timeout", "60"],
+                             env=session.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert piped.stdout.readline()
+    piped.stdout.close()
+    _, said = piped.communicate(timeout=60)
+    assert (piped.returncode, said) == (0, b"")
 
     assert session.wait() == 0, session.output()
     assert session.bodies("/robot/events") == []
