@@ -13,7 +13,7 @@ from collections.abc import Iterable, Iterator
 from typing import NoReturn
 
 from compiler.errors import ModelError, ModelWarning, SourceRef, did_you_mean
-from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, Signature, UseCase
+from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, Island, Signature, UseCase
 from compiler.names import check_names
 from compiler.problems import loop_counters
 from compiler.slips import slips
@@ -169,22 +169,33 @@ def _check_actions(model: UseCase) -> None:
 def _check_islands(model: UseCase) -> None:
     for island in model.islands:
         point = model.states.get(island.restoration_point)
-        if point is None or point.island != island.number:
+        if point is None:
+            _fail(island.where, f"restoration point '{island.restoration_point}' of island '{island.name}' names no "
+                                f"state{did_you_mean(island.restoration_point, _island_states(model, island))}; "
+                                "name one of the island's states")
+        if point.island != island.number:
+            other = next((i.name for i in model.islands if i.number == point.island), None)
+            lies = f"it is in island '{other}'" if other else "it is outside every island"
+            own = ", ".join(_island_states(model, island)) or "none yet"
             _fail(
                 island.where,
                 f"restoration point '{island.restoration_point}' of island '{island.name}' must be a state "
-                "inside that island",
+                f"inside that island, and {lies}; move it into the island or name one of the island's states ({own})",
             )
         if not model.actions_from(island.restoration_point):
             _fail(island.where, f"no action leaves restoration point '{island.restoration_point}'; add one")
+
+
+def _island_states(model: UseCase, island: Island) -> list[str]:
+    return [name for name, state in model.states.items() if state.island == island.number]
 
 
 def _check_reachability(model: UseCase) -> None:
     if model.start is None:
         return
     if model.start not in model.states:
-        _fail(model.where, f"workflow start='{model.start}' names no state{did_you_mean(model.start, model.states)}; "
-                           "define it")
+        _fail(model.start_where or model.where,
+              f"workflow start='{model.start}' names no state{did_you_mean(model.start, model.states)}; define it")
     reached = {model.start}
     frontier = [model.start]
     while frontier:

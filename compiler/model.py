@@ -213,6 +213,7 @@ class UseCase:
     start: str | None
     where: SourceRef
     type_parents: dict[str, str | None] = field(default_factory=dict)
+    start_where: SourceRef | None = None  # the <workflow> that names the start
 
     @property
     def typed(self) -> bool:

@@ -82,6 +82,7 @@ def check_names(model: UseCase) -> None:
                 "types, predicates, functions, actions and objects share one name space: rename one",
             )
         seen.setdefault(name, (kind, where.line))
+    _check_unique(((i.name, i.where) for i in model.islands), "island")  # the editor and timelines tell them by name
     _check_unique(((e.name, e.where) for e in model.events), "event")
     _check_unique(((p.name, p.where) for p in model.problems), "problem")
     for problem in model.problems:

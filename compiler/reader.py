@@ -131,6 +131,7 @@ class _Builder:
             problems=tuple(self.problem(p) for p in root.iterfind("problems/problem")),
             start=workflow.get("start"),
             where=self.where(root),
+            start_where=self.where(workflow),
             type_parents={t.name: t.parent for t in types},
         )
 

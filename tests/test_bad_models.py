@@ -34,7 +34,10 @@ EXPECTED = {
     "object-in-state": (22, "'ann' in (seen ...) must be a variable like ?ann: the model speaks of any objects, and each problem says which ones (name the object there)"),
     "object-of-wrong-type": (42, "'robbie' is a robot, but 'done' expects a person there"),
     "reserved-name": (11, "'restore' is reserved by the compiler; rename the predicate"),
-    "restoration-point-outside-island": (21, "restoration point 'idle' of island 'meeting' must be a state inside that island"),
+    "restoration-point-outside-island": (21, "restoration point 'idle' of island 'meeting' must be a state inside that island, and it is outside every island; move it into the island or name one of the island's states (seen-person, end)"),
+    "restoration-point-misspelt": (21, "restoration point 'seen-persn' of island 'meeting' names no state (did you mean 'seen-person'?); name one of the island's states"),
+    "start-misspelt": (18, "workflow start='idel' names no state (did you mean 'idle'?); define it"),  # at <workflow>, not <use-case>
+    "duplicate-island": (26, "island 'meeting' is defined twice (first at line 21); rename one"),
     "static-predicate-changed": (23, "'wave' changes static predicate 'greeted'; mark it sensed or internal"),
     "truncated": (30, "malformed XML: AttValue: ' expected; fix the markup (every element closed, attributes quoted)"),
     "unclosed-element": (28, 'malformed XML: Opening and ending tag mismatch: state line 19 and workflow; fix the markup (every element closed, attributes quoted)'),
