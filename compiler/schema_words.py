@@ -101,6 +101,22 @@ def _unexpected(slip: _Slip) -> str:
     if parent is not None and homes and parent.tag not in homes:
         places = ", ".join(f"<{home}>" for home in sorted(homes))
         return f"<{slip.tag}> cannot be inside <{parent.tag}>: it goes directly in {'one of ' * (len(homes) > 1)}{places}"
+    order = _sequence(parent.tag) if parent is not None else []
+    if slip.element is not None and parent is not None and slip.tag in order:
+        before = [e for e in slip.element.itersiblings(preceding=True) if isinstance(e.tag, str)]
+        later = next((e for e in reversed(before) if e.tag in order and order.index(e.tag) > order.index(slip.tag)), None)
+        if later is not None:
+            return (f"<{slip.tag}> must come before <{later.tag}> in <{parent.tag}> (their order: "
+                    f"{', '.join(f'<{e}>' for e in order)})")
+        if any(e.tag == slip.tag for e in before):
+            return f"<{slip.tag}> is written twice in <{parent.tag}>: keep one and put everything it holds in it"
+        after = {e.tag for e in slip.element.itersiblings() if isinstance(e.tag, str)}
+        needed = [e for e in expected if e in order and order.index(e) < order.index(slip.tag)]
+        if needed:
+            listed = f"(their order: {', '.join(f'<{e}>' for e in order)})"
+            if needed[0] in after:
+                return f"<{slip.tag}> must come after <{needed[0]}> in <{parent.tag}> {listed}"
+            return f"{_described(parent)} needs <{needed[0]}> before <{slip.tag}> {listed}"
     if expected:
         return f"{slip.where} is out of place: here the format expects {' or '.join(f'<{e}>' for e in expected)}"
     return f"{slip.where} is out of place (elements of this kind go in a fixed order; see the format)"
@@ -153,6 +169,22 @@ def _named(element: etree._Element) -> str:
 @lru_cache(maxsize=1)
 def _schema_tree() -> etree._Element:
     return etree.fromstring(resources.files("compiler").joinpath("schema/usecase.xsd").read_bytes())
+
+
+@lru_cache(maxsize=None)
+def _sequence(tag: str) -> list[str]:
+    """The elements ``tag`` holds in a fixed order (its content's xs:sequence), or [] if none."""
+    schema = _schema_tree()
+    types = {t.get("name"): t for t in schema.iter(f"{_XS}complexType") if t.get("name")}
+    for element in schema.iter(f"{_XS}element"):
+        if element.get("name") != tag:
+            continue
+        inline = element.find(f"{_XS}complexType")
+        content = inline if inline is not None else types.get(element.get("type", ""))
+        sequence = content.find(f"{_XS}sequence") if content is not None else None
+        if sequence is not None:
+            return [e.get("name") for e in sequence.iterchildren(f"{_XS}element") if e.get("name")]
+    return []
 
 
 @lru_cache(maxsize=1)

@@ -57,6 +57,8 @@ EXPECTED = {
     "not-a-boolean": (10, '<predicate name="greeted">: persistent="yes" must be true or false; see docs/model-format.md for the expected structure'),
     "not-a-number": (41, '<value> in <init> of <problem name="one">: value="two" must be a number (such as 3 or 0.5); see docs/model-format.md for the expected structure'),
     "args-with-commas": (20, '<add> in <action name="look">: args="?r, ?p" is not a list of names or ?variables separated by spaces, such as "?r p1" (a name starts with a letter and has only letters, digits, \'-\' and \'_\'); see docs/model-format.md for the expected structure'),
+    "events-after-problems": (36, "<events> must come before <problems> in <use-case> (their order: <description>, <types>, <predicates>, <functions>, <workflow>, <events>, <problems>); see docs/model-format.md for the expected structure"),
+    "problem-without-objects": (40, '<problem name="one"> needs <objects> before <init> (their order: <objects>, <init>, <goal>); see docs/model-format.md for the expected structure'),
     "misspelt-element": (19, "<stat> is not an element of the format (did you mean 'state'?); see docs/model-format.md for the expected structure"),
     "unreachable-state": (20, "no action reaches state 'forgotten' from start 'idle'; connect it or remove it"),
     "variable-type-conflict": (24, "in 'finish', ?r is a robot in (seen ...) but a person in (done ...); use two variables or fix the predicate types"),
