@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from functools import lru_cache
+from functools import cache, lru_cache
 from importlib import resources
 
 from lxml import etree
@@ -171,7 +171,7 @@ def _schema_tree() -> etree._Element:
     return etree.fromstring(resources.files("compiler").joinpath("schema/usecase.xsd").read_bytes())
 
 
-@lru_cache(maxsize=None)
+@cache
 def _sequence(tag: str) -> list[str]:
     """The elements ``tag`` holds in a fixed order (its content's xs:sequence), or [] if none."""
     schema = _schema_tree()
