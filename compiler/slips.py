@@ -21,6 +21,7 @@ from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, Us
 def slips(model: UseCase) -> list[ModelWarning]:
     warnings = _variables_used_once(model)
     warnings += _events_changing_internal_facts(model)
+    warnings += _actions_changing_nothing(model)
     return sorted(warnings, key=lambda w: w.where.line)
 
 
@@ -112,4 +113,22 @@ def _events_changing_internal_facts(model: UseCase) -> list[ModelWarning]:
                     "monitoring never learns of it (the island's restorer undoes internal facts); make it sensed, "
                     "or leave it to the corrective action",
                 ))
+    return warnings
+
+
+def _actions_changing_nothing(model: UseCase) -> list[ModelWarning]:
+    """An action without effects leaves every fact as it was: a plan never needs it, so the robot is
+    never sent to do it (a for-loop's last action counts a round: the compiler gives it its effect)."""
+    counting = {loop.last for loop in model.for_loops}
+    warnings = []
+    for action in model.actions:
+        effects = action.effects
+        if action.name in counting or effects.add or effects.delete or effects.numeric:
+            continue
+        into = f" to state '{action.target}'" if action.target else ""
+        warnings.append(ModelWarning(
+            action.where,
+            f"action '{action.name}' changes no fact, so no plan needs it and the robot is never sent to do it; "
+            f"give it the effects of going from state '{action.source}'{into}, or remove it",
+        ))
     return warnings

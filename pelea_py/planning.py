@@ -82,7 +82,10 @@ def _as_engine_reads_it(problem: Problem, engine: str) -> tuple[Problem, Callabl
     ENHSP reads a quantified effect on a number — ``(forall (?p - person) (assign (waves ?p) 0))``,
     the restorer of an island whose loop counts per object — wrongly: it proved such tasks unsolvable.
     With the quantifiers expanded over the objects first (unified-planning's own compiler), it plans them.
+    Before that, every engine is given the task without its actions that change nothing (see
+    :func:`_without_idle_actions`): no plan needs one, and Fast Downward cannot read them as UP writes them.
     """
+    problem = _without_idle_actions(problem)
     if not engine.startswith("enhsp") or "FORALL_EFFECTS" not in problem.kind.features:
         return problem, None
     from unified_planning.engines import CompilationKind
@@ -91,6 +94,26 @@ def _as_engine_reads_it(problem: Problem, engine: str) -> tuple[Problem, Callabl
     with problem.environment.factory.Compiler(problem_kind=problem.kind, compilation_kind=kind) as compiler:
         compiled = compiler.compile(problem, kind)
     return compiled.problem, compiled.map_back_action_instance
+
+
+def _without_idle_actions(problem: Problem) -> Problem:
+    """``problem`` less its actions without effects (a workflow's step back to a state whose facts
+    already hold). unified-planning writes such an action with no ``:effect`` at all, which Fast
+    Downward's translator refuses ("Missing fields"): the task read as an internal error, no plan. Such
+    an action leaves every state as it was, so a plan never needs one: the task solves the same
+    without it, and its plans are plans of ``problem`` (the other actions are the same objects)."""
+    from unified_planning.model import InstantaneousAction
+
+    idle = [a for a in problem.actions if isinstance(a, InstantaneousAction) and not a.effects
+            and a.simulated_effect is None]
+    if not idle:
+        return problem
+    given = problem.clone()
+    given.clear_actions()
+    for action in problem.actions:
+        if action not in idle:
+            given.add_action(action)
+    return given
 
 
 def declines(problem: Problem, engine: str) -> str | None:

@@ -94,3 +94,18 @@ def test_a_counter_per_object_starts_at_0_for_each_object_the_problem_leaves_uns
     task = Task.from_files(out / "domain.pddl", out / "problem.pddl")
     outcome = solve(task.problem_from(task.initial_state()))
     assert [name for name, _ in outcome.steps] == ["look", "wave", "wave", "finish"]
+
+
+@pytest.mark.parametrize("target", ["numeric", "classical"])
+def test_an_action_that_changes_nothing_leaves_the_task_solvable_by_every_engine(tmp_path, target):
+    """A step back to a state whose facts already hold compiles to an action without effects; UP
+    writes it with no :effect, which Fast Downward refused (an internal error read as no plan)."""
+    out = tmp_path / target
+    write_outputs(out, compile_file(MODELS / "step-back.xml", target=target).files)
+    task = Task.from_files(out / "domain.pddl", out / "problem.pddl")
+    assert not task.problem.action("look-again").effects
+    engines = ["fast-downward"] if target == "classical" else ["enhsp-opt", "enhsp"]
+    for engine in engines:
+        outcome = solve(task.problem, engine=engine)
+        assert outcome.solved, (engine, outcome.status)
+        assert "look-again" not in [name for name, _ in outcome.steps]
