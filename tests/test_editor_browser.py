@@ -173,6 +173,23 @@ def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor):
     page.shot("rehabilitation-fit-all")
 
 
+def test_a_smaller_window_gives_the_diagram_less_room_never_the_side_panel(editor, browser):
+    """Narrowed from 1600 to 1024 pixels, the diagram shrinks; it was left 850 pixels wide, drawn over
+    the side panel's tabs and fields. A long status is cut, not wrapping the toolbar."""
+    page = editor()
+    try:
+        browser.set_window_size(1024, 700)
+        page.wait_for(lambda d: page.js("return document.getElementById('cy').getBoundingClientRect().right")
+                      <= page.js("return document.getElementById('side').getBoundingClientRect().left") + 1)
+        assert page.css('#side-tabs [data-panel="messages"]').is_displayed()
+        page.js("setStatus('a status as long as a sentence about everything the session did and why it did it')")
+        toolbar = page.js("return document.getElementById('toolbar').getBoundingClientRect().height")
+        assert toolbar < 80  # the buttons' rows, not one more for the status
+        page.shot("window-narrowed")
+    finally:
+        browser.set_window_size(1600, 1000)
+
+
 def test_ticking_a_category_changes_exactly_that_line(editor, tmp_path):
     page = editor()
     before = (tmp_path / "model.xml").read_text()
@@ -415,9 +432,18 @@ def _drag(page: Editor, node_id: str, x: float, y: float) -> None:
 
 def test_a_state_dragged_into_an_island_joins_it_and_dragged_out_leaves(editor, tmp_path):
     page = editor()
+    positions = "return Object.fromEntries(cy.nodes('.state').map(n => [n.id(), n.position()]))"
+    before = page.js(positions)
     inside = page.js("return cy.getElementById('state:greeted').position()")
-    _drag(page, "state:detected", inside["x"], inside["y"] + 5)
+    _drag(page, "state:detected", inside["x"], inside["y"] + 5)  # put down on another box
     assert page.js("return cy.getElementById('state:detected').parent().id()") == "island:greeting"
+    after = page.js(positions)
+    # every other box stays where it was drawn (the diagram was spread four times apart), the
+    # dropped one just below the box it was put on
+    moved = [k for k in before if k != "state:detected" and
+             max(abs(after[k]["x"] - before[k]["x"]), abs(after[k]["y"] - before[k]["y"])) > 1]  # kept rounded
+    assert moved == []
+    assert after["state:detected"]["y"] > inside["y"] + 30
     page.shot("state-dragged-into-island")
     far = page.js("return cy.getElementById('island:exercise').boundingBox()")
     _drag(page, "state:detected", far["x1"] - 600, far["y2"] + 600)

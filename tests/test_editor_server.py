@@ -64,6 +64,18 @@ def test_every_request_needs_the_token(tmp_path):
     assert other.get("/api/model").status_code == 403
 
 
+def test_the_pages_script_and_style_are_asked_for_again_at_each_load(tmp_path):
+    """Kept by the browser, an old style beside an upgraded page drew no diagram at all."""
+    state = EditorState.open(_copy_model(tmp_path))
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    client.get(f"/?token={state.token}")
+    for path in ("/static/editor.js", "/static/editor.css", "/static/vendor/cytoscape.min.js"):
+        answer = client.get(path)
+        assert answer.status_code == 200 and answer.headers["cache-control"] == "no-cache", path
+        again = client.get(path, headers={"if-none-match": answer.headers["etag"]})
+        assert again.status_code == 304  # unchanged: not sent twice
+
+
 def _copy_model(folder: Path, scenario: str = "rehabilitation") -> Path:
     shutil.copy(SCENARIOS / scenario / "model.xml", folder / "model.xml")
     return folder / "model.xml"

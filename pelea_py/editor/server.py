@@ -49,6 +49,17 @@ _FILE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,100}\.xml$")
 STATIC = Path(str(resources.files("pelea_py.editor").joinpath("static")))
 
 
+class _Revalidated(StaticFiles):
+    """The page's script, style and libraries, asked for again at each load (answered "not modified"
+    when unchanged): after an upgrade the browser kept the old style beside the new page, and drew
+    no diagram at all."""
+
+    def file_response(self, *args: Any, **kwargs: Any) -> Response:
+        response = super().file_response(*args, **kwargs)
+        response.headers["Cache-Control"] = "no-cache"
+        return response
+
+
 class BadRequest(Exception):
     """A request the page should not have sent: answered 400 with the reason."""
 
@@ -360,7 +371,7 @@ def create_app(state: EditorState) -> Starlette:
         Route("/api/save", save, methods=["POST"]),
         Route("/api/export", export, methods=["POST"]),
         Route("/api/plan", plan, methods=["POST"]),
-        Mount("/static", StaticFiles(directory=STATIC), name="static"),
+        Mount("/static", _Revalidated(directory=STATIC), name="static"),
     ]
 
     async def bad_request(request: Request, error: Exception) -> Response:

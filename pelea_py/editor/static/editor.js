@@ -131,6 +131,7 @@ function summarize() {
 function setStatus(text, error = false) {
   const status = document.getElementById('status');
   status.textContent = text;
+  status.title = text;
   status.className = error ? 'error' : '';
 }
 async function api(path, body) {
@@ -423,15 +424,17 @@ function dropped(node) {
   const id = node.id().slice('state:'.length);
   const found = findState(id);
   if (!found) return;
-  const p = node.position();
   const others = cy.nodes('.state').not(node);
+  const at = node.position();  // where the hand put it: which island it was put in
   const home = islandOf(found);
   const target = islands().find(({node: island}) => {
     const box_ = cy.getElementById(`island:${islandKey(island)}`);
     if (!box_.length || home === island) return false;
     const bb = box_.boundingBox();
-    return p.x > bb.x1 && p.x < bb.x2 && p.y > bb.y1 && p.y < bb.y2;
+    return at.x > bb.x1 && at.x < bb.x2 && at.y > bb.y1 && at.y < bb.y2;
   });
+  const p = clearOf(node, at, others);
+  node.position(p);
   const current = home ? cy.getElementById(`island:${islandKey(home)}`) : null;
   edit(() => {
     found.node.attrs.x = String(Math.round(p.x)); found.node.attrs.y = String(Math.round(p.y));
@@ -446,6 +449,20 @@ function dropped(node) {
       if (!inside) moveInto(found, child(S.tree, 'workflow'));
     }
   });
+}
+// Where a box dropped on (or close beside) another goes: just below it, clear of every box. Left
+// overlapping, the next drawing spreads the whole diagram apart (see spread): every box flung far
+// from where it was drawn, for one box put down in the wrong place.
+function clearOf(node, p, others) {
+  let {x, y} = p;
+  for (let tries = 0; tries < 100; tries += 1) {
+    const hit = others.filter(n => Math.abs(n.position('x') - x) < (n.data('w') + node.data('w')) / 2 + 110 &&
+                                   Math.abs(n.position('y') - y) < (n.data('h') + node.data('h')) / 2 + 30);
+    if (hit.empty()) break;
+    const lowest = hit.max(n => n.position('y') + n.data('h') / 2).ele;
+    y = lowest.position('y') + (lowest.data('h') + node.data('h')) / 2 + 31;
+  }
+  return {x, y};
 }
 // A state joins (or leaves) a group with the actions that leave it: an action belongs with its source.
 function moveInto(found, group) {
