@@ -197,3 +197,8 @@ def test_stop_ends_the_session_like_ctrl_c_and_leaves_nothing_running(editor, tm
     for pid in pids:
         assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text().lower()
     assert page.js("return S.live.view.outcome") is None  # stopped, not reached: the page does not say goal
+    # the ended session is steered no more: an event is not "published" to whatever robot listens
+    page.css('[data-inject="patient-left"]').click()
+    page.wait_for(lambda d: "has ended; nothing published" in page.css("#status").text)
+    page.css("#run-stop").click()
+    page.wait_for(lambda d: "has already ended; nothing to stop" in page.css("#status").text)

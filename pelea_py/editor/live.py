@@ -132,6 +132,8 @@ class SessionLink:
             info.event(event).check_objects(args, self.run.get("objects", {}))
         except UnknownEventError as error:
             raise LiveError(f"{error}; nothing published") from None
+        if not _is_pelea_run(int(self.run.get("pid", 0))):  # another run's robot may listen on the domain
+            raise LiveError(f"the session {self.run.get('session', '')} has ended; nothing published (start a new one)")
         if self.events.get_subscription_count() < 1:
             raise LiveError("the simulated robot is not listening on /robot/events; nothing published")
         self.events.publish(self._string(data=self.wire.encode("/robot/events", RobotEvent(event, list(args)))))
@@ -196,8 +198,8 @@ class RunControl:
         if run is None:
             raise LiveError("no running session to stop")
         pid = int(run["pid"])
-        if not _is_pelea_run(pid):
-            raise LiveError(f"process {pid} is not a pelea run; nothing stopped")
+        if not _is_pelea_run(pid):  # ended (its number perhaps another process's now)
+            raise LiveError(f"the session {run['session']} has already ended; nothing to stop")
         os.kill(pid, signal.SIGINT)
         if self.process is not None and self.process.pid == pid:
             try:
