@@ -220,7 +220,8 @@ def test_an_error_is_shown_on_its_element(editor):
     page.wait_for(lambda d: page.js("return cy.getElementById('state:greeted').hasClass('has-error')"))
     card = page.css("#inspector .card")
     assert "has-error" in card.get_attribute("class")
-    assert "detected-patient" in card.find_element(By.CSS_SELECTOR, ".message").text
+    shown = card.find_element(By.CSS_SELECTOR, ".message").text
+    assert "detected-patient" in shown and not shown.startswith("model.xml:")  # on its element: no file and line
     assert page.css("#message-count").text == "1"
     page.shot("error-on-state")
     page.panel("messages")
@@ -563,6 +564,7 @@ def test_every_bad_model_opens_and_shows_its_message(editor, tmp_path, name):
     errors = [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE" and origin in e["message"]]
     assert errors == [], errors
     page.panel("messages")
+    assert page.css("#messages .message").get_attribute("textContent").startswith(text)  # in words, no file:line
     page.css("#messages .message").click()  # goes to the element, whatever it is
     page.settle()
     assert [e for e in page.driver.get_log("browser") if e["level"] == "SEVERE" and origin in e["message"]] == []

@@ -128,6 +128,9 @@ function summarize() {
   setStatus(errors ? `${errors} error(s), ${warnings} warning(s)${dirty}` : `no errors, ${warnings} warning(s)${dirty}`,
             errors > 0);
 }
+// A check's message as the page says it: shown on its element, so without the model file's
+// "model.xml:12: " (a new use case has no file yet; a catalogue's file name stays).
+const said = m => m.text.replace(/^[^:\s]+\.xml:\d+: /, '');
 function setStatus(text, error = false) {
   const status = document.getElementById('status');
   status.textContent = text;
@@ -551,7 +554,7 @@ function renderInspector() {
   else if (kind === 'loop') card.append(...loopForm(node));
   else card.append(h('p', {}, `${key}: edit it in its table.`));
   const mine = S.analysis.messages.filter(m => (m.catalogue ? `catalogue:${m.catalogue}` : keyOfPath(m.path)) === key);
-  for (const m of mine) card.append(h('div', {class: `message ${m.severity}`}, m.text));
+  for (const m of mine) card.append(h('div', {class: `message ${m.severity}`}, said(m)));
 }
 function workflowForm() {
   const workflow = ghost(S.tree, 'workflow', ROOT_ORDER);
@@ -830,7 +833,7 @@ function renderCatalogue() {
       })})));
   }
   const mine = S.analysis.messages.filter(m => m.catalogue);
-  panel.replaceChildren(highCard, lowCard, ...mine.map(m => h('div', {class: `message ${m.severity}`}, m.text)));
+  panel.replaceChildren(highCard, lowCard, ...mine.map(m => h('div', {class: `message ${m.severity}`}, said(m))));
 }
 function editCatalogue(change) { edit(change); }
 
@@ -843,7 +846,7 @@ function renderMessages() {
   const panel = document.getElementById('messages');
   panel.replaceChildren(h('h3', {}, list.length ? 'Checks' : 'Checks: no errors, no warnings'),
     ...list.map(m => h('div', {class: `message ${m.severity}`, 'data-key': m.catalogue ? `catalogue:${m.catalogue}` : keyOfPath(m.path),
-      onclick: () => goTo(m)}, m.text + (m.target ? ` (${m.target} target)` : ''))));
+      onclick: () => goTo(m)}, said(m) + (m.target ? ` (${m.target} target)` : ''))));
 }
 function goTo(message) {
   if (message.catalogue) { showPanel('catalogue'); return; }
