@@ -159,6 +159,8 @@ def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor):
     """The rehabilitation flow fitted whole is drawn at a third of its size: it opens at a zoom that
     reads, from its start, saying the rest is out of view; Fit shows it all and the hint goes."""
     page = editor()
+    noise = [e for e in page.driver.get_log("browser") if "mappings" in e["message"]]
+    assert noise == []  # cytoscape warned of a size by data on every island and group, hundreds a session
     readable = page.js("return READABLE_ZOOM")
     assert page.js("return cy.zoom()") >= readable
     inside = "const v = cy.extent(), p = cy.getElementById(arguments[0]).position(); " \

@@ -83,6 +83,9 @@ def test_a_session_run_from_the_page_is_followed_steered_and_recovers(editor, tm
     page.wait_for(lambda d: samples.append(page.js(
         "return [S.live.records.length, S.live.view && S.live.view.state, S.live.view && S.live.view.running]"))
         or samples[-1][2] in ("execute-pose", "correct-pose"))
+    in_view = ("const b = cy.$('edge.live-running').boundingBox(), v = cy.extent(); "
+               "return cy.$('edge.live-running').nonempty() && b.x1 >= v.x1 && b.x2 <= v.x2 && b.y1 >= v.y1 && b.y2 <= v.y2")
+    page.wait_for(lambda d: page.js(in_view))  # the action in flight is kept in view (the flow opens at its start)
     page.shot("live-exercise-loop")
     page.css('[data-inject="patient-left"]').click()
     page.wait_for(lambda d: "published patient-left p1" in page.css("#status").text)

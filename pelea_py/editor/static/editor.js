@@ -298,7 +298,9 @@ function planClass(name) {
   return S.plan.steps[S.planStep] && S.plan.steps[S.planStep].action === name ? 'plan-current' : '';
 }
 const STYLE = [
-  {selector: 'node', style: {shape: 'round-rectangle', width: 'data(w)', height: 'data(h)', label: 'data(label)',
+  // Sized by their text: boxes only; an island or an enabling group is as big as what it holds.
+  {selector: 'node[w]', style: {width: 'data(w)', height: 'data(h)'}},
+  {selector: 'node', style: {shape: 'round-rectangle', label: 'data(label)',
     'text-wrap': 'wrap', 'text-valign': 'center', 'text-halign': 'center', 'font-size': 11, 'background-color': '#fff',
     'border-width': 1.5, 'border-color': '#5b6b80', 'font-family': 'ui-monospace, monospace'}},
   {selector: 'node.state.rp', style: {'border-width': 3, 'border-style': 'double', 'border-color': '#1d6b3a'}},
@@ -1100,12 +1102,24 @@ function paintLive() {
     if (v.event) cy.getElementById(`event:${v.event.split(' ')[0]}`).addClass('live-event');
   });
 }
+// The session's place (the action in flight, else the state reached) kept in view: out of view,
+// the diagram is moved to it, at the zoom the therapist chose.
+function followLive() {
+  const here = cy.$('edge.live-running, node.corrective.live-running');
+  const place = here.nonempty() ? here : cy.$('node.live-state');
+  if (place.empty()) return;
+  const box = place.boundingBox(), view = cy.extent();
+  if (box.x1 >= view.x1 && box.x2 <= view.x2 && box.y1 >= view.y1 && box.y2 <= view.y2) return;
+  cy.stop();
+  cy.animate({center: {eles: place}, duration: 150});
+}
 function liveChanged() {
   const records = S.live.replay ? S.live.replay.records.slice(0, S.live.replay.at) : S.live.records;
   const ended = S.live.view && S.live.view.outcome;
   S.live.view = sessionView(records);
   if (S.live.view.outcome && !ended && !S.live.replay) refreshRuns();  // the finished run can be replayed now
   paintLive();
+  followLive();
   const sensed = S.live.view.event ? S.live.view.event.split(' ')[0] : null;  // the tabs stay, only marked
   for (const tab of document.querySelectorAll('#canvas-tabs button')) {
     tab.classList.toggle('live-event', tab.dataset.tab === `event:${sensed}`);
