@@ -330,6 +330,9 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
         page.tap(f"state:{fact_state}")
         _add_row(page, page.css("#inspector"), "fact")
         _fill_last(page, "inspector", "predicate", predicate, select=True)
+        # the predicate's arguments come with it, as variables named after its parameters
+        filled = page.driver.find_elements(By.CSS_SELECTOR, '#inspector input[data-attr="args"]')[-1]
+        assert filled.get_attribute("value") == args
         _fill_last(page, "inspector", "args", args)
     for source, target, name, predicate, args in (("waiting", "child-arrived", "see-child", "child-here", "?c"),
                                                   ("child-arrived", "child-greeted", "greet-child", "greeted", "?r ?c")):
@@ -396,6 +399,9 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
         _fill_last(page, "problems", "type", kind, select=True)
     _add_row(page, page.css("#problems"), "fact")  # the last 'fact' button: the goals
     _fill_last(page, "problems", "predicate", "greeted", select=True)
+    goal_args = page.driver.find_elements(By.CSS_SELECTOR, '#problems input[data-attr="args"]')[-1]
+    assert goal_args.get_attribute("value") == ""  # a problem names objects: only the therapist knows which
+    assert goal_args.get_attribute("placeholder") == "objects (nao p1)"
     _fill_last(page, "problems", "args", "nao ana")
     page.wait_for(lambda d: page.css("#status").text.startswith("no errors"))
     page.shot("new-use-case-flow-and-problem")

@@ -199,14 +199,16 @@ function paramText(name) {
   const params = S.analysis.parameters[name];
   return params ? `(${params.map(p => `?${p[0]}`).join(' ')})` : '';
 }
+// A row not filled in yet is drawn as such, not as "undefined".
+const named = (name, kind) => name || `(${kind}?)`;
 function factLine(f) {
-  const text = `${f.attrs.predicate} ${f.attrs.args || ''}`.trim();
+  const text = `${named(f.attrs.predicate, 'predicate')} ${f.attrs.args || ''}`.trim();
   return f.attrs.negated === 'true' ? `¬ ${text}` : text;
 }
 function effectLine(e) {
-  if (e.tag === 'add') return `+ ${e.attrs.predicate} ${e.attrs.args || ''}`.trim();
-  if (e.tag === 'delete') return `− ${e.attrs.predicate} ${e.attrs.args || ''}`.trim();
-  return `${e.tag} ${e.attrs.function} ${e.attrs.args || ''} ${e.attrs.value}`.replace(/\s+/g, ' ');
+  if (e.tag === 'add') return `+ ${named(e.attrs.predicate, 'predicate')} ${e.attrs.args || ''}`.trim();
+  if (e.tag === 'delete') return `− ${named(e.attrs.predicate, 'predicate')} ${e.attrs.args || ''}`.trim();
+  return `${e.tag} ${named(e.attrs.function, 'function')} ${e.attrs.args || ''} ${e.attrs.value ?? ''}`.replace(/\s+/g, ' ').trim();
 }
 function box(id, lines, extra = {}) {
   const width = Math.max(...lines.map(l => l.length)) * 6.6 + 22;
@@ -494,9 +496,12 @@ function attrInput(node, attr, props = {}) {
   return h('input', {type: 'text', value: node.attrs[attr] || '', 'data-attr': attr, ...props,
     onchange: e => edit(() => { const v = e.target.value.trim(); if (v) node.attrs[attr] = v; else delete node.attrs[attr]; })});
 }
-function attrSelect(node, attr, options, props = {}) {
+function attrSelect(node, attr, options, props = {}, then = null) {
   const select = h('select', {'data-attr': attr, ...props,
-    onchange: e => edit(() => { if (e.target.value) node.attrs[attr] = e.target.value; else delete node.attrs[attr]; })},
+    onchange: e => edit(() => {
+      if (e.target.value) node.attrs[attr] = e.target.value; else delete node.attrs[attr];
+      if (then && e.target.value) then(node, e.target.value);
+    })},
   ...options.map(o => h('option', {value: o, selected: (node.attrs[attr] || '') === o}, o || '—')));
   return select;
 }
@@ -510,7 +515,7 @@ function rows(parent, tags, columns, {order = null, fresh = null, title = null} 
       ...tags.map(t => h('option', {value: t, selected: item.tag === t}, t))));
     for (const col of columns) {
       if (col.options) cells.push(attrSelect(item, col.attr, typeof col.options === 'function' ? col.options() : col.options,
-        {title: col.label}));
+        {title: col.label}, col.then));
       else if (col.check) cells.push(h('label', {}, h('input', {type: 'checkbox', 'data-attr': col.attr, checked: item.attrs[col.attr] === 'true',
         onchange: e => edit(() => { if (e.target.checked) item.attrs[col.attr] = 'true'; else delete item.attrs[col.attr]; })}), col.label));
       else if (col.rename) cells.push(nameInput(item, col.rename));
@@ -531,10 +536,21 @@ function rows(parent, tags, columns, {order = null, fresh = null, title = null} 
   list.append(h('button', {class: 'small', 'data-add': tags[0], onclick: add}, `+ ${title || tags[0]}`));
   return list;
 }
-const factColumns = (negation = true) => [{attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate'},
-  {attr: 'args', label: 'args (?x ?y)'}, ...(negation ? [{attr: 'negated', check: true, label: 'not'}] : [])];
-const effectColumns = () => [{attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate'},
-  {attr: 'args', label: 'args'}];
+// A predicate chosen for a fact of the workflow fills in its arguments as variables named after the
+// predicate's parameters (?robot ?patient), to be renamed if two differ; a problem's facts name
+// objects, which only the therapist knows.
+const withVariables = (item, name) => {
+  if (item.attrs.args) return;
+  const signature = kids(child(S.tree, 'predicates'), 'predicate').find(p => p.attrs.name === name);
+  const params = signature ? kids(signature, 'param').map(p => `?${p.attrs.name}`) : [];
+  if (params.length) item.attrs.args = params.join(' ');
+};
+const predicateColumn = variables => ({attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate',
+  then: variables ? withVariables : null});
+const factColumns = (negation = true, objects = false) => [predicateColumn(!objects),
+  {attr: 'args', label: objects ? 'objects (nao p1)' : 'args (?x ?y)'},
+  ...(negation ? [{attr: 'negated', check: true, label: 'not'}] : [])];
+const effectColumns = () => [predicateColumn(true), {attr: 'args', label: 'args (?x ?y)'}];
 const field = (label, input) => h('div', {class: 'field'}, h('label', {}, label), input);
 
 function renderInspector() {
@@ -778,10 +794,10 @@ function renderProblems() {
     return h('div', {class: `card${flagClass(f, `problem:${p.attrs.name}`)}`, 'data-key': `problem:${p.attrs.name}`},
       h('div', {class: 'row'}, attrInput(p, 'name'), h('button', {class: 'small', onclick: () => edit(() => remove(problems, p))}, '×')),
       h('h4', {}, 'objects'), rows(objects, ['object'], [{attr: 'name', label: 'name'}, {attr: 'type', options: () => ['', ...typeNames()], label: 'type'}]),
-      h('h4', {}, 'initial facts'), rows(init, ['fact'], factColumns(false), {title: 'fact'}),
+      h('h4', {}, 'initial facts'), rows(init, ['fact'], factColumns(false, true), {title: 'fact'}),
       h('h4', {}, 'initial values'), rows(init, ['value'], [{attr: 'function', options: () => ['', ...functionNames()], label: 'function'},
-        {attr: 'args', label: 'args'}, {attr: 'value', label: 'value', class: 'narrow'}], {title: 'value', fresh: () => el('value', {value: '0'})}),
-      h('h4', {}, 'goals'), rows(goal, ['fact'], factColumns(), {title: 'goal'}));
+        {attr: 'args', label: 'objects (e1)'}, {attr: 'value', label: 'value', class: 'narrow'}], {title: 'value', fresh: () => el('value', {value: '0'})}),
+      h('h4', {}, 'goals'), rows(goal, ['fact'], factColumns(true, true), {title: 'goal'}));
   });
   document.getElementById('problems').replaceChildren(h('h3', {}, 'Problems'), ...cards,
     h('button', {class: 'small', 'data-add': 'problem', onclick: () => edit(() => {
