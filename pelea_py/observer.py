@@ -50,6 +50,7 @@ class Observer(Node):
         self.refused: str = ""  # why the session must stop before its first action
         self.injector = injector or Injector([])
         self.first_plan_seen = False
+        self.no_plan_said = ""  # why the last request got no plan, as the console said it
         self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.last_phase_message = ""
         self.replans_shown = 0
@@ -141,6 +142,7 @@ class Observer(Node):
     def show_plan(self, plan: dict) -> None:
         if plan["status"] != "solved":
             self.say(f"NO PLAN from {plan['engine']} ({plan['message']})")
+            self.no_plan_said = plan["message"]
             return
         if not self.first_plan_seen:
             self.first_plan_seen = True
@@ -180,7 +182,8 @@ class Observer(Node):
         if status["phase"] == "finished" and self.outcome is None:
             self.outcome = status
             label = "GOAL REACHED" if status["outcome"] == "goal-reached" else f"FINISHED: {status['outcome']}"
-            self.say(f"{label} ({status['message']}; {status['replans']} replan(s))")
+            why = "" if status["message"] == self.no_plan_said else f"{status['message']}; "  # said just above
+            self.say(f"{label} ({why}{status['replans']} replan(s))")
 
     def close(self) -> None:
         self.trace.close()  # flushes what is left

@@ -156,19 +156,58 @@ def _why_no_plan(result: kairos.SolveResult) -> str:
 
 
 def _diagnosis(result: kairos.SolveResult) -> str:
-    """Kairos' own account of a search without a plan, on one line: which goal can never be reached
-    and why, or how many states it searched. Its lines nest (a reason under what it explains): a
-    deeper line follows a colon, a line as deep as the last a semicolon."""
-    said, depth = "", 0
+    """Kairos' own account of a search without a plan, on one line: the first goal that can never be
+    reached and why, along its first reason at each depth (a deeper line follows a colon, a line as
+    deep as the last a semicolon), then the other goals named only; or how many states it searched.
+
+    Kairos explains every goal by every action that could add it, nested: 1,500 characters for a
+    therapist's first-day slip, mostly the restorer's and corrective actions' branches (they need an
+    event that has not happened). The first branch is the nominal flow's: it alone is followed, and a
+    circle (a need met only by what needs it) is said as one."""
+    said: list[str] = []
     for diagnostic in result.diagnostics:
-        for line in diagnostic.message.splitlines():
-            words = " ".join(line.split()).rstrip(":.").removeprefix("no plan: ")
-            if not words:
-                continue
-            indent = len(line) - len(line.lstrip())
-            said += (": " if indent > depth else "; ") * bool(said) + _searched_all(words)
-            depth = indent
-    return said
+        lines = [line for line in diagnostic.message.splitlines() if line.strip()]
+        if lines and not lines[0].startswith(" ") and len(lines) > 1 and lines[1].lstrip() == lines[1]:
+            heading = _words(lines[0])  # over the goals' own lines, each of which says it again
+            said.append("" if heading == "the goal needs atoms that no action can reach" else heading)
+            lines = lines[1:]
+        said.append(_first_reasons(lines))
+    return ": ".join(part for part in said if part)
+
+
+def _first_reasons(lines: list[str]) -> str:
+    """The first top-level item with its first branch all the way down; the other top-level items named."""
+    if not lines:
+        return ""
+    depth = last = _indent(lines[0])
+    chain, needed, others, following = [_words(lines[0])], [], [], True
+    for line in lines[1:]:
+        indent = _indent(line)
+        if indent == depth:
+            others.append(_words(line).removesuffix(" can never be reached"))
+        elif following and indent > last:
+            chain.append(_words(line))
+            last = indent
+            need = re.search(r"needs (\(.*?\))", chain[-1])
+            if need and need.group(1) in needed:
+                chain[-1] += " (a circle: each needs the other first)"
+                following = False
+            needed += [need.group(1)] if need else []
+        else:
+            following = False  # the first branch has ended: its siblings are other ways, not reasons
+    text = ": ".join(chain)
+    return text + (f"; nor can {', '.join(others)}" if others else "")
+
+
+def _indent(line: str) -> int:
+    return len(line) - len(line.lstrip())
+
+
+def _words(line: str) -> str:
+    """One of Kairos' lines, without its typing of variables (``?r - robot`` is ``?r``) and its jargon."""
+    words = " ".join(line.split()).rstrip(":.").removeprefix("no plan: ")
+    words = re.sub(r"(\?[\w-]+) - [\w-]+", r"\1", words)
+    return _searched_all(words)
 
 
 _EXHAUSTED = re.compile(r"every state reachable from the initial one was searched \((\d+) states?\) and none "

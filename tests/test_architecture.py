@@ -151,7 +151,7 @@ def test_an_unreachable_goal_ends_with_no_plan_and_leaves_no_process(run):
     pids = session.node_pids()
     assert session.wait() == 1
     assert "FINISHED: no-plan" in session.output()
-    assert "none satisfies the goal" in session.output()  # the planner's own words on why, not only a status
+    assert session.output().count("none satisfies the goal") == 1  # the planner's words on why, said once
     assert not [name for name, pid in pids.items() if alive(pid)]
 
 

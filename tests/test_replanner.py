@@ -157,6 +157,27 @@ def test_a_goal_no_action_can_reach_is_named_with_why(tmp_path):
     assert "(done b) can never be reached" in outcome.why and "(ready)" in outcome.why
 
 
+def test_why_there_is_no_plan_follows_the_first_reason_and_names_the_other_goals(tmp_path):
+    """A greeting that needs what only comes after it (a circle), a restorer that never runs, a second
+    goal: one line follows the first reason down and names the rest, without types or Kairos' heading."""
+    (tmp_path / "domain.pddl").write_text("""(define (domain visit) (:requirements :strips :typing) (:types robot person)
+  (:predicates (greeted ?r - robot ?p - person) (offered ?r - robot ?p - person) (done ?p - person)
+               (restore-action) (left ?p - person))
+  (:action greet :parameters (?r - robot ?p - person) :precondition (offered ?r ?p) :effect (greeted ?r ?p))
+  (:action offer :parameters (?r - robot ?p - person) :precondition (greeted ?r ?p) :effect (offered ?r ?p))
+  (:action restore :parameters (?r - robot ?p - person) :precondition (restore-action) :effect (offered ?r ?p))
+  (:action finish :parameters (?r - robot ?p - person) :precondition (offered ?r ?p) :effect (done ?p)))""")
+    (tmp_path / "problem.pddl").write_text("""(define (problem p) (:domain visit) (:objects nao - robot ann - person)
+  (:init) (:goal (and (done ann) (left ann))))""")
+    replanner = Replanner(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    why = replanner.plan(replanner.task.initial_state()).why
+    assert "atoms" not in why and " - robot" not in why
+    assert why.count("restore") <= 1  # the restorer's branch is not followed
+    assert "(a circle: each needs the other first)" in why
+    assert why.startswith("(done ann) can never be reached") or why.startswith("(left ann) can never be reached")
+    assert "nor can (left ann)" in why or "nor can (done ann)" in why
+
+
 def test_a_comment_that_mentions_init_does_not_move_the_rewritten_state(tmp_path, compiled_dir):
     out = compiled_dir("rehabilitation")
     problem = tmp_path / "problem.pddl"
