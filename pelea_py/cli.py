@@ -71,13 +71,34 @@ def _check(args: argparse.Namespace) -> int:
         catalogues = find_catalogues(model, read_model(model).name, _path(args.catalogue), {})
         warnings: list[str] = []
         for target in targets:
-            warnings += check_model(model, target, args.problem, catalogues).warnings
+            checked = check_model(model, target, args.problem, catalogues)
+            warnings += checked.warnings
+        _check_goals_reachable(checked.compiled)
     except (ModelError, PreflightError) as error:
         return _fail(str(error))
     _warn(warnings)
     count = len(dict.fromkeys(warnings))
     print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()})")
     return 0
+
+
+#: How long ``pelea check`` lets the planner try to prove a problem's goal unreachable.
+GOAL_PROOF_SECONDS = 5.0
+
+
+def _check_goals_reachable(compiled) -> None:
+    """Each problem planned once: a goal no plan can reach is the check's error, at the problem, before
+    any robot moves (it compiled, but the session would end in "no plan" after the nodes started)."""
+    from pelea_py.replanner import unreachable_goal
+
+    single = len(compiled.problem_files()) == 1
+    for problem in compiled.model.problems:
+        name = "problem.pddl" if single else f"problem-{problem.name}.pddl"
+        if name not in compiled.files:
+            continue  # --problem chose another
+        why = unreachable_goal(compiled.domain, compiled.files[name], GOAL_PROOF_SECONDS)
+        if why is not None:
+            raise ModelError(problem.where, f"problem '{problem.name}' can never reach its goal: {why}")
 
 
 def _path(text: str | None) -> Path | None:

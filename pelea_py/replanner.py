@@ -140,6 +140,20 @@ class InProcessPlanner:
         self.finished.clear()
 
 
+def unreachable_goal(domain_text: str, problem_text: str, timeout: float) -> str | None:
+    """Why the problem's goal can never be reached, when Kairos proves it within ``timeout`` seconds;
+    None when it finds a plan, runs out of time or cannot read the task (nothing is proven then)."""
+    try:
+        domain = kairos.parse_domain(domain_text, "domain.pddl")
+        result = kairos.Planner().solve(kairos.parse_problem(problem_text, domain, "problem.pddl"), anytime=False,
+                                        timeout=timeout)
+    except (kairos.PddlError, ValueError, RuntimeError):
+        return None
+    if result.plan is not None or _why_no_plan(result) != "unsolvable_proven":
+        return None
+    return _diagnosis(result) or "the planner proved it"
+
+
 def _whole_ms(seconds: float) -> float:
     """``seconds`` to the nearest whole millisecond: ``Search.next_plan`` waits whole milliseconds
     only (asked 0.9 ms, it waits none at all; 1.9 ms, it waits 1)."""

@@ -176,6 +176,18 @@ def test_pelea_draw_of_a_misspelt_fact_is_one_line_and_exit_2(tmp_path):
     assert not (tmp_path / "picture.svg").exists()
 
 
+def test_a_goal_no_plan_can_reach_is_a_check_error_at_its_problem(tmp_path, monkeypatch):
+    """It compiled, and the session ended in "no plan" once every node had started; the check plans
+    each problem and says why, at the problem, in one line."""
+    monkeypatch.chdir(tmp_path)
+    result = _pelea("check", str(BAD / "goal-never-reached.xml"))
+    assert (result.returncode, result.stdout) == (2, "")
+    assert result.stderr == (f"{BAD / 'goal-never-reached'}.xml:40: problem 'one' can never reach its goal: (done ann) "
+                             "can never be reached: finish adds it, but needs (seen ?r ann), which never holds: look "
+                             "adds it, but needs (allowed ann), which never holds: no action adds it, and the initial "
+                             "state does not have it\n")
+
+
 @pytest.mark.parametrize("name", sorted(CLASSICAL_ONLY))
 def test_a_model_wrong_for_the_classical_target_only(name, tmp_path):
     line, message = CLASSICAL_ONLY[name]
