@@ -22,6 +22,7 @@ def slips(model: UseCase) -> list[ModelWarning]:
     warnings = _variables_used_once(model)
     warnings += _events_changing_internal_facts(model)
     warnings += _actions_changing_nothing(model)
+    warnings += _untyped_parameters(model)
     return sorted(warnings, key=lambda w: w.where.line)
 
 
@@ -132,3 +133,18 @@ def _actions_changing_nothing(model: UseCase) -> list[ModelWarning]:
             f"give it the effects of going from state '{action.source}'{into}, or remove it",
         ))
     return warnings
+
+
+def _untyped_parameters(model: UseCase) -> list[ModelWarning]:
+    """In a model with types, a parameter without one takes any object: the planner may put the robot
+    where a person was meant (a resident calling herself)."""
+    if not model.typed:
+        return []
+    owners = [(f"predicate '{s.name}'", s.where, s.params) for s in model.predicates.values()]
+    owners += [(f"function '{s.name}'", s.where, s.params) for s in model.functions.values()]
+    owners += [(f"event '{e.name}'", e.where, e.params) for e in model.events]
+    kinds = [t.name for t in model.types]
+    example = f" (a {kinds[0]} as well as a {kinds[1]})" if len(kinds) > 1 else ""
+    return [ModelWarning(where, f"parameter '{p.name}' of {owner} has no type, so any object fits there{example}; "
+                                "give it type=\"…\"")
+            for owner, where, params in owners for p in params if p.type is None]
