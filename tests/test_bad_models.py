@@ -87,6 +87,9 @@ EXPECTED = {
     "restoration-point-needs-island-fact": (22, "restoration point 'seen-person' of island 'meeting' needs (greeted ?r ?p), which the island's own actions add, so restoring the island removes it and the session could never start the island again; mark 'greeted' persistent, or let an action before the island add it"),
 }
 
+#: Compiled, but no plan reaches the goal: ``pelea check`` says so when it plans each problem.
+FOUND_BY_PLANNING = {"goal-never-reached"}
+
 #: Wrong for one target only: the numeric target takes them.
 CLASSICAL_ONLY = {
     "classical-untyped-counter": (11, "the classical target writes the values of 'waves' as objects n0, n1, …, and in an untyped model an action could take one of them for any of its parameters; declare <types>, or use --target numeric"),
@@ -114,7 +117,7 @@ def _compile(model: Path, outdir: Path, target: str = "numeric") -> subprocess.C
 
 
 def test_the_corpus_covers_every_bad_model_file():
-    assert sorted(p.stem for p in BAD.glob("*.xml")) == sorted([*EXPECTED, *CLASSICAL_ONLY])
+    assert sorted(p.stem for p in BAD.glob("*.xml")) == sorted([*EXPECTED, *CLASSICAL_ONLY, *FOUND_BY_PLANNING])
     assert len(EXPECTED) + len(CLASSICAL_ONLY) >= 40
     assert sorted(p.stem for p in WARNINGS.glob("*.xml")) == sorted(EXPECTED_WARNINGS)
 
