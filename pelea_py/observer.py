@@ -47,6 +47,7 @@ class Observer(Node):
         # The console counts from here: the report and the timelines count from the same moment.
         self._write({"t": round(time.time(), 6), "topic": "launcher", "started": True})
         self.outcome: dict | None = None
+        self.outcome_line = ""
         self.refused: str = ""  # why the session must stop before its first action
         self.injector = injector or Injector([])
         self.first_plan_seen = False
@@ -105,7 +106,16 @@ class Observer(Node):
             self.trace.flush()
 
     def say(self, text: str) -> None:
-        self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
+        self.echo(self.stamped(text))
+
+    def stamped(self, text: str) -> str:
+        return f"[{time.monotonic() - self.started:7.2f}s] {text}"
+
+    def say_outcome(self) -> None:
+        """The session's outcome, as it came: the last line of its story."""
+        if self.outcome_line:
+            self.echo(self.outcome_line)
+            self.outcome_line = ""
 
     def show(self, topic: str, body: dict) -> None:
         """One of this run's messages on the timeline (and the outcome, from its status)."""
@@ -183,7 +193,9 @@ class Observer(Node):
             self.outcome = status
             label = "GOAL REACHED" if status["outcome"] == "goal-reached" else f"FINISHED: {status['outcome']}"
             why = "" if status["message"] == self.no_plan_said else f"{status['message']}; "  # said just above
-            self.say(f"{label} ({why}{status['replans']} replan(s))")
+            # Said once the messages still on their way are in (see say_outcome): the last result can
+            # come after monitoring's verdict on it, and GOAL REACHED read before the last "ok".
+            self.outcome_line = self.stamped(f"{label} ({why}{status['replans']} replan(s))")
 
     def close(self) -> None:
         self.trace.close()  # flushes what is left

@@ -90,6 +90,7 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
             return EXIT_USAGE
         if observer.outcome is not None:
             _drain(executor, observer)  # messages still on their way (or queued behind a flood) when the outcome came
+            observer.say_outcome()
             code = EXIT_BY_OUTCOME.get(observer.outcome["outcome"], EXIT_FAILED)
             for injection in observer.injector.pending:  # asked for, never tested: not a success
                 echo(f"FAILED: --inject-after {injection.after.text()} never matched a dispatched step; "

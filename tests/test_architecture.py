@@ -33,6 +33,9 @@ def test_nominal_session_performs_every_plan_action_once_in_order(run):
     assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
     output = session.output()
     assert f"by {plan['engine']} in" in output and "GOAL REACHED" in output
+    lines = output.splitlines()
+    last_ok = max(i for i, line in enumerate(lines) if "   ok " in line)
+    assert last_ok < next(i for i, line in enumerate(lines) if "GOAL REACHED" in line)  # the verdict comes last
     # The report and the console count from the same moment: the first action starts at the same second.
     first = tell(session.records()).spans[0]
     report_time = first.start - tell(session.records()).start
