@@ -49,6 +49,7 @@ class Story:
     #: (t, topic, why) of every message the session's processes refused: a stranger's, forged,
     #: replayed or unreadable one. Shown as such, never as part of the session.
     rejected: list[tuple[float, str, str]] = field(default_factory=list)
+    other_runs: int = 0  # messages of other sessions on the same domain, ignored
 
     @property
     def end(self) -> float:
@@ -99,7 +100,10 @@ def tell(records: list[dict[str, Any]], session: str | None = None) -> Story:
                 story.start = t
             continue
         if not is_real(record, session or ""):
-            story.rejected.append((t, topic, _why_rejected(record, session)))
+            if _of_another_run(record, session):
+                story.other_runs += 1
+            else:
+                story.rejected.append((t, topic, _why_rejected(record, session)))
             continue
         if id(record) not in told:
             continue  # a message sent again for a reader that may have missed it: told once
@@ -109,6 +113,14 @@ def tell(records: list[dict[str, Any]], session: str | None = None) -> Story:
         except (KeyError, TypeError, ValueError, AttributeError):
             story.rejected.append((t, topic, "not a message of its topic"))
     return story
+
+
+def _of_another_run(record: dict[str, Any], session: str | None) -> bool:
+    """A message that names another session: a second run on the same ROS domain, sealed with its own
+    secret. This run's processes ignore it (its seal fails here), but it claims nothing of this
+    session: it is counted apart, not told as a forgery. One that names this session and fails is."""
+    message = record.get("message")
+    return isinstance(message, dict) and isinstance(message.get("session"), str) and message.get("session") != session
 
 
 def _why_rejected(record: dict[str, Any], session: str | None) -> str:
@@ -193,6 +205,10 @@ def timeline_svg(story: Story, width: int = 1100) -> str:
     if story.rejected:
         out.append(f'<text x="{left - 8}" y="{height - 30}" text-anchor="end" fill="#c62828">'
                    f'rejected ({len(story.rejected)})</text>')
+    if story.other_runs:
+        out.append(f'<text class="other-runs" x="{left - 8}" y="{height - 16}" text-anchor="end" fill="#6b7687">'
+                   f'other runs ignored ({story.other_runs})<title>messages of other sessions on this ROS domain, '
+                   'which this one ignores</title></text>')
     for t, topic, why in story.rejected[:2000]:  # a flood: the first ones tell it
         out.append(f'<line class="rejected" x1="{x(t):.1f}" y1="{height - 40}" x2="{x(t):.1f}" y2="{height - 31}" '
                    f'stroke="#c62828"><title>rejected on {escape(topic)}: {escape(why)}</title></line>')
@@ -234,6 +250,7 @@ td,th{{padding:2px 10px;border-bottom:1px solid #e6e9ee;text-align:left}}code{{f
 <h2>Replans and why</h2><ul>{replans}</ul>
 <h2>Plans</h2><ul>{plans}</ul>
 <h2>Rejected messages (not the session's: a stranger's, forged, replayed or unreadable)</h2><ul>{rejected}</ul>
+<p>Messages of other runs on the same ROS domain, ignored: {story.other_runs}.</p>
 <h2>Every step</h2>
 <table><tr><th>at</th><th>step</th><th>result</th><th>took</th></tr>{rows}</table>
 </body></html>
