@@ -93,6 +93,8 @@ def test_a_session_run_from_the_page_is_followed_steered_and_recovers(editor, tm
     page.settle()
     assert page.js("return S.live.view.outcome") == "goal-reached"
     assert "goal-reached" in page.css("#run-status").text
+    page.wait_for(lambda d: "ended: goal reached" in page.css("#status").text)  # not "published …" still
+    assert not page.js("return cy.$('.plan-current').length")
     done = page.js("return [...S.live.view.done]")
     assert {"search-patient", "restore-island-2", "finish-exercise"} <= set(done)
     assert page.js("return S.live.view.state") == "exercise-done"

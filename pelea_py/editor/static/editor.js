@@ -296,7 +296,8 @@ function eventElements(event) {
   return out;
 }
 function planClass(name) {
-  if (!S.plan || S.planStep === null) return '';
+  // a session shown on the diagram has its own action in flight: the Plan tab's step is not drawn too
+  if (!S.plan || S.planStep === null || S.live.view) return '';
   return S.plan.steps[S.planStep] && S.plan.steps[S.planStep].action === name ? 'plan-current' : '';
 }
 const STYLE = [
@@ -1100,7 +1101,7 @@ function paintLive() {
   const v = S.live.view;
   if (!v || !cy) return;
   cy.batch(() => {
-    cy.elements().removeClass('live-done live-running live-state live-island live-event');
+    cy.elements().removeClass('live-done live-running live-state live-island live-event plan-current');
     for (const name of v.done) {
       cy.getElementById(`action:${name}`).addClass('live-done');
       cy.$(`node.corrective[id $= "/${name}"]`).addClass('live-done');
@@ -1133,7 +1134,11 @@ function liveChanged() {
   const records = S.live.replay ? S.live.replay.records.slice(0, S.live.replay.at) : S.live.records;
   const ended = S.live.view && S.live.view.outcome;
   S.live.view = sessionView(records);
-  if (S.live.view.outcome && !ended && !S.live.replay) refreshRuns();  // the finished run can be replayed now
+  if (S.live.view.outcome && !ended && !S.live.replay) {
+    refreshRuns();  // the finished run can be replayed now
+    setStatus(`session ${S.live.session} ended: ${S.live.view.outcome.replace('-', ' ')}`,
+              S.live.view.outcome !== 'goal-reached');  // not "started" still, nor the last event published
+  }
   paintLive();
   followLive();
   const sensed = S.live.view.event ? S.live.view.event.split(' ')[0] : null;  // the tabs stay, only marked
