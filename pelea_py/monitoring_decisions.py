@@ -284,7 +284,8 @@ class MonitoringDecisions:
         self.pending_events = []
         self.monitor.interrupt()
         detail = f"; sensed {' '.join(differences)}" if differences else ""
-        return self.replan(f"exogenous event {' '.join(atom_text(e) for e in events)}: (can-continue) removed{detail}")
+        return self.replan(f"exogenous event {' '.join(atom_text(e) for e in events)}: the nominal flow is interrupted "
+                           f"(can-continue removed){detail}")
 
     # -- memory ----------------------------------------------------------------------------
     def memory(self) -> dict[str, Any]:

@@ -120,7 +120,8 @@ def test_the_patient_leaving_interrupts_the_nominal_flow_and_the_new_plan_recove
     rig.world = rig.info.apply_event(rig.world, "patient-left", ["p1"])
     rig.perform(rig.last("/pelea/status"))
     status = rig.last("/pelea/status")
-    assert status.phase == "planning" and status.message.startswith("exogenous event (patient-left p1): (can-continue) removed")
+    assert status.phase == "planning" and status.message.startswith(
+        "exogenous event (patient-left p1): the nominal flow is interrupted (can-continue removed)")
     assert ("can-continue",) not in state_of(rig.last("/pelea/replan_request").state).facts
     recovery = rig.answer(rig.last("/pelea/replan_request"))
     assert recovery[0].payload.plan_id == 2
