@@ -1087,7 +1087,7 @@ function sessionView(records) {
         const restorer = /^restore-island-(\d+)$/.exec(b.step.name);
         if (action && action.node.attrs.to) v.state = action.node.attrs.to;
         else if (restorer && islandList[+restorer[1] - 1]) v.state = islandList[+restorer[1] - 1].node.attrs['restoration-point'];
-      } else v.failed = `${b.step.name}: ${b.status}`;
+      } else v.failed = `${b.step.name} ${b.status.replace('-', ' ')}${b.message ? ` (${b.message})` : ''}`;
     } else if (r.topic === '/robot/events') v.event = [b.name, ...(b.args || [])].join(' ');
     else if (r.topic === '/pelea/status') {
       v.phase = b.phase; v.message = b.message || '';
@@ -1191,7 +1191,7 @@ function renderRun() {
   } else if (S.live.session) {
     const outcome = v && v.outcome ? ` — ${v.outcome}` : '';
     status.textContent = `session ${S.live.session}: ${v ? v.phase || 'starting' : 'starting'}${outcome}` +
-      (v && v.replan ? `\nlast replan: ${v.replan}` : '') + (v && v.failed ? `\nfailed: ${v.failed}` : '');
+      (v && v.replan ? `\nlast replan: ${v.replan}` : '') + (v && v.failed ? `\nlast failure: ${v.failed}` : '');
     status.className = v && v.outcome ? (v.outcome === 'goal-reached' ? 'goal' : 'failed') : 'live';
   }
   const planBox = document.getElementById('run-plan');
