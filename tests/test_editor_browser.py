@@ -550,6 +550,15 @@ def test_delete_removes_the_selected_action_and_undo_brings_it_back(editor):
     page.settle()
     assert page.js("return cy.getElementById('action:greet-patient').length") == 1
     page.wait_for(lambda d: page.css("#message-count").text == "0")
+    # a state takes its actions with it: said in the status, not done silently
+    page.tap("state:greeted")
+    page.css("#delete").click()
+    page.settle()
+    said = page.css("#status").get_attribute("title")
+    assert said.startswith("deleted state greeted and its action(s) greet-patient, go-to-training-area"), said
+    page.driver.find_element(By.TAG_NAME, "body").send_keys(Keys.CONTROL, "z")
+    page.settle()
+    assert page.js("return cy.getElementById('action:go-to-training-area').length") == 1
 
 
 def _readable_bad_models() -> list[str]:

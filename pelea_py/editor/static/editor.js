@@ -125,8 +125,10 @@ function summarize() {
   const errors = S.analysis.messages.filter(m => m.severity === 'error').length;
   const warnings = S.analysis.messages.length - errors;
   const dirty = snapshot() !== S.saved ? ' · unsaved changes' : '';
-  setStatus(errors ? `${errors} error(s), ${warnings} warning(s)${dirty}` : `no errors, ${warnings} warning(s)${dirty}`,
-            errors > 0);
+  const done = S.done ? `${S.done} · ` : '';  // what the last edit did besides, said once
+  S.done = '';
+  setStatus(errors ? `${done}${errors} error(s), ${warnings} warning(s)${dirty}`
+                   : `${done}no errors, ${warnings} warning(s)${dirty}`, errors > 0);
 }
 // A check's message as the page says it: shown on its element, so without the model file's
 // "model.xml:12: " (a new use case has no file yet; a catalogue's file name stays).
@@ -1006,8 +1008,12 @@ function deleteSelected() {
     if (kind === 'state') {
       const workflow = section('workflow');
       if (workflow.attrs.start === node.attrs.id) delete workflow.attrs.start;
-      for (const {node: a, parent} of actions()) if (a.attrs.from === node.attrs.id || a.attrs.to === node.attrs.id) remove(parent, a);
+      const gone = actions().filter(({node: a}) => a.attrs.from === node.attrs.id || a.attrs.to === node.attrs.id);
+      for (const {node: a, parent} of gone) remove(parent, a);
       for (const {node: l, parent} of loops()) if (l.attrs.state === node.attrs.id) remove(parent, l);
+      // an action cannot stay without its state: said, so nothing goes unnoticed (Undo brings all back)
+      S.done = `deleted state ${node.attrs.id}` + (gone.length ? ` and its action(s) ${gone.map(g => g.node.attrs.name).join(', ')}`
+                                                                  : '') + ' (Undo brings them back)';
     }
     if (kind === 'island') {  // its states and actions stay, in the nominal flow
       const workflow = section('workflow');
