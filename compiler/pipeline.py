@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from compiler import catalogue_skeleton, checks
@@ -28,6 +28,8 @@ class CompiledUseCase:
     target: str
     files: dict[str, str]
     warnings: tuple[ModelWarning, ...] = ()
+    #: Each compiled problem's name -> its file (``problem.pddl`` when it is the only one written).
+    problem_file_of: dict[str, str] = field(default_factory=dict)
 
     @property
     def domain(self) -> str:
@@ -61,15 +63,16 @@ def compile_file(path: str | Path, target: str = "numeric", problem: str | None 
         domain = classical_domain(domain, [0, *(i.number for i in model.islands)] if model.has_recovery else [])
         pddl_problems = [classical_problem(p, domain) for p in pddl_problems]
     files = {"domain.pddl": render_domain(domain)}
-    for pddl_problem in pddl_problems:
-        name = "problem.pddl" if len(pddl_problems) == 1 else f"problem-{pddl_problem.name}.pddl"
+    problem_file_of = {}
+    for source, pddl_problem in zip(problems, pddl_problems):
+        name = problem_file_of[source.name] = "problem.pddl" if len(pddl_problems) == 1 else f"problem-{pddl_problem.name}.pddl"
         files[name] = render_problem(pddl_problem)
     sensed = {s.name: s.arity for s in model.predicates.values() if s.kind is FactKind.SENSED}
     robot_actions = _robot_actions(numeric_domain, bookkeeping_actions(model))
     files["high_to_low.yaml"] = catalogue_skeleton.high_to_low(domain.name, robot_actions)
     files["low_to_high.yaml"] = catalogue_skeleton.low_to_high(model.name, sensed)
     files["usecase.yaml"] = _manifest(model, target, domain, robot_actions)
-    return CompiledUseCase(model, target, files, tuple(warnings))
+    return CompiledUseCase(model, target, files, tuple(warnings), problem_file_of)
 
 
 def bookkeeping_actions(model: UseCase) -> list[str]:

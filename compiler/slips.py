@@ -15,6 +15,7 @@ from collections import Counter
 from collections.abc import Iterable, Iterator
 
 from compiler.errors import ModelWarning, SourceRef
+from compiler.formalize import Formalizer
 from compiler.model import Action, CorrectiveAction, Effects, Fact, FactKind, UseCase
 
 
@@ -118,13 +119,15 @@ def _events_changing_internal_facts(model: UseCase) -> list[ModelWarning]:
 
 
 def _actions_changing_nothing(model: UseCase) -> list[ModelWarning]:
-    """An action without effects leaves every fact as it was: a plan never needs it, so the robot is
-    never sent to do it (a for-loop's last action counts a round: the compiler gives it its effect)."""
-    counting = {loop.last for loop in model.for_loops}
+    """An action whose PDDL has no effect leaves every fact as it was: a plan never needs it, so the
+    robot is never sent to do it. Judged on the compiled action, not on what the model writes: the
+    compiler gives effects of its own to a loop's last action (a round counted) and to an action
+    leaving a restoration point or the islands (the flow's flags)."""
+    formalizer = Formalizer(model)
     warnings = []
     for action in model.actions:
         effects = action.effects
-        if action.name in counting or effects.add or effects.delete or effects.numeric:
+        if effects.add or effects.delete or effects.numeric or formalizer.nominal_action(action).effects:
             continue
         into = f" to state '{action.target}'" if action.target else ""
         warnings.append(ModelWarning(

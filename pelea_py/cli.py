@@ -70,13 +70,19 @@ def _check(args: argparse.Namespace) -> int:
         model = model_path(args.model)
         catalogues = find_catalogues(model, read_model(model).name, _path(args.catalogue), {})
         warnings: list[str] = []
+        compiled = []
         for target in targets:
             checked = check_model(model, target, args.problem, catalogues)
             warnings += checked.warnings
-        _check_goals_reachable(checked.compiled)
+            compiled.append(checked.compiled)
     except (ModelError, PreflightError) as error:
         return _fail(str(error))
-    _warn(warnings)
+    _warn(warnings)  # before a goal no plan reaches: a warning may say why
+    try:
+        for each in compiled:
+            _check_goals_reachable(each)
+    except ModelError as error:
+        return _fail(str(error))
     count = len(dict.fromkeys(warnings))
     print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()})")
     return 0
@@ -91,10 +97,9 @@ def _check_goals_reachable(compiled) -> None:
     any robot moves (it compiled, but the session would end in "no plan" after the nodes started)."""
     from pelea_py.replanner import unreachable_goal
 
-    single = len(compiled.problem_files()) == 1
     for problem in compiled.model.problems:
-        name = "problem.pddl" if single else f"problem-{problem.name}.pddl"
-        if name not in compiled.files:
+        name = compiled.problem_file_of.get(problem.name)
+        if name is None:
             continue  # --problem chose another
         why = unreachable_goal(compiled.domain, compiled.files[name], GOAL_PROOF_SECONDS)
         if why is not None:

@@ -192,6 +192,24 @@ def test_a_goal_no_plan_can_reach_is_a_check_error_at_its_problem(tmp_path, monk
                              "state does not have it\n")
 
 
+def test_the_unreachable_goal_is_named_at_its_own_problem_whichever_is_chosen(tmp_path, monkeypatch):
+    """Two problems, the first fine: with --problem, the one chosen is planned and named (with it alone
+    compiled, every problem of the model was mapped to its file, and the first one blamed)."""
+    monkeypatch.chdir(tmp_path)
+    text = (BAD / "goal-never-reached.xml").read_text()
+    fine = ('    <problem name="fine">\n      <objects><object name="robbie" type="robot"/><object name="ann" type="person"/>'
+            '</objects>\n      <init><fact predicate="allowed" args="ann"/><value function="wave-goal" args="ann" value="2"/>'
+            '</init>\n      <goal><fact predicate="done" args="ann"/></goal>\n    </problem>\n')
+    model = tmp_path / "two.xml"
+    model.write_text(text.replace("  <problems>\n", "  <problems>\n" + fine, 1))
+    line = next(i for i, row in enumerate(model.read_text().splitlines(), 1) if '<problem name="one">' in row)
+    for chosen in ([], ["--problem", "one"]):
+        result = _pelea("check", str(model), *chosen)
+        assert result.returncode == 2 and result.stderr.startswith(f"{model}:{line}: problem 'one' can never reach"), \
+            (chosen, result.stderr)
+    assert _pelea("check", str(model), "--problem", "fine").returncode == 0
+
+
 @pytest.mark.parametrize("name", sorted(CLASSICAL_ONLY))
 def test_a_model_wrong_for_the_classical_target_only(name, tmp_path):
     line, message = CLASSICAL_ONLY[name]
@@ -215,6 +233,13 @@ def test_a_slip_the_model_might_mean_is_a_warning(name, tmp_path):
     checked = _pelea("check", str(WARNINGS / f"{name}.xml"))
     assert (checked.returncode, checked.stderr) == (0, expected)  # said once, though both targets see it
     assert "no errors, 1 warning(s)" in checked.stdout
+
+
+def test_an_action_the_compiler_gives_effects_is_not_said_to_change_nothing(tmp_path):
+    """get-ready writes no effect, but leaving the restoration point sets the flow's flags: after a
+    restore the plan needs it. Only an action whose PDDL has no effect is warned of."""
+    checked = _pelea("check", str(Path(__file__).resolve().parent / "models" / "leaves-restoration-point.xml"))
+    assert (checked.returncode, checked.stderr) == (0, ""), checked.stderr
 
 
 def test_shipped_models_check_clean():
