@@ -146,8 +146,7 @@ def _untyped_parameters(model: UseCase) -> list[ModelWarning]:
     owners = [(f"predicate '{s.name}'", s.where, s.params) for s in model.predicates.values()]
     owners += [(f"function '{s.name}'", s.where, s.params) for s in model.functions.values()]
     owners += [(f"event '{e.name}'", e.where, e.params) for e in model.events]
-    kinds = [t.name for t in model.types]
-    example = f" (a {kinds[0]} as well as a {kinds[1]})" if len(kinds) > 1 else ""
-    return [ModelWarning(where, f"parameter '{p.name}' of {owner} has no type, so any object fits there{example}; "
-                                "give it type=\"…\"")
+    kinds = ", ".join(t.name for t in model.types[:3]) + (", …" if len(model.types) > 3 else "")
+    return [ModelWarning(where, f"parameter '{p.name}' of {owner} has no type, so any object fits there, whatever its "
+                                f"type ({kinds}); give it type=\"…\"")
             for owner, where, params in owners for p in params if p.type is None]

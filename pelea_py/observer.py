@@ -45,7 +45,7 @@ class Observer(Node):
         self.echo = echo
         self.started = time.monotonic()
         # The console counts from here: the report and the timelines count from the same moment.
-        self._write({"t": round(time.time(), 6), "topic": "launcher", "started": True})
+        self._write({"t": round(time.time(), 6), "topic": "launcher", "started": True, "session": session})
         self.outcome: dict | None = None
         self.outcome_line = ""
         self.refused: str = ""  # why the session must stop before its first action
@@ -106,15 +106,12 @@ class Observer(Node):
             self.trace.flush()
 
     def say(self, text: str) -> None:
-        self.echo(self.stamped(text))
-
-    def stamped(self, text: str) -> str:
-        return f"[{time.monotonic() - self.started:7.2f}s] {text}"
+        self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
 
     def say_outcome(self) -> None:
         """The session's outcome, as it came: the last line of its story."""
         if self.outcome_line:
-            self.echo(self.outcome_line)
+            self.say(self.outcome_line)
             self.outcome_line = ""
 
     def show(self, topic: str, body: dict) -> None:
@@ -154,6 +151,7 @@ class Observer(Node):
             self.say(f"NO PLAN from {plan['engine']} ({plan['message']})")
             self.no_plan_said = plan["message"]
             return
+        self.no_plan_said = ""  # a plan came after it: a later verdict is not that one
         if not self.first_plan_seen:
             self.first_plan_seen = True
             steps = [(s["name"], s["args"]) for s in plan["steps"]]
@@ -195,7 +193,7 @@ class Observer(Node):
             why = "" if status["message"] == self.no_plan_said else f"{status['message']}; "  # said just above
             # Said once the messages still on their way are in (see say_outcome): the last result can
             # come after monitoring's verdict on it, and GOAL REACHED read before the last "ok".
-            self.outcome_line = self.stamped(f"{label} ({why}{status['replans']} replan(s))")
+            self.outcome_line = f"{label} ({why}{status['replans']} replan(s))"
 
     def close(self) -> None:
         self.trace.close()  # flushes what is left

@@ -102,7 +102,7 @@ EXPECTED_WARNINGS = {
     "typo-variable": (24, "in 'finish', ?pp is used once, so it becomes a parameter the planner may bind to any object; no other action uses it: is it a typo?"),
     "near-variable": (24, "in 'finish', ?ppe is used once, so it becomes a parameter the planner may bind to any object; is it a typo of ?pep?"),
     "event-internal-fact": (32, "event 'person-left' changes internal fact 'greeted', which the robot cannot sense: monitoring never learns of it (the island's restorer undoes internal facts); make it sensed, or leave it to the corrective action"),
-    "untyped-parameter": (11, "parameter 'p' of predicate 'done' has no type, so any object fits there (a robot as well as a person); give it type=\"…\""),
+    "untyped-parameter": (11, "parameter 'p' of predicate 'done' has no type, so any object fits there, whatever its type (robot, person); give it type=\"…\""),
     "action-changes-nothing": (25, "action 'look-again' changes no fact, so no plan needs it and the robot is never sent to do it; give it the effects of going from state 'end' to state 'seen-person', or remove it"),
 }
 

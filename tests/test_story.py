@@ -32,3 +32,13 @@ def test_another_runs_messages_are_counted_apart_and_a_forgery_is_rejected():
     assert len(story.rejected) == 1
     picture = timeline_svg(story)
     assert "other runs ignored (3)" in picture and "rejected (1)" in picture
+
+
+def test_a_run_stopped_before_its_first_status_tells_its_own_messages_as_its_own():
+    """The session is read from the trace's opening record: with no status yet, the run's own
+    dispatches were counted as another run's."""
+    ours = SessionWire("run-a", OURS, "execution")
+    reader = SessionWire("run-a", OURS, "pelea_observer")
+    records = [{"t": 0.0, "topic": "launcher", "started": True, "session": "run-a"}, *_records(ours, reader, 2, 1.0)]
+    story = tell(records)
+    assert (len(story.spans), story.other_runs, story.start) == (2, 0, 0.0)

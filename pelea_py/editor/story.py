@@ -77,8 +77,11 @@ def read_trace(path: Path) -> list[dict[str, Any]]:
 
 
 def session_of(records: list[dict[str, Any]]) -> str | None:
-    """The run's own session: the one its monitoring's status messages carry (a refused one says nothing)."""
+    """The run's own session: the one its trace opens with, else the one its monitoring's status
+    messages carry (a refused one says nothing)."""
     for record in records:
+        if record.get("topic") == "launcher" and record.get("started") and isinstance(record.get("session"), str):
+            return record["session"]
         message = record.get("message")
         if isinstance(message, dict) and record.get("topic") == "/pelea/status" and "rejected" not in record:
             return message.get("session")

@@ -299,7 +299,7 @@ function eventElements(event) {
 }
 function planClass(name) {
   // a session shown on the diagram has its own action in flight: the Plan tab's step is not drawn too
-  if (!S.plan || S.planStep === null || S.live.view) return '';
+  if (!S.plan || S.planStep === null || (S.live.view && !S.live.view.outcome && !S.live.replay)) return '';
   return S.plan.steps[S.planStep] && S.plan.steps[S.planStep].action === name ? 'plan-current' : '';
 }
 const STYLE = [
@@ -455,7 +455,7 @@ function dropped(node) {
     if (target) moveInto(found, target.node);
     else if (current && current.length && current.children().length > 1) {
       const bb = current.children().not(node).boundingBox();
-      const inside = p.x > bb.x1 - 40 && p.x < bb.x2 + 40 && p.y > bb.y1 - 40 && p.y < bb.y2 + 40;
+      const inside = at.x > bb.x1 - 40 && at.x < bb.x2 + 40 && at.y > bb.y1 - 40 && at.y < bb.y2 + 40;  // where put
       if (!inside) moveInto(found, child(S.tree, 'workflow'));
     }
   });
@@ -1093,7 +1093,7 @@ function sessionView(records) {
         const restorer = /^restore-island-(\d+)$/.exec(b.step.name);
         if (action && action.node.attrs.to) v.state = action.node.attrs.to;
         else if (restorer && islandList[+restorer[1] - 1]) v.state = islandList[+restorer[1] - 1].node.attrs['restoration-point'];
-      } else v.failed = `${b.step.name} ${b.status.replace('-', ' ')}${b.message ? ` (${b.message})` : ''}`;
+      } else v.failed = `${b.step.name} ${b.status.replaceAll('-', ' ')}${b.message ? ` (${b.message})` : ''}`;
     } else if (r.topic === '/robot/events') v.event = [b.name, ...(b.args || [])].join(' ');
     else if (r.topic === '/pelea/status') {
       v.phase = b.phase; v.message = b.message || '';
@@ -1107,7 +1107,8 @@ function paintLive() {
   const v = S.live.view;
   if (!v || !cy) return;
   cy.batch(() => {
-    cy.elements().removeClass('live-done live-running live-state live-island live-event plan-current');
+    cy.elements().removeClass('live-done live-running live-state live-island live-event');
+    if (!v.outcome && !S.live.replay) cy.elements().removeClass('plan-current');
     for (const name of v.done) {
       cy.getElementById(`action:${name}`).addClass('live-done');
       cy.$(`node.corrective[id $= "/${name}"]`).addClass('live-done');
@@ -1142,7 +1143,7 @@ function liveChanged() {
   S.live.view = sessionView(records);
   if (S.live.view.outcome && !ended && !S.live.replay) {
     refreshRuns();  // the finished run can be replayed now
-    setStatus(`session ${S.live.session} ended: ${S.live.view.outcome.replace('-', ' ')}`,
+    setStatus(`session ${S.live.session} ended: ${S.live.view.outcome.replaceAll('-', ' ')}`,
               S.live.view.outcome !== 'goal-reached');  // not "started" still, nor the last event published
   }
   paintLive();
