@@ -63,7 +63,8 @@ def _required(slip: _Slip) -> str:
 
 
 def _not_allowed(slip: _Slip) -> str:
-    known = sorted(_attributes().get(slip.tag, set()))
+    parent = slip.element.getparent() if slip.element is not None else None
+    known = sorted(_attributes_at(slip.tag, parent.tag if parent is not None else None))
     listed = f"; its attributes are {', '.join(known)}" if known else "; it has no attributes"
     return f"{slip.where} has {slip.attr}=\"…\", which the format does not have{did_you_mean(slip.attr, known)}{listed}"
 
@@ -101,25 +102,39 @@ def _unexpected(slip: _Slip) -> str:
     if parent is not None and homes and parent.tag not in homes:
         places = ", ".join(f"<{home}>" for home in sorted(homes))
         return f"<{slip.tag}> cannot be inside <{parent.tag}>: it goes directly in {'one of ' * (len(homes) > 1)}{places}"
-    order = _sequence(parent.tag) if parent is not None else []
-    if slip.element is not None and parent is not None and slip.tag in order:
-        before = [e for e in slip.element.itersiblings(preceding=True) if isinstance(e.tag, str)]
-        later = next((e for e in reversed(before) if e.tag in order and order.index(e.tag) > order.index(slip.tag)), None)
-        if later is not None:
-            return (f"<{slip.tag}> must come before <{later.tag}> in <{parent.tag}> (their order: "
-                    f"{', '.join(f'<{e}>' for e in order)})")
-        if any(e.tag == slip.tag for e in before):
-            return f"<{slip.tag}> is written twice in <{parent.tag}>: keep one and put everything it holds in it"
-        after = {e.tag for e in slip.element.itersiblings() if isinstance(e.tag, str)}
-        needed = [e for e in expected if e in order and order.index(e) < order.index(slip.tag)]
-        if needed:
-            listed = f"(their order: {', '.join(f'<{e}>' for e in order)})"
-            if needed[0] in after:
-                return f"<{slip.tag}> must come after <{needed[0]}> in <{parent.tag}> {listed}"
-            return f"{_described(parent)} needs <{needed[0]}> before <{slip.tag}> {listed}"
+    said = _out_of_order(slip, parent, expected) if slip.element is not None and parent is not None else None
+    if said:
+        return said
     if expected:
         return f"{slip.where} is out of place: here the format expects {' or '.join(f'<{e}>' for e in expected)}"
     return f"{slip.where} is out of place (elements of this kind go in a fixed order; see the format)"
+
+
+def _out_of_order(slip: _Slip, parent: etree._Element, expected: list[str]) -> str | None:
+    """Where an element of a fixed order goes: written twice where one is allowed, after one it must
+    precede, or before one it must follow (the schema's first required element not written yet)."""
+    assert slip.element is not None
+    order = _sequence(parent.tag)
+    names = [name for name, _, _ in order]
+    if slip.tag not in names:
+        return None
+    listed = f"(their order: {', '.join(f'<{e}>' for e in names)})"
+    before = [e for e in slip.element.itersiblings(preceding=True) if isinstance(e.tag, str)]
+    repeatable = dict((name, many) for name, _, many in order)
+    if not repeatable[slip.tag] and any(e.tag == slip.tag for e in before):
+        return f"<{slip.tag}> is written twice in {_described(parent)}: keep one and put everything it holds in it"
+    later = next((e for e in reversed(before) if e.tag in names and names.index(e.tag) > names.index(slip.tag)), None)
+    if later is not None:
+        return f"<{slip.tag}> must come before <{later.tag}> in <{parent.tag}> {listed}"
+    written = {e.tag for e in before}
+    required = [name for name, least, _ in order if least > 0 and names.index(name) < names.index(slip.tag)
+                and name not in written and (name in expected or not expected)]
+    if not required:
+        return None
+    after = {e.tag for e in slip.element.itersiblings() if isinstance(e.tag, str)}
+    if required[0] in after:
+        return f"<{slip.tag}> must come after <{required[0]}> in <{parent.tag}> {listed}"
+    return f"{_described(parent)} needs <{required[0]}> before <{slip.tag}> {listed}"
 
 
 def _missing_child(slip: _Slip) -> str:
@@ -172,8 +187,9 @@ def _schema_tree() -> etree._Element:
 
 
 @cache
-def _sequence(tag: str) -> list[str]:
-    """The elements ``tag`` holds in a fixed order (its content's xs:sequence), or [] if none."""
+def _sequence(tag: str) -> list[tuple[str, int, bool]]:
+    """The elements ``tag`` holds in a fixed order (its content's xs:sequence): each with how many it
+    needs at least and whether it may repeat; [] if its content has no fixed order."""
     schema = _schema_tree()
     types = {t.get("name"): t for t in schema.iter(f"{_XS}complexType") if t.get("name")}
     for element in schema.iter(f"{_XS}element"):
@@ -183,39 +199,19 @@ def _sequence(tag: str) -> list[str]:
         content = inline if inline is not None else types.get(element.get("type", ""))
         sequence = content.find(f"{_XS}sequence") if content is not None else None
         if sequence is not None:
-            return [e.get("name") for e in sequence.iterchildren(f"{_XS}element") if e.get("name")]
+            return [(e.get("name"), int(e.get("minOccurs", "1")), e.get("maxOccurs", "1") != "1")
+                    for e in sequence.iterchildren(f"{_XS}element") if e.get("name")]
     return []
 
 
 @lru_cache(maxsize=1)
-def _attributes() -> dict[str, set[str]]:
-    """Each element of the format -> the attributes it may have (over every place it may be)."""
+def _declarations() -> list[tuple[str, frozenset[str], frozenset[str]]]:
+    """Every element declaration of the schema: its name, the elements it may be directly inside,
+    and the attributes it has there (one name can be two elements: a goal's <fact> may be negated,
+    an initial one may not)."""
     schema = _schema_tree()
     types = {t.get("name"): t for t in schema.iter(f"{_XS}complexType") if t.get("name")}
     groups = {g.get("name"): g for g in schema.iter(f"{_XS}attributeGroup") if g.get("name")}
-
-    def declared(complex_type: etree._Element | None) -> set[str]:
-        if complex_type is None:
-            return set()
-        names = {a.get("name") for a in complex_type.iterchildren(f"{_XS}attribute") if a.get("name")}
-        for use in complex_type.iterchildren(f"{_XS}attributeGroup"):
-            group = groups.get(use.get("ref", ""))
-            names |= {a.get("name") for a in group.iterchildren(f"{_XS}attribute")} if group is not None else set()
-        return names
-
-    attributes: dict[str, set[str]] = {}
-    for element in schema.iter(f"{_XS}element"):
-        if element.get("name"):
-            inline = element.find(f"{_XS}complexType")
-            named = types.get(element.get("type", ""))
-            attributes.setdefault(element.get("name"), set()).update(declared(inline if inline is not None else named))
-    return attributes
-
-
-@lru_cache(maxsize=1)
-def _homes() -> dict[str, set[str]]:
-    """Each element of the format -> the elements it may be directly inside, read from the schema."""
-    schema = _schema_tree()
     named_type_users: dict[str, set[str]] = {}
     for element in schema.iter(f"{_XS}element"):
         if element.get("name") and element.get("type"):
@@ -234,8 +230,32 @@ def _homes() -> dict[str, set[str]]:
                 return set().union(*(owners(use) for use in uses if use.get("ref") == ancestor.get("name")))
         return set()
 
+    def attributes(element: etree._Element) -> set[str]:
+        inline = element.find(f"{_XS}complexType")
+        content = inline if inline is not None else types.get(element.get("type", ""))
+        if content is None:
+            return set()
+        names = {a.get("name") for a in content.iterchildren(f"{_XS}attribute") if a.get("name")}
+        for use in content.iterchildren(f"{_XS}attributeGroup"):
+            group = groups.get(use.get("ref", ""))
+            names |= {a.get("name") for a in group.iterchildren(f"{_XS}attribute")} if group is not None else set()
+        return names
+
+    return [(e.get("name"), frozenset(owners(e)), frozenset(attributes(e)))
+            for e in schema.iter(f"{_XS}element") if e.get("name")]
+
+
+@lru_cache(maxsize=1)
+def _homes() -> dict[str, set[str]]:
+    """Each element of the format -> the elements it may be directly inside, read from the schema."""
     homes: dict[str, set[str]] = {}
-    for element in schema.iter(f"{_XS}element"):
-        if element.get("name"):
-            homes.setdefault(element.get("name"), set()).update(owners(element))
+    for name, inside, _ in _declarations():
+        homes.setdefault(name, set()).update(inside)
     return homes
+
+
+def _attributes_at(tag: str, parent: str | None) -> set[str]:
+    """The attributes ``tag`` has inside ``parent`` (anywhere, when the place is not known)."""
+    here = [attrs for name, inside, attrs in _declarations() if name == tag and parent in inside]
+    anywhere = [attrs for name, _, attrs in _declarations() if name == tag]
+    return set().union(*(here or anywhere))
