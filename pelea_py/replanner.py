@@ -176,8 +176,9 @@ def _diagnosis(result: kairos.SolveResult) -> str:
 
     Kairos explains every goal by every action that could add it, nested: 1,500 characters for a
     therapist's first-day slip, mostly the restorer's and corrective actions' branches (they need an
-    event that has not happened). The first branch is the nominal flow's: it alone is followed, and a
-    circle (a need met only by what needs it) is said as one."""
+    event that has not happened). Kairos lists the adders in the domain's order, in which a compiled
+    use case writes its nominal flow first: the first branch alone is followed, and a circle (a need
+    met only by what needs it) is said as one. The other goals are named, not explained."""
     said: list[str] = []
     for diagnostic in result.diagnostics:
         lines = [line for line in diagnostic.message.splitlines() if line.strip()]
