@@ -63,7 +63,7 @@ def _compile(args: argparse.Namespace) -> int:
 def _check(args: argparse.Namespace) -> int:
     """Every check ``pelea run`` makes, for one target or both, without writing or starting anything."""
     from compiler.reader import read_model
-    from pelea_py.preflight import PreflightError, check_model, find_catalogues, model_path
+    from pelea_py.preflight import PreflightError, check_goals_reachable, check_model, find_catalogues, model_path
 
     targets = [args.target] if args.target else list(TARGETS)
     try:
@@ -80,30 +80,12 @@ def _check(args: argparse.Namespace) -> int:
     _warn(warnings)  # before a goal no plan reaches: a warning may say why
     try:
         for each in compiled:
-            _check_goals_reachable(each)
+            check_goals_reachable(each)
     except ModelError as error:
         return _fail(str(error))
     count = len(dict.fromkeys(warnings))
     print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()})")
     return 0
-
-
-#: How long ``pelea check`` lets the planner try to prove a problem's goal unreachable.
-GOAL_PROOF_SECONDS = 5.0
-
-
-def _check_goals_reachable(compiled) -> None:
-    """Each problem planned once: a goal no plan can reach is the check's error, at the problem, before
-    any robot moves (it compiled, but the session would end in "no plan" after the nodes started)."""
-    from pelea_py.replanner import unreachable_goal
-
-    for problem in compiled.model.problems:
-        name = compiled.problem_file_of.get(problem.name)
-        if name is None:
-            continue  # --problem chose another
-        why = unreachable_goal(compiled.domain, compiled.files[name], GOAL_PROOF_SECONDS)
-        if why is not None:
-            raise ModelError(problem.where, f"problem '{problem.name}' can never reach its goal: {why}")
 
 
 def _path(text: str | None) -> Path | None:

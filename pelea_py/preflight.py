@@ -110,6 +110,25 @@ def check_model(model: Path, target: str, problem: str | None, catalogues: Catal
     return CheckedModel(compiled, info, catalogues, warnings, problem)
 
 
+#: How long ``pelea check`` lets the planner try to prove a problem's goal unreachable (nothing is
+#: said when it runs out: only a proof is an error).
+GOAL_PROOF_SECONDS = 5.0
+
+
+def check_goals_reachable(compiled: CompiledUseCase, limit: float = GOAL_PROOF_SECONDS) -> None:
+    """Each compiled problem planned once: a goal no plan can reach is an error at the problem, before
+    any robot moves (it compiled, but the session would end in "no plan" after the nodes started)."""
+    from pelea_py.replanner import unreachable_goal
+
+    for problem in compiled.model.problems:
+        name = compiled.problem_file_of.get(problem.name)
+        if name is None:
+            continue  # --problem chose another
+        why = unreachable_goal(compiled.domain, compiled.files[name], limit)
+        if why is not None:
+            raise ModelError(problem.where, f"problem '{problem.name}' can never reach its goal: {why}")
+
+
 def check_scenario(scenario: str, target: str = "numeric", problem: str | None = None,
                    catalogue_dir: Path | None = None, overrides: dict[str, Path] | None = None) -> CheckedModel:
     """What ``pelea run SCENARIO`` checks: the model, one problem to run, its catalogues."""

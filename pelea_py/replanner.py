@@ -231,12 +231,11 @@ _EXHAUSTED = re.compile(r"every state reachable from the initial one was searche
 
 def _searched_all(words: str) -> str:
     """Kairos' "every state reachable … (N states)" in a model's words: its states are the search's
-    situations, not the boxes a use case draws (a ten-state workflow read "(3 states)")."""
-    match = _EXHAUSTED.fullmatch(words)
-    if match is None:
+    situations, not the boxes a use case draws, and its count is of what is left after its own
+    reductions ("1" where an action applies at the start): said without it."""
+    if _EXHAUSTED.fullmatch(words) is None:
         return words
-    return f"the planner searched every situation reachable from the start ({match.group(1)} in all) and none " \
-           "satisfies the goal"
+    return "the planner searched every situation reachable from the start, and none satisfies the goal"
 
 
 _INIT = re.compile(r"\(\s*:init\b", re.IGNORECASE)

@@ -171,6 +171,26 @@ def test_each_message_names_the_element_it_concerns(tmp_path):
     assert (tmp_path / "model.xml").read_bytes() == (SCENARIOS / "rehabilitation" / "model.xml").read_bytes()
 
 
+def test_a_goal_no_plan_can_reach_is_shown_on_its_problem_as_the_therapist_draws(tmp_path):
+    """As pelea check says it: the goal asks for an exercise done by a patient never identified (the
+    session identifies her first, for good), so the problem is flagged while drawing, not after a
+    session has started every node."""
+    client, _ = _open(tmp_path)
+    edited = copy.deepcopy(client.get("/api/model").json()["tree"])
+    problem = _node(_section(edited, "problems"), ("problem", "name", "session-1"))
+    goal = next(c for c in problem["children"] if c["tag"] == "goal")
+    goal["children"].append({"tag": "fact", "attrs": {"predicate": "identified-patient", "args": "nao p1",
+                                                      "negated": "true"}, "text": None, "children": []})
+    messages = client.post("/api/check", json={"tree": edited}).json()["messages"]
+    (unreachable,) = [m for m in messages if "can never reach its goal" in m["text"]]
+    assert unreachable["severity"] == "error" and unreachable["target"] is None
+    assert "problem 'session-1'" in unreachable["text"]
+    node = edited
+    for index in unreachable["path"]:
+        node = node["children"][index]
+    assert node["tag"] == "problem" and node["attrs"]["name"] == "session-1"
+
+
 def test_pddl_export_and_plan_are_the_compilers_and_the_planners(tmp_path):
     client, _ = _open(tmp_path)
     opened = client.get("/api/model").json()

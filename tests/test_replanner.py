@@ -140,8 +140,7 @@ def test_an_unsolvable_problem_is_a_definite_no_plan():
     outcome = replanner.plan(replanner.task.initial_state())
     assert outcome.steps is None and outcome.status == "unsolvable_proven" and outcome.engine == IN_PROCESS
     # the search's states are not the boxes a use case draws: said as situations, counted plainly
-    assert outcome.why == ("the planner searched every situation reachable from the start (1 in all) and none "
-                           "satisfies the goal")
+    assert outcome.why == "the planner searched every situation reachable from the start, and none satisfies the goal"
 
 
 def test_a_goal_no_action_can_reach_is_named_with_why(tmp_path):

@@ -20,7 +20,7 @@ from compiler.formalize import Formalizer
 from compiler.pipeline import TARGETS
 from compiler.yaml_text import dump
 from pelea_py.editor.document import ModelDocument, element_at
-from pelea_py.preflight import HIGH, LOW, Catalogues, PreflightError, check_model
+from pelea_py.preflight import HIGH, LOW, Catalogues, PreflightError, check_goals_reachable, check_model
 
 _WHERE = re.compile(r"^(?P<file>[^:\n]+):(?P<line>\d+): (?P<warning>warning: )?(?P<text>.*)$", re.S)
 CATALOGUE_FILES = {"high_to_low": HIGH, "low_to_high": LOW}
@@ -59,6 +59,10 @@ def catalogue_texts(catalogues: dict[str, Any]) -> dict[str, str]:
             if key in CATALOGUE_FILES and data}
 
 
+#: Every edit is checked: the planner gets a second to prove a goal unreachable (a few ms is usual).
+GOAL_PROOF_IN_EDITOR = 1.0
+
+
 def analyse(document: ModelDocument, file_name: str, catalogues: dict[str, Any]) -> Analysis:
     """Both targets checked and compiled; each message tied to its element or catalogue line."""
     analysis = Analysis()
@@ -94,14 +98,19 @@ def _check(analysis: Analysis, model: Path, target: str, catalogues: Catalogues,
         text = str(error).removesuffix(f" ({target} target)")  # the page says which target, once for both
         return [_located("error", text, target, root)]
     analysis.pddl[target] = {name: text for name, text in checked.compiled.files.items() if name.endswith(".pddl")}
+    found = [_located("warning", w, target, root) for w in checked.warnings]
     if target == "numeric":
         domain = Formalizer(checked.compiled.model).domain()
         analysis.parameters = {a.name: [[name.lstrip("?"), kind or "object"] for name, kind in a.parameters]
                                for a in domain.actions}
-    return [_located("warning", w, target, root) for w in checked.warnings]
+        try:  # as pelea check does, on the problem's card as the therapist draws (a proof only, in 1 s)
+            check_goals_reachable(checked.compiled, GOAL_PROOF_IN_EDITOR)
+        except ModelError as error:
+            found.insert(0, _located("error", str(error), None, root))
+    return found
 
 
-def _located(severity: str, text: str, target: str, root) -> Message:
+def _located(severity: str, text: str, target: str | None, root) -> Message:
     message = Message(severity, text, target)
     match = _WHERE.match(text)
     if not match:
