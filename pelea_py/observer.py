@@ -52,6 +52,7 @@ class Observer(Node):
         self.injector = injector or Injector([])
         self.first_plan_seen = False
         self.no_plan_said = ""  # why the last request got no plan, as the console said it
+        self.last_dispatch = ""  # the dispatch shown last: a result of another one is said to be
         self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
         self.last_phase_message = ""
         self.replans_shown = 0
@@ -164,6 +165,7 @@ class Observer(Node):
             self.echo(f"{'':12}{number:3}. {self.step_text(step)}")
 
     def show_dispatch(self, dispatch: dict) -> None:
+        self.last_dispatch = dispatch["dispatch_id"]
         self.say(f"-> {self.step_text(dispatch['step'])}")
         for event in self.injector.dispatched(dispatch["step"]["name"], dispatch["step"]["args"]):
             self.publish_event(event)
@@ -174,6 +176,8 @@ class Observer(Node):
     def show_result(self, result: dict) -> None:
         mark = "ok" if result["status"] == "succeeded" else result["status"].upper()
         detail = f" ({result['message']})" if result["status"] != "succeeded" and result.get("message") else ""
+        if self.last_dispatch and result.get("dispatch_id") != self.last_dispatch:  # not of the step shown last
+            detail += f" [the earlier dispatch {result.get('dispatch_id')}]"
         self.say(f"   {mark:9} {self.step_text(result['step'])}{detail}")
 
     def show_event(self, event: dict) -> None:

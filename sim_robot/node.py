@@ -194,6 +194,7 @@ class SimRobot(PeleaNode):
     def on_status(self, status: Status) -> None:
         self.status = status
         self.take_authorized()
+        self.work()  # the command in progress may be one monitoring stopped waiting for: abandoned now
 
     def authorized(self) -> tuple[str, Step] | None:
         """The dispatch monitoring's latest status authorizes, with its step (None: none now)."""
@@ -230,17 +231,29 @@ class SimRobot(PeleaNode):
             if self.busy_until is None:
                 extra = self.delay_once.pop(head.step.name, 0.0)
                 self.busy_until = now + self.duration * len(head.commands) + extra  # bookkeeping: none
-            if now < self.busy_until:
+            if now < self.busy_until and not self.superseded(head):
                 return
             self.queue.popleft()
             self.busy_until = None
             self.complete(head)
 
+    def superseded(self, command: RobotCommand) -> bool:
+        """Whether monitoring stopped waiting for ``command`` while it ran (its time ran out, or the
+        session ended): its step is no longer the one authorized. Finished now, it would be done a
+        second time once the replan sends it again (a coin inserted twice). Not judged before a
+        status has come (a restarted robot has heard none yet)."""
+        if self.status is None:
+            return False
+        authorized = self.authorized()
+        return authorized is None or authorized[0] != command.dispatch_id
+
     def complete(self, command: RobotCommand) -> None:
         step = command.step
         report = ", ".join(f"{c.command}({' '.join(c.args)})" for c in command.commands)
         status, message = "succeeded", report or "bookkeeping: no robot command"
-        if not command.commands:  # the architecture's bookkeeping: nothing physical can fail
+        if self.superseded(command):  # abandoned, as a robot cancels what it was told to stop: no effect
+            status, message = "failed", "abandoned: monitoring stopped waiting for it (its time ran out); not performed"
+        elif not command.commands:  # the architecture's bookkeeping: nothing physical can fail
             status, message = self.perform(command.dispatch_id, step, message)
         elif step.name in self.fail_once:
             self.fail_once.discard(step.name)

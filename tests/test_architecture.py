@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import re
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -145,6 +147,23 @@ def test_an_action_time_out_leads_to_a_replan_and_still_the_goal(run):
     assert timed_out and {r["step"]["name"] for r in timed_out} == {"identify-patient"}
     assert any("timeout" in s["message"] for s in session.bodies("/pelea/status") if s["phase"] == "planning")
     assert session.bodies("/pelea/status")[-1]["outcome"] == "goal-reached"
+
+
+def test_an_action_that_outlives_its_time_is_abandoned_not_done_twice(run):
+    """The coin's insertion takes longer than its time: monitoring replans and sends it again. The
+    robot used to finish the first one as well: three coins in for a plan of two, the purse short."""
+    shop = Path(__file__).resolve().parent / "fixtures" / "shop"
+    session = run("--domain", str(shop / "domain.pddl"), "--problem", str(shop / "problem.pddl"), "--timeout", "120",
+                  "--set", "execution.action_timeout=1.5", "--set", "sim_robot.delay_once=insert-coin=3")
+    assert session.wait() == 0, session.output()
+    results = session.bodies("/pelea/action_result")
+    assert [r["status"] for r in results if r["step"]["name"] == "insert-coin"][0] == "timeout"
+    assert "abandoned: monitoring stopped waiting for it" in session.output()
+    memory = session.trace_path().parent / "memory" / "sim_robot.jsonl"
+    worlds = [json.loads(line)["set"]["world"] for line in memory.read_text().splitlines()
+              if "world" in json.loads(line).get("set", {})]
+    values = {tuple(v["fluent"]): v["value"] for v in worlds[-1]["values"]}
+    assert values == {("coins-inserted",): 2, ("money",): 8}  # the robot's own world: each coin once
 
 
 def test_an_unreachable_goal_ends_with_no_plan_and_leaves_no_process(run):
