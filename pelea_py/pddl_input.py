@@ -250,7 +250,9 @@ def _text(error: Exception) -> str:
         return f"undeclared name '{error.args[0]}'"
     text = " ".join(str(error).split()) or type(error).__name__
     if match := _ALREADY.match(text):
-        return f"'{match.group(1)}' is already declared (in the domain, or earlier in this file)"
+        return (f"'{match.group(1)}' is already declared (in the domain, or earlier in this file): unified-planning, "
+                "which every node reads the task with, keeps one name space for types, predicates, functions, "
+                "actions and objects, where PDDL keeps several; rename one of the two")
     return _WRAPPED.sub(lambda m: m.group(3), text)
 
 

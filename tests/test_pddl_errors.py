@@ -70,7 +70,9 @@ CASES = {
                                        "Undefined name found: x"),
     "domain: a predicate declared twice": (
         _d("(linked ?a - room ?b - room))", "(linked ?a - room ?b - room)\n (at ?x))"), PROBLEM, "domain", 5,
-        "'at' is already declared (earlier in this file)"),
+        "'at' is already declared (earlier in this file): unified-planning, which every node reads the task with, "
+        "keeps one name space for types, predicates, functions, actions and objects, where PDDL keeps several; "
+        "rename one of the two"),
     # the problem
     "problem: a parenthesis never closed": (DOMAIN, _p("(at hall)", "(at hall"), "problem", 5,
                                             "a parenthesis is never closed: the file ends before its ')'"),
@@ -101,7 +103,9 @@ CASES = {
                                              "is written for domain 'kitchen', and "),
     "problem: an object the domain declares as a constant": (
         _d("(:types room)", "(:types room)\n  (:constants hall - room)"), PROBLEM, "problem", 3,
-        "'hall' is already declared (in the domain, or earlier in this file)"),
+        "'hall' is already declared (in the domain, or earlier in this file): unified-planning, which every node "
+        "reads the task with, keeps one name space for types, predicates, functions, actions and objects, where "
+        "PDDL keeps several; rename one of the two"),
     # both, or neither
     "the two files swapped": (
         PROBLEM, DOMAIN, "domain", 1,
