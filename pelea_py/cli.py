@@ -63,6 +63,16 @@ def _compile(args: argparse.Namespace) -> int:
 def _check(args: argparse.Namespace) -> int:
     """Every check ``pelea run`` makes, for one target or both, without writing or starting anything."""
     from compiler.reader import read_model
+
+    if args.domain:
+        if args.model or not args.problem:
+            return _fail("pelea check: --domain takes --problem (a PDDL file) and no model")
+        return _check_pddl_pair(args)
+    if not args.model:
+        return _fail("pelea check: give a model .xml or a shipped scenario's name (or --domain D --problem P)")
+    if args.model.lower().endswith(".pddl"):
+        return _fail(f"{args.model}: a PDDL file, not a use-case model: check a pair with "
+                     "pelea check --domain D.pddl --problem P.pddl")
     from pelea_py.preflight import PreflightError, check_goals_reachable, check_model, find_catalogues, model_path
 
     targets = [args.target] if args.target else list(TARGETS)
@@ -85,6 +95,32 @@ def _check(args: argparse.Namespace) -> int:
         return _fail(str(error))
     count = len(dict.fromkeys(warnings))
     print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()})")
+    return 0
+
+
+def _check_pddl_pair(args: argparse.Namespace) -> int:
+    """``pelea run``'s checks of a PDDL pair, then the problem planned once: a goal no plan reaches is
+    an error at the problem's (:goal line, before any node starts."""
+    from pelea_py.launcher import LaunchError, check_pddl_pair
+    from pelea_py.pddl_input import PddlInputError, domain_mismatch
+    from pelea_py.preflight import GOAL_PROOF_SECONDS, Catalogues, PreflightError, find_catalogues
+    from pelea_py.replanner import unreachable_goal
+
+    domain, problem = Path(args.domain), Path(args.problem)
+    try:
+        catalogues = find_catalogues(domain, "", _path(args.catalogue), {}) if args.catalogue else Catalogues()
+        check_pddl_pair(domain, problem, catalogues)
+    except (LaunchError, PddlInputError, PreflightError, ValueError) as error:
+        return _fail(str(error))
+    mismatch = domain_mismatch(args.domain, args.problem)
+    warnings = [f"{mismatch[0]}: warning: {mismatch[1]}: planned for the domain given, as planners do"] if mismatch else []
+    _warn(warnings)
+    text = problem.read_text(encoding="utf-8", errors="replace")
+    why = unreachable_goal(domain.read_text(encoding="utf-8", errors="replace"), text, GOAL_PROOF_SECONDS)
+    if why is not None:
+        line = next((n for n, row in enumerate(text.splitlines(), 1) if "(:goal" in row.lower()), 1)
+        return _fail(f"{problem}:{line}: no plan can reach the goal: {why}")
+    print(f"{problem}: no errors, {len(warnings)} warning(s) (domain {domain}; {catalogues.describe()})")
     return 0
 
 
@@ -365,11 +401,12 @@ def build_parser() -> argparse.ArgumentParser:
     compile_cmd.set_defaults(handler=_compile)
 
     check = commands.add_parser("check", help="every check pelea run makes, without writing or starting anything")
-    check.add_argument("model", help="the use-case model file (.xml) or a shipped scenario's name")
+    check.add_argument("model", nargs="?", help="the use-case model file (.xml) or a shipped scenario's name")
+    check.add_argument("--domain", metavar="D.pddl", help="check a PDDL pair instead (with --problem P.pddl)")
     check.add_argument("--catalogue", metavar="DIR", help="the folder with high_to_low.yaml / low_to_high.yaml "
                        "(default: the model's folder)")
     check.add_argument("--target", choices=TARGETS, help="check one target only (default: both)")
-    check.add_argument("--problem", help="check only this problem of the model")
+    check.add_argument("--problem", help="check only this problem of the model (with --domain: the PDDL problem file)")
     check.set_defaults(handler=_check)
 
     run = commands.add_parser("run", help="run a scenario (or a PDDL pair) on the simulated robot")

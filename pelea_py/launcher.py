@@ -19,6 +19,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 
@@ -35,6 +36,9 @@ from pelea_py.runs import prune_runs
 from pelea_py.shared_memory import clean_stale
 from pelea_py.usecase import UseCaseInfo
 from sim_robot.script import ACTION_SCRIPTS
+
+if TYPE_CHECKING:
+    from pelea_py.world import Task
 
 #: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
 #: Started in this order: the two that load the task with unified-planning (the longest start) first.
@@ -161,13 +165,10 @@ def scenario_config(checked: CheckedModel, runs_root: Path, settings: dict[str, 
     )
 
 
-def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalogues = Catalogues(),
-                settings: dict[str, dict] | None = None) -> RunConfig:
-    """Any domain/problem pair: loaded and its catalogues checked before any node starts.
-
-    The run folder gets a ``usecase.yaml`` of the pair (every predicate sensed, no
-    events), so every node reads the same kind of use case whatever its source.
-    """
+def check_pddl_pair(domain: Path, problem: Path, catalogues: Catalogues = Catalogues(),
+                    settings: dict[str, dict] | None = None) -> tuple[Task, UseCaseInfo]:
+    """Every check of a PDDL pair before anything starts: both files read, the task loaded as every
+    node will load it, the catalogues and the robot's script checked against it."""
     from pelea_py.pddl_input import load_task  # unified-planning: only for a PDDL pair, to check it
 
     for path, what in ((domain, "PDDL domain"), (problem, "PDDL problem")):
@@ -182,6 +183,17 @@ def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalo
     except CatalogueError as error:
         raise LaunchError(str(error)) from None
     check_robot_script(settings or {}, info)
+    return task, info
+
+
+def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalogues = Catalogues(),
+                settings: dict[str, dict] | None = None) -> RunConfig:
+    """Any domain/problem pair: loaded and its catalogues checked before any node starts.
+
+    The run folder gets a ``usecase.yaml`` of the pair (every predicate sensed, no
+    events), so every node reads the same kind of use case whatever its source.
+    """
+    task, info = check_pddl_pair(domain, problem, catalogues, settings)
     run_dir = new_run_dir(runs_root, Path(problem).stem)
     usecase = run_dir / "usecase.yaml"
     usecase.write_text(info.manifest(), encoding="utf-8")

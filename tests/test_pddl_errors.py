@@ -166,6 +166,35 @@ def test_the_one_line_names_the_file_at_fault(results, name):
     assert not [p for p in (folder / "runs").glob("*") if p.is_dir()], "a run folder was made: something started"
 
 
+@pytest.mark.parametrize("name", ["domain: an undeclared predicate", "problem: an object of the wrong type",
+                                  "the two files swapped", "durative actions"])
+def test_pelea_check_of_a_pair_says_what_pelea_run_says(results, name):
+    """Checked without starting anything, a pair's slip is the same one line as at run time."""
+    folder, ran = results[name]
+    checked = subprocess.run([sys.executable, "-m", "pelea_py.cli", "check", "--domain", str(folder / "domain.pddl"),
+                              "--problem", str(folder / "problem.pddl")], capture_output=True, text=True, timeout=120)
+    assert (checked.returncode, checked.stdout, checked.stderr) == (2, "", ran.stderr)
+
+
+def test_pelea_check_of_a_pair_plans_it_once(tmp_path):
+    """A pair that loads, checked: fine, or its goal out of reach named at its (:goal line."""
+    def check(problem: Path) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "pelea_py.cli", "check", "--domain",
+                               str(IPC / "gripper" / "domain.pddl"), "--problem", str(problem)],
+                              capture_output=True, text=True, timeout=120)
+
+    fine = check(IPC / "gripper" / "prob01.pddl")
+    assert fine.returncode == 0 and fine.stdout.startswith(f"{IPC / 'gripper' / 'prob01.pddl'}: no errors"), fine.stderr
+    unreachable = IPC.parent / "unreachable-gripper.pddl"
+    line = next(n for n, row in enumerate(unreachable.read_text().splitlines(), 1) if "(:goal" in row.lower())
+    out_of_reach = check(unreachable)
+    assert out_of_reach.returncode == 2
+    assert out_of_reach.stderr.startswith(f"{unreachable}:{line}: no plan can reach the goal: "), out_of_reach.stderr
+    given_as_model = subprocess.run([sys.executable, "-m", "pelea_py.cli", "check", str(unreachable)],
+                                    capture_output=True, text=True, timeout=60)
+    assert "a PDDL file, not a use-case model: check a pair with pelea check --domain" in given_as_model.stderr
+
+
 def test_a_missing_problem_file_is_named(tmp_path):
     (tmp_path / "domain.pddl").write_text(DOMAIN)
     done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "--domain", str(tmp_path / "domain.pddl"),
