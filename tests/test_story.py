@@ -42,3 +42,18 @@ def test_a_run_stopped_before_its_first_status_tells_its_own_messages_as_its_own
     records = [{"t": 0.0, "topic": "launcher", "started": True, "session": "run-a"}, *_records(ours, reader, 2, 1.0)]
     story = tell(records)
     assert (len(story.spans), story.other_runs, story.start) == (2, 0, 0.0)
+
+
+def test_a_node_that_died_and_was_restarted_is_in_the_timeline_and_the_report(tmp_path):
+    """The console said NODE monitoring killed by signal 9: restarted (1); the report said nothing."""
+    from pelea_py.editor.story import report_html
+
+    ours = SessionWire("run-a", OURS, "execution")
+    reader = SessionWire("run-a", OURS, "pelea_observer")
+    restart = {"t": 1.5, "topic": "launcher", "restart": {"node": "monitoring", "code": -9, "count": 1, "pid": 4242}}
+    records = [{"t": 0.0, "topic": "launcher", "started": True, "session": "run-a"}, *_records(ours, reader, 2, 1.0),
+               restart]
+    story = tell(records)
+    assert story.restarts == [(1.5, "node monitoring killed by signal 9: restarted (1)")]
+    assert "node monitoring killed by signal 9" in timeline_svg(story)
+    assert "1.50 s: node monitoring killed by signal 9: restarted (1)" in report_html(tmp_path, story)

@@ -50,6 +50,7 @@ class Story:
     #: replayed or unreadable one. Shown as such, never as part of the session.
     rejected: list[tuple[float, str, str]] = field(default_factory=list)
     other_runs: int = 0  # messages of other sessions on the same domain, ignored
+    restarts: list[tuple[float, str]] = field(default_factory=list)  # (t, which node died, how; restarted)
 
     @property
     def end(self) -> float:
@@ -101,6 +102,9 @@ def tell(records: list[dict[str, Any]], session: str | None = None) -> Story:
         if topic in ("launcher", "observer"):
             if record.get("started") and story.start is None:  # the console's time zero
                 story.start = t
+            restart = record.get("restart")
+            if isinstance(restart, dict):  # a node died and the launcher started it again
+                story.restarts.append((t, _restart_text(restart)))
             continue
         if not is_real(record, session or ""):
             if _of_another_run(record, session):
@@ -116,6 +120,14 @@ def tell(records: list[dict[str, Any]], session: str | None = None) -> Story:
         except (KeyError, TypeError, ValueError, AttributeError):
             story.rejected.append((t, topic, "not a message of its topic"))
     return story
+
+
+def _restart_text(restart: dict[str, Any]) -> str:
+    from pelea_py.processes import exit_cause
+
+    code = restart.get("code")
+    cause = exit_cause(code) if isinstance(code, int) else "died"
+    return f"node {restart.get('node', '?')} {cause}: restarted ({restart.get('count', '?')})"
 
 
 def _of_another_run(record: dict[str, Any], session: str | None) -> bool:
@@ -201,6 +213,10 @@ def timeline_svg(story: Story, width: int = 1100) -> str:
         out.append(f'<g class="event"><line x1="{x(t):.1f}" y1="14" x2="{x(t):.1f}" y2="{height - 30}" '
                    f'stroke="#b35c00" stroke-width="2"/><text x="{x(t) + 4:.1f}" y="16" fill="#b35c00">⚡ '
                    f'{escape(text)}</text></g>')
+    for t, text in story.restarts:
+        out.append(f'<g class="restart"><line x1="{x(t):.1f}" y1="40" x2="{x(t):.1f}" y2="{height - 30}" '
+                   f'stroke="#b3261e" stroke-dasharray="2 2"/><text x="{x(t) + 4:.1f}" y="44" fill="#b3261e">'
+                   f'{escape(text.split(":")[0])}<title>{escape(text)}</title></text></g>')
     for t, reason in story.replans:
         out.append(f'<g class="replan"><line x1="{x(t):.1f}" y1="28" x2="{x(t):.1f}" y2="{height - 30}" '
                    f'stroke="#6a3fb5" stroke-dasharray="4 3"/><text x="{x(t) + 4:.1f}" y="32" fill="#6a3fb5">'
@@ -231,6 +247,7 @@ def report_html(run_dir: Path, story: Story) -> str:
                    for s in story.spans)
     events = "".join(f"<li>{t - (story.start or 0):.2f} s: ⚡ {escape(e)}</li>" for t, e in story.events) or "<li>none</li>"
     replans = "".join(f"<li>{t - (story.start or 0):.2f} s: {escape(r)}</li>" for t, r in story.replans) or "<li>none</li>"
+    restarts = "".join(f"<li>{t - (story.start or 0):.2f} s: {escape(r)}</li>" for t, r in story.restarts) or "<li>none</li>"
     plans = "".join(f"<li>plan {pid} ({escape(engine)}): {len(steps)} steps<br><code>"
                     f"{escape(' · '.join(steps))}</code></li>" for _, pid, steps, engine in story.plans)
     refused: dict[tuple[str, str], int] = {}
@@ -251,6 +268,7 @@ td,th{{padding:2px 10px;border-bottom:1px solid #e6e9ee;text-align:left}}code{{f
 {timeline_svg(story)}
 <h2>Exogenous events</h2><ul>{events}</ul>
 <h2>Replans and why</h2><ul>{replans}</ul>
+<h2>Nodes that died and were restarted</h2><ul>{restarts}</ul>
 <h2>Plans</h2><ul>{plans}</ul>
 <h2>Rejected messages (not the session's: a stranger's, forged, replayed or unreadable)</h2><ul>{rejected}</ul>
 <p>Messages of other runs on the same ROS domain, ignored: {story.other_runs}.</p>
