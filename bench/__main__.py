@@ -92,7 +92,12 @@ def report(results: dict) -> str:
               "the seed changes nothing), nor do two search threads help. `eager-lama` finds the 39-step "
               "recovery of the reaction's model first, where the default finds a 40-step plan and then "
               "the 39-step one 0.8 ms later, but it is slower on IPC logistics 10 and 12 (12.8 against "
-              "5 ms) and on blocks: the default stays.", "",
+              "5 ms) and on blocks: the default stays. Where the 10 ms go (Kairos' own statistics, blocks 12): "
+              "8.5 ms of search for 249 states expanded, 0.8 ms grounding, 0.7 ms translation; a search whose "
+              "goal already holds still takes 2.5–3 ms with nothing expanded, and `perf` puts 35–40% of "
+              "Kairos' time in the C library's malloc and free (its tunables gain 0–8%; no other allocator "
+              "is installable here). The one other in-process planner on the package index, `lapkt` 0.2.1, "
+              "grounds through Tarski in Python only: slower per request than Kairos' whole answer.", "",
               "| case | ours p50 / worst (ms) | served by | steps | OneshotPlanner p50 (ms) | engine | steps | "
               "speed-up (p50) |", "|---|---|---|---|---|---|---|---|"]
     for r in results["replan"]:
