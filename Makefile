@@ -35,6 +35,7 @@ browser:
 lint: $(STAMP)
 	$(VENV)/bin/ruff check compiler pelea_py sim_robot bench tests scripts
 	$(VENV)/bin/mypy
+	$(PY) scripts/check_imports.py
 
 test: $(STAMP) browser lint
 	$(PY) -m pytest

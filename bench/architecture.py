@@ -15,10 +15,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from pelea_py.auth import read_secret
-from pelea_py.launcher import Launcher, model_config
-from pelea_py.messages import MessageError, RobotEvent, SessionWire
-from pelea_py.ros import qos_for, reader_qos, ros_environment
+from pelea_py.app.launcher import Launcher, model_config
+from pelea_py.core.codec import MessageError
+from pelea_py.core.payloads import RobotEvent
+from pelea_py.ros.envelope import SessionWire
+from pelea_py.ros.node import qos_for, reader_qos, ros_environment
+from pelea_py.ros.seal import read_secret
 
 ROOT = Path(__file__).resolve().parents[1]
 POSES = 12

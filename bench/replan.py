@@ -18,9 +18,9 @@ from pathlib import Path
 
 from compiler import compile_file
 from compiler.output import write_outputs
-from pelea_py.planning import solve
-from pelea_py.replanner import Replanner
-from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.planners.kairos import Replanner
+from pelea_py.planners.up_engines import solve
 
 ROOT = Path(__file__).resolve().parents[1]
 IPC = ROOT / "tests" / "fixtures" / "ipc"

@@ -22,8 +22,8 @@ import time
 from pathlib import Path
 
 from bench.replan import summary
-from pelea_py.messages import told_once
-from pelea_py.usecase import UseCaseInfo
+from pelea_py.core.trace import told_once
+from pelea_py.core.usecase import UseCaseInfo
 
 ROOT = Path(__file__).resolve().parents[1]
 

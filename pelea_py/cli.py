@@ -37,7 +37,7 @@ def _warn(warnings: list[str]) -> None:
 
 
 def _compile(args: argparse.Namespace) -> int:
-    from pelea_py.preflight import Catalogues, PreflightError, check_model, find_catalogues, model_path
+    from pelea_py.app.preflight import Catalogues, PreflightError, check_model, find_catalogues, model_path
 
     if not args.output.strip():
         return _fail("pelea compile: -o needs a folder name (it is not written into the current folder)")
@@ -73,7 +73,7 @@ def _check(args: argparse.Namespace) -> int:
     if args.model.lower().endswith(".pddl"):
         return _fail(f"{args.model}: a PDDL file, not a use-case model: check a pair with "
                      "pelea check --domain D.pddl --problem P.pddl")
-    from pelea_py.preflight import PreflightError, check_goals_reachable, check_model, find_catalogues, model_path
+    from pelea_py.app.preflight import PreflightError, check_goals_reachable, check_model, find_catalogues, model_path
 
     targets = [args.target] if args.target else list(TARGETS)
     try:
@@ -101,10 +101,10 @@ def _check(args: argparse.Namespace) -> int:
 def _check_pddl_pair(args: argparse.Namespace) -> int:
     """``pelea run``'s checks of a PDDL pair, then the problem planned once: a goal no plan reaches is
     an error at the problem's (:goal line, before any node starts."""
-    from pelea_py.launcher import LaunchError, check_pddl_pair
-    from pelea_py.pddl_input import PddlInputError, domain_mismatch
-    from pelea_py.preflight import GOAL_PROOF_SECONDS, Catalogues, PreflightError, find_catalogues
-    from pelea_py.replanner import unreachable_goal
+    from pelea_py.app.launcher import LaunchError, check_pddl_pair
+    from pelea_py.app.preflight import GOAL_PROOF_SECONDS, Catalogues, PreflightError, find_catalogues
+    from pelea_py.core.pddl_input import PddlInputError, domain_mismatch
+    from pelea_py.planners.kairos import unreachable_goal
 
     domain, problem = Path(args.domain), Path(args.problem)
     try:
@@ -134,7 +134,7 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
     Each key is checked against the nodes' declared parameters and its value given their type.
     A catalogue set this way is returned apart, so that it is checked like any other.
     """
-    from pelea_py.parameters import parse_setting
+    from pelea_py.ros.parameters import parse_setting
 
     settings: dict[str, dict] = {}
     catalogues: dict[str, Path] = {}
@@ -153,12 +153,12 @@ def _settings(pairs: list[str]) -> tuple[dict[str, dict], dict[str, Path]]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from pelea_py.injection import check_injections, parse_injections
-    from pelea_py.launcher import LaunchError, pddl_config, scenario_config
-    from pelea_py.pddl_input import PddlInputError, domain_mismatch
-    from pelea_py.preflight import Catalogues, PreflightError, check_scenario, find_catalogues, object_types
-    from pelea_py.session import run_session
-    from pelea_py.usecase import UseCaseInfo
+    from pelea_py.app.injection import check_injections, parse_injections
+    from pelea_py.app.launcher import LaunchError, pddl_config, scenario_config
+    from pelea_py.app.preflight import Catalogues, PreflightError, check_scenario, find_catalogues, object_types
+    from pelea_py.app.session import run_session
+    from pelea_py.core.pddl_input import PddlInputError, domain_mismatch
+    from pelea_py.core.usecase import UseCaseInfo
 
     if args.domain:
         if args.scenario or not args.problem:
@@ -192,21 +192,21 @@ def _run(args: argparse.Namespace) -> int:
 
 def _current_run(args: argparse.Namespace) -> dict | None:
     """The live run (a stale or corrupt current-run.json is no run)."""
-    from pelea_py.runs import current_run
+    from pelea_py.app.runs import current_run
 
     return current_run(_runs_root(args))
 
 
 def _wire(run: dict, name: str):
     """This CLI process's voice in the run: the run's secret read from its folder (owner-only)."""
-    from pelea_py.auth import SECRET_NAME, read_secret
-    from pelea_py.messages import SessionWire
+    from pelea_py.ros.envelope import SessionWire
+    from pelea_py.ros.seal import SECRET_NAME, read_secret
 
     return SessionWire(str(run["session"]), read_secret(Path(run["run_dir"]) / SECRET_NAME), name)
 
 
 def _ros_context(run: dict):
-    from pelea_py.ros import ros_environment
+    from pelea_py.ros.node import ros_environment
 
     os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log"))
     import rclpy
@@ -216,7 +216,7 @@ def _ros_context(run: dict):
 
 
 def _inject(args: argparse.Namespace) -> int:
-    from pelea_py.usecase import UnknownEventError, UseCaseInfo
+    from pelea_py.core.usecase import UnknownEventError, UseCaseInfo
 
     run = _current_run(args)
     if run is None:
@@ -228,9 +228,9 @@ def _inject(args: argparse.Namespace) -> int:
         return _fail(f"pelea inject: {error}; nothing published")
     from std_msgs.msg import String
 
-    from pelea_py.auth import SecretError
-    from pelea_py.messages import RobotEvent
-    from pelea_py.ros import qos_for
+    from pelea_py.core.payloads import RobotEvent
+    from pelea_py.ros.node import qos_for
+    from pelea_py.ros.seal import SecretError
 
     try:
         wire = _wire(run, "pelea_inject")
@@ -277,9 +277,10 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
         return _fail(f"pelea {args.command}: no running session found (start one with 'pelea run')")
     from std_msgs.msg import String
 
-    from pelea_py.auth import SecretError
-    from pelea_py.messages import TOPICS, MessageError
-    from pelea_py.ros import reader_qos
+    from pelea_py.core.codec import MessageError
+    from pelea_py.core.topics import TOPICS
+    from pelea_py.ros.node import reader_qos
+    from pelea_py.ros.seal import SecretError
 
     if topic not in TOPICS:
         return _fail(f"pelea {args.command}: unknown topic '{topic}' (topics: {', '.join(TOPICS)})")
@@ -330,10 +331,10 @@ def _echo(args: argparse.Namespace) -> int:
 
 def _edit(args: argparse.Namespace) -> int:
     """Serve the editor for one model (a new use case without one) on 127.0.0.1 until Ctrl-C."""
-    from pelea_py.editor.document import EditError
+    from compiler.document import EditError
+    from pelea_py.app.preflight import PreflightError, model_path
     from pelea_py.editor.live import LiveError
     from pelea_py.editor.serve import serve
-    from pelea_py.preflight import PreflightError, model_path
 
     try:
         model = model_path(args.model) if args.model else None
@@ -349,8 +350,8 @@ def _edit(args: argparse.Namespace) -> int:
 
 def _draw(args: argparse.Namespace) -> int:
     """The model's diagram as an SVG or PNG file, without a browser."""
-    from pelea_py.editor.drawing import DrawError, draw_file
-    from pelea_py.preflight import PreflightError, model_path
+    from pelea_py.app.preflight import PreflightError, model_path
+    from pelea_py.report.drawing import DrawError, draw_file
 
     try:
         written = draw_file(model_path(args.model), Path(args.output), args.panel)
@@ -364,8 +365,8 @@ def _draw(args: argparse.Namespace) -> int:
 
 def _report(args: argparse.Namespace) -> int:
     """A finished (or running) session as a self-contained page or a timeline picture."""
-    from pelea_py.editor.story import read_trace, report_html, tell, timeline_svg
-    from pelea_py.memory import write_atomically
+    from pelea_py.core.files import write_atomically
+    from pelea_py.report.story import read_trace, report_html, tell, timeline_svg
 
     run_dir, output = Path(args.run_dir), Path(args.output)
     if output.suffix.lower() not in (".html", ".svg"):

@@ -25,9 +25,9 @@ import random
 import time
 from collections import deque
 
-from pelea_py.catalogue import LowToHigh
-from pelea_py.messages import (
-    MessageError,
+from pelea_py.core.catalogue import LowToHigh
+from pelea_py.core.codec import MessageError, from_dict, to_plain
+from pelea_py.core.payloads import (
     Plan,
     RobotCommand,
     RobotEvent,
@@ -38,14 +38,12 @@ from pelea_py.messages import (
     Step,
     dispatch_id,
     dispatch_parts,
-    from_dict,
     snapshot_of,
     state_of,
-    to_plain,
 )
-from pelea_py.ros import PeleaNode, run_node
-from pelea_py.state import WorldState
-from pelea_py.usecase import UnknownEventError, UseCaseInfo
+from pelea_py.core.state import WorldState
+from pelea_py.core.usecase import UnknownEventError, UseCaseInfo
+from pelea_py.ros.node import PeleaNode, run_node
 from sim_robot.script import delays, names
 
 #: Commands waiting for their authorization at most (only the next one can be real).
@@ -113,7 +111,7 @@ class SimRobot(PeleaNode):
         # only once it has heard them, and waiting for a 0.5 s period cost up to that at every start.
         self.sensor_timer = self.create_timer(min(self.sensor_period, STARTUP_SENSOR_PERIOD), self.publish_sensors)
         self.steady = False
-        from pelea_py.pddl_input import load_task  # unified-planning
+        from pelea_py.core.pddl_input import load_task  # unified-planning
 
         self.task = load_task(self.param("domain"), self.param("problem"))
         for predicate in self.clock:

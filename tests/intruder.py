@@ -28,9 +28,7 @@ import rclpy
 from rclpy.qos import QoSProfile
 from std_msgs.msg import String
 
-from pelea_py.auth import SECRET_NAME, read_secret
-from pelea_py.messages import (
-    TOPICS,
+from pelea_py.core.payloads import (
     ActionDispatch,
     ActionResult,
     Command,
@@ -41,9 +39,11 @@ from pelea_py.messages import (
     StateSnapshot,
     Status,
     Step,
-    encode,
 )
-from pelea_py.ros import qos_for, reader_qos
+from pelea_py.core.topics import TOPICS
+from pelea_py.ros.envelope import encode
+from pelea_py.ros.node import qos_for, reader_qos
+from pelea_py.ros.seal import SECRET_NAME, read_secret
 
 LEAVE = Step("say", ["please leave the room"])
 

@@ -17,7 +17,10 @@ import sys
 import time
 from pathlib import Path
 
-from pelea_py.messages import TOPICS, MessageError, decode, told_once
+from pelea_py.core.codec import MessageError
+from pelea_py.core.topics import TOPICS
+from pelea_py.core.trace import told_once
+from pelea_py.ros.envelope import decode
 
 _domains = itertools.count()
 

@@ -14,7 +14,7 @@ import pytest
 
 from compiler import compile_file
 from compiler.output import write_outputs
-from pelea_py.editor.story import tell
+from pelea_py.report.story import tell
 from tests.conftest import IPC, model_path
 from tests.system import alive, private_domain_id, session_env
 
@@ -71,9 +71,10 @@ def test_patient_left_injected_from_the_cli_is_recovered(run, slow_action, islan
 
 def _every_published_plan_is_valid_from_its_request(session) -> None:
     """Checked by unified-planning's validator, independent of the planner that made the plans."""
-    from pelea_py.messages import StateSnapshot, from_dict, state_of
-    from pelea_py.planning import is_valid, plan_from_steps
-    from pelea_py.world import Task
+    from pelea_py.core.codec import from_dict
+    from pelea_py.core.payloads import StateSnapshot, state_of
+    from pelea_py.core.task import Task
+    from pelea_py.planners.up_engines import is_valid, plan_from_steps
 
     compiled = session.trace_path().parent / "compiled"
     task = Task.from_files(compiled / "domain.pddl", compiled / "problem.pddl")
@@ -234,8 +235,8 @@ def test_inject_without_a_running_session_says_so(tmp_path):
 _UNCHECKED_LAUNCH = """
 import sys
 from pathlib import Path
-from pelea_py.launcher import pddl_config
-from pelea_py.session import run_session
+from pelea_py.app.launcher import pddl_config
+from pelea_py.app.session import run_session
 domain, problem, catalogue, runs = map(Path, sys.argv[1:])
 config = pddl_config(domain, problem, runs)
 config.high_to_low = catalogue  # a launcher of one's own, past the checks pelea run makes,

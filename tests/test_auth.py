@@ -7,7 +7,7 @@ import stat
 
 import pytest
 
-from pelea_py.auth import SecretError, make_secret, read_secret
+from pelea_py.ros.seal import SecretError, make_secret, read_secret
 
 
 def test_a_run_secret_is_owner_only_and_read_back(tmp_path):
@@ -46,7 +46,7 @@ def test_an_existing_secret_is_never_overwritten(tmp_path):
 
 
 def test_a_restored_guard_takes_the_latest_message_once_more_and_nothing_older():
-    from pelea_py.auth import AuthError, ReplayGuard
+    from pelea_py.ros.seal import AuthError, ReplayGuard
 
     before = ReplayGuard()
     for seq in (1, 2, 3):

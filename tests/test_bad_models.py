@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from compiler.errors import ModelError
-from pelea_py.editor.drawing import draw_file
+from pelea_py.report.drawing import draw_file
 
 BAD = Path(__file__).resolve().parent / "bad_models"
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from pelea_py.catalogue import CatalogueError, HighToLow, LowToHigh
-from pelea_py.messages import Command, Reading, Step
+from pelea_py.core.catalogue import CatalogueError, HighToLow, LowToHigh
+from pelea_py.core.payloads import Command, Reading, Step
 from tests.conftest import ROOT
 
 CATALOGUES = ROOT / "catalogues" / "rehabilitation"

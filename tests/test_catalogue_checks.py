@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from pelea_py.catalogue import HighToLow
-from pelea_py.messages import Command, Step
-from pelea_py.usecase import UseCaseInfo
+from pelea_py.core.catalogue import HighToLow
+from pelea_py.core.payloads import Command, Step
+from pelea_py.core.usecase import UseCaseInfo
 from tests.conftest import ROOT
 
 BAD = Path(__file__).resolve().parent / "bad_catalogues"

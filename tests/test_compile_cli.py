@@ -91,8 +91,8 @@ def test_an_unknown_problem_name_is_an_error(tmp_path, capsys):
 
 
 def test_mini_model_solves_in_both_targets(tmp_path):
-    from pelea_py.planning import solve
-    from pelea_py.world import Task
+    from pelea_py.core.task import Task
+    from pelea_py.planners.up_engines import solve
 
     for target in ("numeric", "classical"):
         out = tmp_path / target

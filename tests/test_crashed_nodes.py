@@ -15,10 +15,11 @@ import signal
 import pytest
 import yaml
 
-from pelea_py.launcher import NODES
-from pelea_py.memory import read_memory
-from pelea_py.messages import StateSnapshot, Step, from_dict, state_of
-from pelea_py.pddl_input import load_task
+from pelea_py.app.launcher import NODES
+from pelea_py.core.codec import from_dict
+from pelea_py.core.payloads import StateSnapshot, Step, state_of
+from pelea_py.core.pddl_input import load_task
+from pelea_py.ros.memory import read_memory
 from sim_robot.node import performed_in
 from tests.system import Session, alive
 

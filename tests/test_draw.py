@@ -10,7 +10,7 @@ import pytest
 from lxml import etree
 
 from compiler.reader import read_model
-from pelea_py.preflight import SCENARIOS
+from pelea_py.app.preflight import SCENARIOS
 
 SHIPPED = sorted(p.parent.name for p in SCENARIOS.glob("*/model.xml"))
 SVG = "{http://www.w3.org/2000/svg}"

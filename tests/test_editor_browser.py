@@ -25,7 +25,7 @@ from selenium.webdriver.support.ui import Select, WebDriverWait
 
 from compiler import compile_file
 from compiler.reader import read_model
-from pelea_py.preflight import CATALOGUES, SCENARIOS
+from pelea_py.app.preflight import CATALOGUES, SCENARIOS
 
 ROOT = Path(__file__).resolve().parents[1]
 SHOTS = ROOT / "test-output" / "editor"
@@ -418,8 +418,8 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
     done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "compile", str(model), "-o", str(tmp_path / "out")],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
-    from pelea_py.pddl_input import load_task
-    from pelea_py.planning import solve
+    from pelea_py.core.pddl_input import load_task
+    from pelea_py.planners.up_engines import solve
 
     outcome = solve(load_task(tmp_path / "out" / "domain.pddl", tmp_path / "out" / "problem.pddl").problem)
     assert outcome.solved and [a for a, _ in outcome.steps] == ["see-child", "greet-child"]

@@ -20,8 +20,8 @@ import pytest
 from selenium.webdriver.common.by import By
 
 from compiler.reader import read_model
-from pelea_py.editor.story import read_trace
-from pelea_py.preflight import SCENARIOS
+from pelea_py.app.preflight import SCENARIOS
+from pelea_py.report.story import read_trace
 from tests.test_editor_browser import WAIT, browser, editor  # noqa: F401  (fixtures)
 
 REHAB = read_model(SCENARIOS / "rehabilitation" / "model.xml")

@@ -17,8 +17,8 @@ import pytest
 from starlette.testclient import TestClient
 
 from compiler import compile_file
+from pelea_py.app.preflight import CATALOGUES, SCENARIOS
 from pelea_py.editor.server import MAX_BODY, EditorState, create_app
-from pelea_py.preflight import CATALOGUES, SCENARIOS
 
 SHIPPED = sorted(p.parent.name for p in SCENARIOS.glob("*/model.xml"))
 
@@ -53,7 +53,7 @@ def test_every_request_needs_the_token(tmp_path):
     client = TestClient(create_app(state), base_url="http://127.0.0.1")
     assert client.get("/").status_code == 403
     assert client.get("/api/model").status_code == 403
-    assert client.get("/static/editor.js").status_code == 403
+    assert client.get("/static/editor/main.js").status_code == 403
     assert client.get("/?token=wrong").status_code == 403
     assert client.post("/api/save", json={"tree": {}}).status_code == 403
     answer = client.get(f"/?token={state.token}", follow_redirects=False)
@@ -69,7 +69,7 @@ def test_the_pages_script_and_style_are_asked_for_again_at_each_load(tmp_path):
     state = EditorState.open(_copy_model(tmp_path))
     client = TestClient(create_app(state), base_url="http://127.0.0.1")
     client.get(f"/?token={state.token}")
-    for path in ("/static/editor.js", "/static/editor.css", "/static/vendor/cytoscape.min.js"):
+    for path in ("/static/editor/main.js", "/static/editor.css", "/static/vendor/cytoscape.min.js"):
         answer = client.get(path)
         assert answer.status_code == 200 and answer.headers["cache-control"] == "no-cache", path
         again = client.get(path, headers={"if-none-match": answer.headers["etag"]})

@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from pelea_py.processes import GUARD_EXIT, LAUNCHER_PID_VARIABLE, ExitGuard, launcher_pid
+from pelea_py.ros.processes import GUARD_EXIT, LAUNCHER_PID_VARIABLE, ExitGuard, launcher_pid
 from tests.system import alive
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parent.parent
 #: A node whose stop hangs: asked to stop, it never does (it sleeps in its main thread forever).
 HUNG_NODE = """
 import os, sys, time
-from pelea_py.processes import ExitGuard, launcher_pid
+from pelea_py.ros.processes import ExitGuard, launcher_pid
 ExitGuard(launcher_pid(), stopping=lambda: False, request_stop=lambda: None, grace=0.5, period=0.05).start()
 print(os.getpid(), flush=True)
 while True:

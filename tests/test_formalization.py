@@ -10,9 +10,9 @@ import pytest
 
 from compiler import compile_file
 from compiler.output import write_outputs
-from pelea_py.planning import solve
-from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
-from pelea_py.world import Task
+from pelea_py.core.task import Task
+from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.planners.up_engines import solve
 
 MODELS = Path(__file__).resolve().parent / "models"
 

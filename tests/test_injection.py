@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from pelea_py.injection import Injector, StepPattern, parse_injections
+from pelea_py.app.injection import Injector, StepPattern, parse_injections
 
 
 def test_a_target_is_a_name_maybe_arguments_maybe_an_occurrence():

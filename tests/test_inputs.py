@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from compiler.output import _umask, write_outputs
-from pelea_py.launcher import new_run_dir
+from pelea_py.app.launcher import new_run_dir
 
 
 def _pelea(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import pytest
 
-from pelea_py.pddl_input import load_task
-from pelea_py.planning import is_valid, plan_from_steps, solve
-from pelea_py.world import Task
+from pelea_py.core.pddl_input import load_task
+from pelea_py.core.task import Task
+from pelea_py.planners.up_engines import is_valid, plan_from_steps, solve
 from tests.conftest import IPC
 
 LOGISTICS = [f"probLOGISTICS-{n}-{k}.pddl" for n in (4, 5, 6) for k in (0, 1, 2)]

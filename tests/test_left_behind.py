@@ -15,7 +15,7 @@ import time
 
 import pytest
 
-from pelea_py.shared_memory import MIN_AGE, SHM, clean_stale, stale_files
+from pelea_py.ros.shared_memory import MIN_AGE, SHM, clean_stale, stale_files
 from tests.system import Session, alive
 
 

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from pelea_py import memory
-from pelea_py.memory import MemoryInUse, NodeMemory, UnreadableMemory, read_memory
+from pelea_py.ros import memory
+from pelea_py.ros.memory import MemoryInUse, NodeMemory, UnreadableMemory, read_memory
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -95,7 +95,7 @@ def test_a_write_that_fails_midway_is_mended_by_the_next_keep(tmp_path, monkeypa
 
 KEEPER = """
 import sys
-from pelea_py.memory import NodeMemory
+from pelea_py.ros.memory import NodeMemory
 memory = NodeMemory(sys.argv[1], "robot")
 step = 0
 while True:

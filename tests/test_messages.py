@@ -7,15 +7,13 @@ from dataclasses import asdict
 
 import pytest
 
-from pelea_py.messages import (
-    MAX_BYTES,
-    TOPICS,
+from pelea_py.core.codec import MAX_BYTES, MessageError, to_plain
+from pelea_py.core.payloads import (
     ActionDispatch,
     ActionResult,
     Command,
     ExpectedState,
     FluentValue,
-    MessageError,
     Plan,
     Reading,
     ReplanRequest,
@@ -23,19 +21,17 @@ from pelea_py.messages import (
     RobotEvent,
     RobotFeedback,
     SensorReadings,
-    SessionWire,
     StateSnapshot,
     Status,
     Step,
-    decode,
     dispatch_id,
     dispatch_parts,
-    encode,
     snapshot_of,
     state_of,
-    to_plain,
 )
-from pelea_py.state import WorldState
+from pelea_py.core.state import WorldState
+from pelea_py.core.topics import TOPICS
+from pelea_py.ros.envelope import SessionWire, decode, encode
 
 PLAN = Plan(3, 3, "solved", [Step("greet-patient", ["nao", "p1"])], "enhsp-opt", 0.25, "initial plan")
 SECRET = bytes(range(32))

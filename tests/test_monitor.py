@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from pelea_py.monitor import Monitor, describe_differences
-from pelea_py.planning import solve
-from pelea_py.usecase import UseCaseInfo
-from pelea_py.world import Task
+from pelea_py.core.belief import Monitor, describe_differences
+from pelea_py.core.task import Task
+from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.planners.up_engines import solve
 
 
 @pytest.fixture()

@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import pytest
 
-from pelea_py.messages import ActionResult, Plan, ReplanRequest, StateSnapshot, Status, Step, snapshot_of, state_of
-from pelea_py.monitor import Monitor
-from pelea_py.monitoring_decisions import Limits, MonitoringDecisions, Outgoing, Phase
-from pelea_py.replanner import Replanner
-from pelea_py.usecase import UseCaseInfo
-from pelea_py.world import Task
+from pelea_py.core.belief import Monitor
+from pelea_py.core.monitoring import Limits, MonitoringDecisions, Outgoing, Phase
+from pelea_py.core.payloads import ActionResult, Plan, ReplanRequest, StateSnapshot, Status, Step, snapshot_of, state_of
+from pelea_py.core.task import Task
+from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.planners.kairos import Replanner
 
 
 class Rig:

@@ -8,13 +8,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-from pelea_py.ros import ros_environment
+from pelea_py.ros.node import ros_environment
 
 ROOT = Path(__file__).resolve().parent.parent
 
 NODE = """
 import rclpy
-from pelea_py.node_log import NodeLog
+from pelea_py.ros.node_log import NodeLog
 rclpy.init()
 node = rclpy.create_node("sim_robot", enable_rosout=False)
 log = NodeLog(node.get_logger().name)

@@ -19,9 +19,9 @@ import pytest
 
 from compiler import compile_file
 from compiler.output import write_outputs
-from pelea_py.pddl_input import PddlInputError, domain_mismatch, load_task
-from pelea_py.planning import describe_error, solve
-from pelea_py.replanner import Replanner
+from pelea_py.core.pddl_input import PddlInputError, domain_mismatch, load_task
+from pelea_py.planners.kairos import Replanner
+from pelea_py.planners.up_engines import describe_error, solve
 from tests.conftest import IPC, SCENARIO_NAMES, model_path
 from tests.system import private_domain_id, session_env
 
@@ -273,7 +273,7 @@ def test_a_pair_read_in_process_says_the_same(tmp_path):
 @pytest.fixture()
 def durative(tmp_path):
     """The durative pair as unified-planning reads it, past pelea's own refusal."""
-    from pelea_py.world import Task
+    from pelea_py.core.task import Task
 
     (tmp_path / "domain.pddl").write_text(DURATIVE)
     (tmp_path / "problem.pddl").write_text(PROBLEM)

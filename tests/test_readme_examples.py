@@ -36,7 +36,7 @@ from pathlib import Path
 import pytest
 
 from pelea_py.cli import _settings
-from pelea_py.parameters import SettingError
+from pelea_py.ros.parameters import SettingError
 from tests.system import alive, private_domain_id
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, solve
-from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
-from pelea_py.world import Task
+from pelea_py.core.task import Task
+from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.planners.up_engines import CLASSICAL_ENGINE, NUMERIC_ENGINE, solve
 
 POSE_NUMBER = 3  # the value the shipped problem gives (pose-number e1)
 ISLAND_1 = ["greet-patient", "go-to-training-area", "start-training"]

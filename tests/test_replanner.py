@@ -11,9 +11,9 @@ import random
 
 import pytest
 
-from pelea_py.planning import CLASSICAL_ENGINE, NUMERIC_ENGINE, is_valid, plan_from_steps, solve
-from pelea_py.replanner import IN_PROCESS, Replanner
-from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.planners.kairos import IN_PROCESS, Replanner
+from pelea_py.planners.up_engines import CLASSICAL_ENGINE, NUMERIC_ENGINE, is_valid, plan_from_steps, solve
 from tests.conftest import IPC
 
 

@@ -11,9 +11,10 @@ import pytest
 import rclpy
 from std_msgs.msg import String
 
-from pelea_py.auth import make_secret, read_secret
-from pelea_py.messages import SessionWire, Status
-from pelea_py.ros import PeleaNode, ros_environment
+from pelea_py.core.payloads import Status
+from pelea_py.ros.envelope import SessionWire
+from pelea_py.ros.node import PeleaNode, ros_environment
+from pelea_py.ros.seal import make_secret, read_secret
 
 SESSION = "20261213-restart-test"
 

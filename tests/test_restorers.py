@@ -17,9 +17,9 @@ from pddl.logic.effects import Forall as PddlForall
 
 from compiler.model import FactKind
 from compiler.reader import read_model
-from pelea_py.planning import is_valid, plan_from_steps, solve
-from pelea_py.usecase import UseCaseInfo, interrupt_nominal_flow
-from pelea_py.world import Task
+from pelea_py.core.task import Task
+from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
+from pelea_py.planners.up_engines import is_valid, plan_from_steps, solve
 from tests.conftest import SCENARIO_NAMES, model_path
 
 WITH_ISLANDS = [n for n in SCENARIO_NAMES if read_model(model_path(n)).islands]

@@ -7,7 +7,7 @@ import os
 import subprocess
 import sys
 
-from pelea_py.runs import current_run, prune_runs
+from pelea_py.app.runs import current_run, prune_runs
 
 
 def _run_folder(root, stamp: str):

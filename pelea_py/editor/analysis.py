@@ -16,11 +16,11 @@ from pathlib import Path
 from typing import Any
 
 from compiler import ModelError
+from compiler.document import ModelDocument, element_at
 from compiler.formalize import Formalizer
 from compiler.pipeline import TARGETS
 from compiler.yaml_text import dump
-from pelea_py.editor.document import ModelDocument, element_at
-from pelea_py.preflight import HIGH, LOW, Catalogues, PreflightError, check_goals_reachable, check_model
+from pelea_py.app.preflight import HIGH, LOW, Catalogues, PreflightError, check_goals_reachable, check_model
 
 _WHERE = re.compile(r"^(?P<file>[^:\n]+):(?P<line>\d+): (?P<warning>warning: )?(?P<text>.*)$", re.S)
 CATALOGUE_FILES = {"high_to_low": HIGH, "low_to_high": LOW}

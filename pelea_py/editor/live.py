@@ -23,9 +23,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from pelea_py.editor.story import read_trace
-from pelea_py.messages import trace_record
-from pelea_py.runs import current_run
+from pelea_py.app.runs import current_run
+from pelea_py.core.trace import trace_record
+from pelea_py.report.story import read_trace
 
 Listener = Callable[[dict[str, Any]], None]
 
@@ -44,9 +44,9 @@ class SessionLink:
     """The editor's node in one session: every record of its topics, and the event publisher."""
 
     def __init__(self, run: dict[str, Any]) -> None:
-        from pelea_py.auth import SECRET_NAME, SecretError, read_secret
-        from pelea_py.messages import SessionWire
-        from pelea_py.ros import ros_environment
+        from pelea_py.ros.envelope import SessionWire
+        from pelea_py.ros.node import ros_environment
+        from pelea_py.ros.seal import SECRET_NAME, SecretError, read_secret
 
         self.run = run
         self.session = str(run["session"])
@@ -67,8 +67,8 @@ class SessionLink:
         from rclpy.executors import SingleThreadedExecutor
         from std_msgs.msg import String
 
-        from pelea_py.messages import TOPICS
-        from pelea_py.ros import qos_for, reader_qos
+        from pelea_py.core.topics import TOPICS
+        from pelea_py.ros.node import qos_for, reader_qos
 
         self._string = String
         from rclpy.signals import SignalHandlerOptions
@@ -124,8 +124,8 @@ class SessionLink:
 
     def inject(self, event: str, args: list[str]) -> str:
         """Publish an exogenous event as ``pelea inject`` does, after its checks."""
-        from pelea_py.messages import RobotEvent
-        from pelea_py.usecase import UnknownEventError, UseCaseInfo
+        from pelea_py.core.payloads import RobotEvent
+        from pelea_py.core.usecase import UnknownEventError, UseCaseInfo
 
         info = UseCaseInfo.load(self.run["usecase"]) if self.run.get("usecase") else UseCaseInfo.plain("pddl")
         try:

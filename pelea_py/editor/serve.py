@@ -9,9 +9,9 @@ from pathlib import Path
 
 import uvicorn
 
+from pelea_py.app.runs import current_run
 from pelea_py.editor.live import LiveError, RunControl
 from pelea_py.editor.server import EditorState, create_app
-from pelea_py.runs import current_run
 
 
 def serve(model: Path | None, port: int, open_browser: bool, attach: bool = False, runs_root: Path | None = None) -> int:

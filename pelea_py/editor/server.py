@@ -13,6 +13,7 @@ from __future__ import annotations
 import asyncio
 import hmac
 import json
+import mimetypes
 import os
 import re
 import secrets
@@ -33,20 +34,23 @@ from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
+from compiler.document import EditError, ModelDocument
 from compiler.output import write_outputs
+from pelea_py.app.preflight import find_catalogues
+from pelea_py.app.runs import current_run
+from pelea_py.core.files import write_atomically
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
-from pelea_py.editor.document import EditError, ModelDocument
 from pelea_py.editor.live import LiveError, RunControl
-from pelea_py.editor.story import read_trace, tell, timeline_svg
-from pelea_py.memory import write_atomically
-from pelea_py.preflight import find_catalogues
-from pelea_py.runs import current_run
+from pelea_py.report.story import read_trace, tell, timeline_svg
 
 COOKIE = "pelea-editor-token"
 MAX_BODY = 2 * 1024 * 1024  # a model of 10 000 states is ~1.5 MB as a page tree
 MAX_MODEL = 16 * 1024 * 1024
 _FILE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,100}\.xml$")
 STATIC = Path(str(resources.files("pelea_py.editor").joinpath("static")))
+# The page's scripts are ES modules, which a browser runs only if they come as JavaScript: said here, not
+# left to the system's table of types (a mime.types file, or the Windows registry, can say text/plain).
+mimetypes.add_type("text/javascript", ".js")
 
 
 class _Revalidated(StaticFiles):
@@ -461,7 +465,7 @@ def _compiled_files(document: ModelDocument, file_name: str, target: str) -> dic
 
 def _solve(domain: str, problem: str) -> dict[str, Any]:
     """The plan for the problem's initial state, by decision support's own planner."""
-    from pelea_py.replanner import Replanner
+    from pelea_py.planners.kairos import Replanner
 
     with tempfile.TemporaryDirectory(prefix="pelea-editor-") as folder:
         paths = Path(folder) / "domain.pddl", Path(folder) / "problem.pddl"

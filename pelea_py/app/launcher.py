@@ -1,0 +1,332 @@
+"""Starting the six nodes as separate processes, and stopping every one of them.
+
+There is no ``ros2 launch`` on PyPI, so this is ours: it prepares a run folder
+(compiled PDDL, parameters file, logs, the nodes' memory), starts each node with
+the localhost-only environment, restarts a node that dies mid-session (it comes
+back from its memory and the latched topics), and on exit stops every child it
+started — SIGTERM, a short wait, then SIGKILL — so no process is ever left behind.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import yaml
+
+from compiler.errors import did_you_mean
+from compiler.inputs import InputError, read_regular
+from compiler.output import write_outputs
+from pelea_py.app.preflight import Catalogues, CheckedModel, check_scenario, object_types
+from pelea_py.app.runs import prune_runs
+from pelea_py.core.catalogue import CatalogueError, check_catalogues
+from pelea_py.core.files import write_atomically
+from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.ros.node import ros_environment
+from pelea_py.ros.processes import LAUNCHER_PID_VARIABLE, become_subreaper, children_of, stop_children
+from pelea_py.ros.seal import SECRET_NAME, make_secret
+from pelea_py.ros.shared_memory import clean_stale
+from sim_robot.script import ACTION_SCRIPTS
+
+if TYPE_CHECKING:
+    from pelea_py.core.task import Task
+
+#: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
+#: Started in this order: the two that load the task with unified-planning (the longest start) first.
+NODES = {
+    "monitoring": "pelea_py.ros.nodes.monitoring",
+    "sim_robot": "sim_robot.node",
+    "decision_support": "pelea_py.ros.nodes.decision_support",
+    "execution": "pelea_py.ros.nodes.execution",
+    "high_to_low": "pelea_py.ros.nodes.high_to_low",
+    "low_to_high": "pelea_py.ros.nodes.low_to_high",
+}
+
+
+class LaunchError(Exception):
+    """A run that cannot start: unknown scenario, bad PDDL, a node that dies at once."""
+
+
+@dataclass
+class RunConfig:
+    """Everything the nodes need, gathered in the run folder."""
+
+    name: str
+    run_dir: Path
+    domain: Path
+    problem: Path
+    usecase: Path | None = None
+    high_to_low: Path | None = None
+    low_to_high: Path | None = None
+    settings: dict[str, dict] = field(default_factory=dict)
+    objects: dict[str, list[str]] = field(default_factory=dict)  # each object's types, for pelea inject
+    model: Path | None = None  # the use-case model it was compiled from, for pelea edit --attach
+
+    @property
+    def memory_dir(self) -> Path:
+        """Where the stateful nodes keep what a restart must find (see :mod:`pelea_py.memory`)."""
+        return self.run_dir / "memory"
+
+    @property
+    def secret_file(self) -> Path:
+        """The run's secret (owner-only): every process of the run seals and checks messages with it."""
+        return self.run_dir / SECRET_NAME
+
+    @property
+    def session(self) -> str:
+        """The run's session id: every node takes only messages that carry it."""
+        return self.run_dir.name
+
+    def parameters(self) -> dict:
+        common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.session,
+                  "secret_file": str(self.secret_file), "memory_dir": str(self.memory_dir)}
+        if self.usecase:
+            common["usecase"] = str(self.usecase)
+        per_node = {name: dict(values) for name, values in self.settings.items()}
+        if self.high_to_low:
+            per_node.setdefault("high_to_low", {})["catalogue"] = str(self.high_to_low)
+        if self.low_to_high:
+            per_node.setdefault("low_to_high", {})["catalogue"] = str(self.low_to_high)
+            per_node.setdefault("sim_robot", {})["catalogue"] = str(self.low_to_high)
+        monitoring = per_node.setdefault("monitoring", {})
+        monitoring.setdefault("wait_for_nodes", ",".join([*(n for n in NODES if n != "monitoring"), "pelea_observer"]))
+        monitoring.setdefault("start_file", str(self.run_dir / "trace-ready"))
+        document = {"/**": {"ros__parameters": common}}
+        for name, values in per_node.items():
+            document[f"/{name}"] = {"ros__parameters": values}
+        return document
+
+
+def new_run_dir(runs_root: Path, name: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    run_dir = runs_root / f"{stamp}-{name[:60]}-{os.getpid()}"  # a long use-case name still makes a folder name
+    runs_root.mkdir(parents=True, exist_ok=True)
+    run_dir.mkdir(mode=0o700)  # ours only, and new: a folder someone prepared is never taken (FileExistsError)
+    (run_dir / "logs").mkdir()
+    make_secret(run_dir)
+    prune_runs(runs_root, spare=run_dir)
+    return run_dir
+
+
+def model_config(scenario: str, runs_root: Path, target: str = "numeric", problem: str | None = None,
+                 catalogue_dir: Path | None = None, overrides: dict[str, Path] | None = None) -> RunConfig:
+    """Check a scenario or model file with its catalogues, then prepare its run folder."""
+    return scenario_config(check_scenario(scenario, target, problem, catalogue_dir, overrides), runs_root)
+
+
+def check_robot_script(settings: dict[str, dict], info: UseCaseInfo) -> None:
+    """The actions ``sim_robot.fail_once`` / ``delay_once`` name are the robot's: a misspelt one (or
+    the architecture's bookkeeping, which never fails) would let a failure test pass without it."""
+    actions = sorted(info.actions)
+    for parameter, read in ACTION_SCRIPTS.items():
+        try:
+            script = read(settings.get("sim_robot", {}).get(parameter, ""))
+        except ValueError as error:
+            raise LaunchError(f"--set sim_robot.{parameter}: {error}") from None
+        for name in script:
+            if name in info.bookkeeping:
+                raise LaunchError(f"--set sim_robot.{parameter}: '{name}' is the architecture's bookkeeping, which "
+                                  f"the robot never performs, so it never fails nor waits")
+            if name not in info.actions:
+                raise LaunchError(f"--set sim_robot.{parameter}: '{name}' is not an action of the robot"
+                                  f"{did_you_mean(name, actions)} (actions: {', '.join(actions)})")
+
+
+def scenario_config(checked: CheckedModel, runs_root: Path, settings: dict[str, dict] | None = None) -> RunConfig:
+    """A checked model's files (compiled PDDL, use case, catalogues) in a fresh run folder, with the
+    nodes' ``settings`` (checked first: nothing is made for a run that cannot be)."""
+    check_robot_script(settings or {}, checked.info)
+    name = checked.compiled.model.name
+    run_dir = new_run_dir(runs_root, name)
+    out = run_dir / "compiled"
+    write_outputs(out, checked.compiled.files)
+    (problem,) = checked.compiled.problem_files()
+    catalogues = checked.catalogues
+    return RunConfig(
+        name=name,
+        run_dir=run_dir,
+        domain=out / "domain.pddl",
+        problem=out / problem,
+        usecase=out / "usecase.yaml",
+        high_to_low=catalogues.high_to_low or out / "high_to_low.yaml",
+        low_to_high=catalogues.low_to_high or out / "low_to_high.yaml",
+        objects=object_types(checked.compiled.model, checked.problem),
+        model=Path(checked.compiled.model.file).resolve(),
+        settings=settings or {},
+    )
+
+
+def check_pddl_pair(domain: Path, problem: Path, catalogues: Catalogues = Catalogues(),
+                    settings: dict[str, dict] | None = None) -> tuple[Task, UseCaseInfo]:
+    """Every check of a PDDL pair before anything starts: both files read, the task loaded as every
+    node will load it, the catalogues and the robot's script checked against it."""
+    from pelea_py.core.pddl_input import load_task, pddl_domain_name  # unified-planning: only for a PDDL pair, to check it
+
+    for path, what in ((domain, "PDDL domain"), (problem, "PDDL problem")):
+        try:
+            read_regular(path, what)
+        except InputError as error:
+            raise LaunchError(str(error)) from None
+    task = load_task(domain, problem)
+    info = UseCaseInfo.of_task(pddl_domain_name(domain), task)
+    try:
+        check_catalogues(info, catalogues.high_to_low, catalogues.low_to_high)
+    except CatalogueError as error:
+        raise LaunchError(str(error)) from None
+    check_robot_script(settings or {}, info)
+    return task, info
+
+
+def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalogues = Catalogues(),
+                settings: dict[str, dict] | None = None) -> RunConfig:
+    """Any domain/problem pair: loaded and its catalogues checked before any node starts.
+
+    The run folder gets a ``usecase.yaml`` of the pair (every predicate sensed, no
+    events), so every node reads the same kind of use case whatever its source.
+    """
+    task, info = check_pddl_pair(domain, problem, catalogues, settings)
+    run_dir = new_run_dir(runs_root, Path(problem).stem)
+    usecase = run_dir / "usecase.yaml"
+    usecase.write_text(info.manifest(), encoding="utf-8")
+    return RunConfig(name=Path(problem).stem, run_dir=run_dir, domain=Path(domain).resolve(),
+                     problem=Path(problem).resolve(), usecase=usecase,
+                     high_to_low=catalogues.high_to_low, low_to_high=catalogues.low_to_high,
+                     objects=task.object_types(), settings=settings or {})
+
+
+def choose_domain_id() -> int:
+    """The caller's ROS_DOMAIN_ID if it set one, else a private one for this run."""
+    given = os.environ.get("ROS_DOMAIN_ID")
+    return int(given) if given and given.isdigit() else 1 + os.getpid() % 100
+
+
+#: Exit code of a node that could not start (bad parameters, unreadable files): restarting
+#: it would fail the same way.
+CANNOT_START = 2
+
+
+class Launcher:
+    """Owns the node processes of one run."""
+
+    def __init__(self, config: RunConfig, domain_id: int, max_restarts: int = 3) -> None:
+        self.config = config
+        self.max_restarts = max_restarts
+        self.restarts: dict[str, int] = {}
+        self.domain_id = domain_id
+        self.env = ros_environment(domain_id, log_dir=config.run_dir / "ros-log")
+        # A planner killed mid-call leaves its temporary folder behind: keep them in the run folder.
+        self.tmp = config.run_dir / "tmp"
+        self.env["TMPDIR"] = str(self.tmp)
+        self.env[LAUNCHER_PID_VARIABLE] = str(os.getpid())  # a node whose launcher is gone stops (ExitGuard)
+        self.strangers = frozenset(children_of(os.getpid()))  # children this process had before the run
+        self.params_file = config.run_dir / "params.yaml"
+        self.processes: dict[str, subprocess.Popen] = {}
+        self.logs: list = []
+
+    def start(self) -> None:
+        self.tmp.mkdir(exist_ok=True)
+        clean_stale()  # shared memory a killed run could not remove
+        become_subreaper()
+        self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
+        for name in NODES:
+            self.start_node(name)
+
+    def start_node(self, name: str) -> None:
+        log = open(self.config.run_dir / "logs" / f"{name}.log", "ab")
+        self.logs.append(log)
+        command = [sys.executable, "-m", NODES[name], "--ros-args", "--params-file", str(self.params_file)]
+        self.processes[name] = subprocess.Popen(
+            command, env=self.env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            start_new_session=True, preexec_fn=die_with_parent,
+        )
+
+    def dead_nodes(self) -> dict[str, int]:
+        return {n: p.returncode for n, p in self.processes.items() if p.poll() is not None}
+
+    def may_restart(self, name: str, code: int) -> bool:
+        return code != CANNOT_START and self.restarts.get(name, 0) < self.max_restarts
+
+    def why_not_restarted(self, name: str, code: int) -> str:
+        """Why a dead node is not started again, for the run's last line."""
+        if code == CANNOT_START:
+            return ": it could not start, and would fail the same way again"
+        return f", and was restarted {self.restarts.get(name, 0)} time(s) already (--max-restarts {self.max_restarts})"
+
+    def restart_node(self, name: str) -> int:
+        """Start a dead node again; returns how many times it has been restarted."""
+        self.restarts[name] = self.restarts.get(name, 0) + 1
+        self.start_node(name)
+        return self.restarts[name]
+
+    def log_tail(self, name: str, lines: int = 5) -> str:
+        text = (self.config.run_dir / "logs" / f"{name}.log").read_text(errors="replace").strip().splitlines()
+        return "\n".join(text[-lines:])
+
+    def stop(self, grace: float = 1.0) -> None:
+        """SIGTERM every child, wait ``grace`` seconds, SIGKILL what is left; reap all.
+
+        A node exits on SIGTERM in well under a second (0.8-1.3 s for the whole run, launcher
+        included); one that does not — decision support in the middle of a planner call — is
+        killed, so that Ctrl-C takes under 2 s every time."""
+        for process in self.processes.values():
+            if process.poll() is None:
+                _signal_group(process, signal.SIGTERM)
+        deadline = time.monotonic() + grace
+        for process in self.processes.values():
+            remaining = max(0.0, deadline - time.monotonic())
+            try:
+                process.wait(timeout=remaining)
+            except subprocess.TimeoutExpired:
+                _signal_group(process, signal.SIGKILL)
+                process.wait(timeout=5)
+        stop_children(grace, keep=self.strangers)  # planners handed over by a node that died mid-call
+        clean_stale(min_age=1.0)  # a node that had to be killed could not remove its shared memory
+        for log in self.logs:
+            log.close()
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def write_current_run(self, runs_root: Path, objects: dict[str, list[str]]) -> Path:
+        """What ``pelea inject`` and ``pelea status`` need to find this run."""
+        self.current_run = runs_root / "current-run.json"
+        self._current_info = {
+            "pid": os.getpid(),
+            "domain_id": self.domain_id,
+            "session": self.config.session,
+            "run_dir": str(self.config.run_dir),
+            "usecase": str(self.config.usecase) if self.config.usecase else None,
+            "objects": objects,  # each object's type and the types above it, for pelea inject
+            "model": str(self.config.model) if self.config.model else None,  # for pelea edit --attach
+        }
+        return self.update_current_run()
+
+    def update_current_run(self) -> Path:
+        """Rewrite ``current-run.json`` with the nodes' present pids (after a restart)."""
+        info = {**self._current_info, "nodes": {name: process.pid for name, process in self.processes.items()},
+                "restarts": dict(self.restarts)}
+        write_atomically(self.current_run, json.dumps(info, indent=2))
+        return self.current_run
+
+
+def die_with_parent() -> None:
+    """Linux: a node gets SIGTERM if the launcher dies, even by SIGKILL, so none is left behind."""
+    libc = ctypes.CDLL("libc.so.6", use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+PR_SET_PDEATHSIG = 1
+
+
+def _signal_group(process: subprocess.Popen, sig: int) -> None:
+    try:
+        os.killpg(process.pid, sig)  # the node and anything it started (a planner run)
+    except ProcessLookupError:
+        pass

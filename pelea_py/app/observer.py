@@ -1,0 +1,205 @@
+"""The launcher's own node: a JSONL trace of every message and a readable timeline.
+
+It listens to every topic as raw text (a malformed message is traced as such,
+never raised), prints what a person wants to follow — plans with engine and
+planning time, dispatches, results, events, replans and why, the outcome — and
+can inject an exogenous event when a given action starts, for demos and tests.
+
+It checks every message as the nodes do (:class:`pelea_py.messages.SessionWire`):
+what they would refuse — a stranger's, forged or replayed message — is traced
+with ``rejected`` and its reason and shown briefly on the timeline, never as
+part of the session.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import IO
+
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from pelea_py.app.injection import Injector
+from pelea_py.core.payloads import RobotEvent
+from pelea_py.core.topics import TOPICS
+from pelea_py.core.trace import exit_cause, is_real, trace_record
+from pelea_py.ros.envelope import SessionWire
+from pelea_py.ros.node import Rejections, qos_for, reader_qos
+
+#: The trace of one run stops growing here (a flood of garbage for hours would fill the disk).
+TRACE_CAP = 256 * 1024 * 1024
+
+
+class Observer(Node):
+    def __init__(self, trace_path: Path, session: str, secret: bytes, echo: Callable[[str], None] = print,
+                 injector: Injector | None = None) -> None:
+        super().__init__("pelea_observer")
+        self.session = session
+        self.wire = SessionWire(session, secret, "pelea_observer")
+        self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
+        self.trace_bytes, self.trace_full = 0, False
+        self.unflushed = False
+        self.last_heard = time.monotonic()  # when the last message came: the end of a run waits for quiet
+        self.create_timer(0.1, self.flush)  # written in batches: a flood must not cost a system call per message
+        self.echo = echo
+        self.started = time.monotonic()
+        # The console counts from here: the report and the timelines count from the same moment.
+        self._write({"t": round(time.time(), 6), "topic": "launcher", "started": True, "session": session})
+        self.outcome: dict | None = None
+        self.outcome_line = ""
+        self.refused: str = ""  # why the session must stop before its first action
+        self.injector = injector or Injector([])
+        self.first_plan_seen = False
+        self.no_plan_said = ""  # why the last request got no plan, as the console said it
+        self.last_dispatch = ""  # the dispatch shown last: a result of another one is said to be
+        self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
+        self.last_phase_message = ""
+        self.replans_shown = 0
+        self.shown: set[tuple] = set()
+        self.rejections = Rejections(self.say)  # "rejected a message on TOPIC: why", never shown as the session's
+        self.subscriptions_by_topic = {
+            topic: self.create_subscription(String, topic, self._receiver(topic), reader_qos(topic)) for topic in TOPICS
+        }
+
+    def matched_everything(self) -> bool:
+        """Whether every topic a node publishes on is matched, so the trace will miss nothing."""
+        return all(s.get_publisher_count() >= 1 for t, s in self.subscriptions_by_topic.items() if t != "/robot/events")
+
+    def _receiver(self, topic: str):
+        def receive(message: String) -> None:
+            self.last_heard = time.monotonic()
+            record = trace_record(topic, message.data, self.wire.check)
+            self._write(record)
+            if "rejected" in record:
+                self.rejections.count(topic, record["rejected"])
+            elif is_real(record, self.session):
+                try:
+                    self.show(topic, record["message"]["body"])
+                except (KeyError, TypeError, ValueError, AttributeError):
+                    pass  # not ours to judge: the nodes reject it and the trace keeps it
+
+        return receive
+
+    def note_restart(self, node: str, code: int, count: int, pid: int) -> None:
+        """The launcher restarted a dead node: in the trace and on the timeline."""
+        cause = exit_cause(code)
+        restart = {"node": node, "code": code, "count": count, "pid": pid}
+        self._write({"t": round(time.time(), 6), "topic": "launcher", "restart": restart})
+        self.say(f"NODE {node} {cause}: restarted ({count})")
+
+    def _write(self, record: dict) -> None:
+        line = json.dumps(record) + "\n"
+        if self.trace_bytes + len(line) > TRACE_CAP:  # a flood must not fill the disk: say so once, then count
+            if not self.trace_full:
+                self.trace_full = True
+                self.trace.write(json.dumps({"t": record["t"], "topic": "observer", "trace_full": TRACE_CAP}) + "\n")
+                self.trace.flush()
+                self.say(f"the trace reached {TRACE_CAP // (1024 * 1024)} MB: later messages are not traced")
+            return
+        self.trace_bytes += len(line)
+        self.trace.write(line)
+        self.unflushed = True
+
+    def flush(self) -> None:
+        if self.unflushed:
+            self.unflushed = False
+            self.trace.flush()
+
+    def say(self, text: str) -> None:
+        self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
+
+    def say_outcome(self) -> None:
+        """The session's outcome, as it came: the last line of its story."""
+        if self.outcome_line:
+            self.say(self.outcome_line)
+            self.outcome_line = ""
+
+    def show(self, topic: str, body: dict) -> None:
+        """One of this run's messages on the timeline (and the outcome, from its status)."""
+        if self.seen_before(topic, body):
+            return  # sent again after a restart: in the trace, not twice on the timeline
+        handler = {
+            "/pelea/plan": self.show_plan,
+            "/pelea/action_dispatch": self.show_dispatch,
+            "/pelea/action_result": self.show_result,
+            "/pelea/status": self.show_status,
+            "/robot/events": self.show_event,
+        }.get(topic)
+        if handler:
+            handler(body)
+
+    def seen_before(self, topic: str, body: dict) -> bool:
+        identity = {
+            "/pelea/plan": lambda: body["plan_id"],
+            "/pelea/action_dispatch": lambda: body["dispatch_id"],
+            "/pelea/action_result": lambda: (body["dispatch_id"], body["status"]),
+        }.get(topic)
+        if identity is None:
+            return False
+        key = (topic, identity())
+        if key in self.shown:
+            return True
+        self.shown.add(key)
+        return False
+
+    @staticmethod
+    def step_text(step: dict) -> str:
+        return f"({' '.join([step['name'], *step['args']])})"
+
+    def show_plan(self, plan: dict) -> None:
+        if plan["status"] != "solved":
+            self.say(f"NO PLAN from {plan['engine']} ({plan['message']})")
+            self.no_plan_said = plan["message"]
+            return
+        self.no_plan_said = ""  # a plan came after it: a later verdict is not that one
+        if not self.first_plan_seen:
+            self.first_plan_seen = True
+            steps = [(s["name"], s["args"]) for s in plan["steps"]]
+            unmatched = self.injector.unmatched_by(steps)
+            if unmatched:
+                self.refused = (f"--inject-after {unmatched[0].after.text()}: no step of the first plan matches it "
+                                f"(plan: {', '.join(' '.join([n, *a]) for n, a in steps)}); stopped at the first plan")
+        self.say(f"PLAN {plan['plan_id']}: {len(plan['steps'])} steps by {plan['engine']} in {plan['planning_seconds']:.3f} s")
+        for number, step in enumerate(plan["steps"], 1):
+            self.echo(f"{'':12}{number:3}. {self.step_text(step)}")
+
+    def show_dispatch(self, dispatch: dict) -> None:
+        self.last_dispatch = dispatch["dispatch_id"]
+        self.say(f"-> {self.step_text(dispatch['step'])}")
+        for event in self.injector.dispatched(dispatch["step"]["name"], dispatch["step"]["args"]):
+            self.publish_event(event)
+
+    def publish_event(self, event: RobotEvent) -> None:
+        self.event_publisher.publish(String(data=self.wire.encode("/robot/events", event)))
+
+    def show_result(self, result: dict) -> None:
+        mark = "ok" if result["status"] == "succeeded" else result["status"].upper()
+        detail = f" ({result['message']})" if result["status"] != "succeeded" and result.get("message") else ""
+        if self.last_dispatch and result.get("dispatch_id") != self.last_dispatch:  # not of the step shown last
+            detail += f" [the earlier dispatch {result.get('dispatch_id')}]"
+        self.say(f"   {mark:9} {self.step_text(result['step'])}{detail}")
+
+    def show_event(self, event: dict) -> None:
+        self.say(f"EVENT {event['name']} {' '.join(event['args'])}")
+
+    def show_status(self, status: dict) -> None:
+        replanned = status["replans"] > self.replans_shown
+        if status["phase"] == "planning" and (replanned or status["message"] != self.last_phase_message):
+            self.say(f"REPLAN: {status['message']}" if status["replans"] else f"planning: {status['message']}")
+        elif status["phase"] == "executing" and replanned:  # the new plan was ready at once
+            self.say(f"REPLAN: {status['message'].rsplit('; next: ', 1)[0]}")
+        self.replans_shown = max(self.replans_shown, status["replans"])
+        self.last_phase_message = status["message"] if status["phase"] == "planning" else ""
+        if status["phase"] == "finished" and self.outcome is None:
+            self.outcome = status
+            label = "GOAL REACHED" if status["outcome"] == "goal-reached" else f"FINISHED: {status['outcome']}"
+            why = "" if status["message"] == self.no_plan_said else f"{status['message']}; "  # said just above
+            # Said once the messages still on their way are in (see say_outcome): the last result can
+            # come after monitoring's verdict on it, and GOAL REACHED read before the last "ok".
+            self.outcome_line = f"{label} ({why}{status['replans']} replan(s))"
+
+    def close(self) -> None:
+        self.trace.close()  # flushes what is left

@@ -1,0 +1,121 @@
+"""One run of the architecture, from the user's terminal: start, follow, stop.
+
+``pelea run`` lands here: the nodes start as separate processes, the observer
+prints the timeline and writes the trace, and whatever happens — goal, no plan,
+a dead node, a time-out, Ctrl-C — every node is stopped before it returns.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from pelea_py.app.injection import Injection, Injector
+from pelea_py.app.launcher import Launcher, RunConfig, choose_domain_id
+from pelea_py.core.trace import exit_cause
+from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.ros.node import ros_environment
+from pelea_py.ros.seal import read_secret
+
+EXIT_USAGE = 2
+EXIT_GOAL, EXIT_FAILED, EXIT_TIMEOUT, EXIT_NODE_DIED, EXIT_REJECTED, EXIT_INTERRUPTED = 0, 1, 3, 4, 5, 130
+#: How each outcome monitoring announces ends ``pelea run`` (2 is a model, catalogue or usage
+#: error found before any node started).
+EXIT_BY_OUTCOME = {"goal-reached": EXIT_GOAL, "rejected": EXIT_REJECTED}
+
+
+def run_session(
+    config: RunConfig,
+    runs_root: Path,
+    timeout: float = 300.0,
+    injections: Sequence[Injection] = (),
+    max_restarts: int = 3,
+    echo: Callable[[str], None] = print,
+) -> int:
+    domain_id = choose_domain_id()
+    os.environ.update(ros_environment(domain_id, log_dir=config.run_dir / "ros-log"))  # before rclpy reads it
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    from pelea_py.app.observer import Observer
+
+    interrupted: list[int] = []
+    previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
+    launcher = Launcher(config, domain_id, max_restarts)
+    current = None
+    observer: Observer | None = None
+    echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}, localhost only)")
+    try:
+        # The nodes first: each takes a second or more to start, the trace a tenth of one, and
+        # monitoring starts the session only once the trace has matched every topic.
+        launcher.start()
+        current = launcher.write_current_run(runs_root, config.objects)
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        info = UseCaseInfo.load(config.usecase) if config.usecase else None
+        observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
+                            Injector(list(injections), info))
+        executor = EventsExecutor()  # the C++ one: the trace hears every message for less CPU, beside the nodes
+        executor.add_node(observer)
+        try:
+            code = _follow(executor, observer, launcher, timeout, interrupted, echo)
+        finally:
+            executor.remove_node(observer)
+    finally:
+        launcher.stop()
+        if current is not None:
+            current.unlink(missing_ok=True)
+        if observer is not None:
+            observer.close()
+            observer.destroy_node()
+        rclpy.try_shutdown()
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+    echo(f"trace: {config.run_dir / 'trace.jsonl'}")
+    return code
+
+
+def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted: list[int], echo) -> int:
+    deadline = time.monotonic() + timeout
+    ready = launcher.config.run_dir / "trace-ready"
+    while True:
+        executor.spin_once(timeout_sec=0.05)
+        if not ready.exists() and observer.matched_everything():
+            ready.touch()  # monitoring starts the session only now: the trace sees every message
+        if observer.refused:
+            echo(f"FAILED: {observer.refused}")
+            return EXIT_USAGE
+        if observer.outcome is not None:
+            _drain(executor, observer)  # messages still on their way (or queued behind a flood) when the outcome came
+            observer.say_outcome()
+            code = EXIT_BY_OUTCOME.get(observer.outcome["outcome"], EXIT_FAILED)
+            for injection in observer.injector.pending:  # asked for, never tested: not a success
+                echo(f"FAILED: --inject-after {injection.after.text()} never matched a dispatched step; "
+                     f"{injection.event.name} was not injected")
+                code = code or EXIT_FAILED
+            return code
+        if interrupted:
+            echo("interrupted: stopping every node")
+            return EXIT_INTERRUPTED
+        for name, code in launcher.dead_nodes().items():
+            if not launcher.may_restart(name, code):
+                echo(f"FAILED: node {name} {exit_cause(code)}{launcher.why_not_restarted(name, code)}"
+                     + "".join(f"\n{line}" for line in launcher.log_tail(name).splitlines()))
+                return EXIT_NODE_DIED
+            count = launcher.restart_node(name)
+            launcher.update_current_run()
+            observer.note_restart(name, code, count, launcher.processes[name].pid)
+        if time.monotonic() > deadline:
+            echo(f"FAILED: no outcome within {timeout:g} s")
+            return EXIT_TIMEOUT
+
+
+def _drain(executor, observer, quiet: float = 0.3, limit: float = 15.0) -> None:
+    """Spin until the trace has heard nothing for ``quiet`` seconds (at most ``limit``): everything the
+    nodes sent before the outcome is in the trace, even when a flood had put the trace behind."""
+    until = time.monotonic() + limit
+    while time.monotonic() < until and time.monotonic() - observer.last_heard < quiet:
+        executor.spin_once(timeout_sec=0.02)

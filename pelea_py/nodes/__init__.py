@@ -1,1 +1,0 @@
-"""The PELEA nodes, one module each, each runnable as ``python -m pelea_py.nodes.NAME``."""

@@ -1,0 +1,397 @@
+"""``pelea draw``: the editor's diagram as an SVG or PNG file, without a browser.
+
+The same picture as the editor's: the nominal flow with states as boxes listing
+their facts, actions as arrows labelled with their inferred parameters, islands
+as shaded groups with the restoration point marked (↺), loops noted on their
+state and drawn dashed; then one panel per exogenous event with what it changes
+and its corrective actions. Positions are the model's own ``x``/``y`` when every
+state has them (spread out until no boxes overlap), else a layered layout from
+the start state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from html import escape
+from pathlib import Path
+
+from compiler import checks
+from compiler.document import ModelDocument, Tree
+from compiler.formalize import Formalizer
+from compiler.reader import read_model
+from pelea_py.core.files import write_atomically
+from pelea_py.report.raster import png
+from pelea_py.report.shapes import Shape
+
+CHAR_W, LINE_H, PAD = 6.6, 15.0, 10.0
+GAP_X, GAP_Y = 110.0, 40.0
+STUB = 100.0  # an action with no next state: an arrow this long, to the right
+EFFECTS = ("add", "delete", "increase", "decrease", "assign")
+
+
+class DrawError(ValueError):
+    """A picture that cannot be made: an unknown file type."""
+
+
+@dataclass
+class Box:
+    key: str  # state:ID, corrective:EVENT/NAME, event:NAME
+    lines: list[str]
+    x: float = 0.0  # centre
+    y: float = 0.0
+    kind: str = "state"  # state | rp | event | corrective
+
+    @property
+    def w(self) -> float:
+        return max(70.0, max(len(line) for line in self.lines) * CHAR_W + 2 * PAD)
+
+    @property
+    def h(self) -> float:
+        return len(self.lines) * LINE_H + 2 * PAD
+
+
+@dataclass
+class Arrow:
+    source: str
+    target: str
+    label: str
+    kind: str = "action"  # action | loop-back | loop-exit | then
+
+
+@dataclass
+class Panel:
+    title: str
+    boxes: dict[str, Box] = field(default_factory=dict)
+    arrows: list[Arrow] = field(default_factory=list)
+    groups: list[tuple[str, list[str], int]] = field(default_factory=list)  # (title, member keys, nesting depth)
+    top: float = 0.0
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        xs = [b.x - b.w / 2 for b in self.boxes.values()] + [b.x + b.w / 2 for b in self.boxes.values()]
+        ys = [b.y - b.h / 2 for b in self.boxes.values()] + [b.y + b.h / 2 for b in self.boxes.values()]
+        return (min(xs, default=0), min(ys, default=0), max(xs, default=100), max(ys, default=40))
+
+
+def _kids(node: Tree, tag: str) -> list[Tree]:
+    return [c for c in node["children"] if c["tag"] == tag]
+
+
+def _child(node: Tree, tag: str) -> Tree | None:
+    found = _kids(node, tag)
+    return found[0] if found else None
+
+
+def _fact(node: Tree) -> str:
+    text = f"{node['attrs'].get('predicate', '')} {node['attrs'].get('args', '')}".strip()
+    return f"¬ {text}" if node["attrs"].get("negated") == "true" else text
+
+
+def _effect(node: Tree) -> str:
+    a = node["attrs"]
+    if node["tag"] in ("add", "delete"):
+        return f"{'+' if node['tag'] == 'add' else '−'} {a.get('predicate', '')} {a.get('args', '')}".strip()
+    return " ".join(f"{node['tag']} {a.get('function', '')} {a.get('args', '')} {a.get('value', '')}".split())
+
+
+def _flow(node: Tree, groups: tuple[Tree, ...] = ()):
+    """Every workflow element with the groups (islands, enabling groups) it is inside, outermost first."""
+    for c in node["children"]:
+        yield c, groups
+        if c["tag"] in ("island", "enabling"):
+            yield from _flow(c, (*groups, c))
+
+
+def panels(model: Path) -> list[Panel]:
+    """The nominal flow and one panel per event, laid out; the model is checked as ``pelea check``
+    checks it first (a misspelt fact is its message, never a crash of the drawing)."""
+    use_case = read_model(model)
+    checks.check(use_case)
+    parameters = {a.name: " ".join(p for p, _ in a.parameters) for a in Formalizer(use_case).domain().actions}
+    tree = ModelDocument.parse(model.read_bytes(), str(model)).page_tree()
+    result = [_nominal_flow(tree, parameters)]
+    events = _child(tree, "events")
+    for event in _kids(events, "event") if events else []:
+        result.append(_event_panel(event, parameters))
+    top = 0.0
+    for panel in result:
+        x1, y1, x2, y2 = panel.bounds()
+        panel.top = top - y1 + 70
+        top = panel.top + y2 + 30
+    return result
+
+
+def _nominal_flow(tree: Tree, parameters: dict[str, str]) -> Panel:
+    workflow = _child(tree, "workflow") or {"children": [], "attrs": {}}
+    panel = Panel("nominal flow")
+    items = list(_flow(workflow))
+    points = {n["attrs"].get("restoration-point") for n, _ in items if n["tag"] == "island"}
+    loops = [n for n, _ in items if n["tag"] in ("for-loop", "while-loop")]
+    members: dict[int, list[str]] = {}
+    for node, groups in items:
+        if node["tag"] != "state":
+            continue
+        sid = node["attrs"]["id"]
+        lines = [("↺ " if sid in points else "") + sid]
+        if node["attrs"].get("label"):
+            lines.append(f"“{node['attrs']['label']}”")
+        lines += [_fact(f) for f in _kids(node, "fact")]
+        lines += [_loop_note(loop) for loop in loops if loop["attrs"].get("state") == sid]
+        box = Box(f"state:{sid}", lines, kind="rp" if sid in points else "state")
+        if "x" in node["attrs"] and "y" in node["attrs"]:
+            box.x, box.y = float(node["attrs"]["x"]), float(node["attrs"]["y"])
+        panel.boxes[box.key] = box
+        for group in groups:
+            members.setdefault(id(group), []).append(box.key)
+    for node, groups in items:
+        if node["tag"] == "island":
+            panel.groups.append((f"island {node['attrs'].get('name', '')}".strip(), members.get(id(node), []),
+                                 len(groups)))
+        elif node["tag"] == "enabling":
+            fact = f"{node['attrs'].get('predicate', '')} {node['attrs'].get('args', '')}".strip()
+            panel.groups.append((f"enabled by {fact}", members.get(id(node), []), len(groups)))
+    last = {loop["attrs"].get("last") for loop in loops if loop["tag"] == "for-loop"}
+    exits = {loop["attrs"].get("exit") for loop in loops}
+    for node, _ in items:
+        if node["tag"] == "action":
+            name = node["attrs"]["name"]
+            kind = "loop-back" if name in last else "loop-exit" if name in exits else "action"
+            target = node["attrs"].get("to")
+            panel.arrows.append(Arrow(f"state:{node['attrs']['from']}", f"state:{target}" if target else "",
+                                      f"{name}({parameters.get(name, '')})", kind))
+    if not all("x" in n["attrs"] and "y" in n["attrs"] for n, _ in items if n["tag"] == "state"):
+        _layered(panel, workflow["attrs"].get("start"))
+    _spread(panel)
+    return panel
+
+
+def _loop_note(loop: Tree) -> str:
+    a = loop["attrs"]
+    if loop["tag"] == "for-loop":
+        return f"↻ for {a.get('counter')} < {a.get('bound')} {a.get('bound-args', '')}".strip()
+    return f"↻ while not {a.get('until')} {a.get('until-args', '')}".strip()
+
+
+def _event_panel(event: Tree, parameters: dict[str, str]) -> Panel:
+    name = event["attrs"]["name"]
+    panel = Panel(f"exogenous event {name}")
+    params = " ".join(f"?{p['attrs']['name']} - {p['attrs'].get('type', 'object')}" for p in _kids(event, "param"))
+    unexpected = _child(event, "unexpected")
+    lines = [f"⚡ {name}" + (f" ({params})" if params else "")]
+    lines += [_effect(e) for e in (unexpected["children"] if unexpected else [])]
+    head = Box(f"event:{name}", lines, kind="event")
+    panel.boxes[head.key] = head
+    previous, x = head, head.w / 2
+    for index, action in enumerate(_kids(event, "corrective-action")):
+        label = action["attrs"]["name"]
+        lines = [f"{label}({parameters.get(label, '')})", *(_fact(f) for f in _kids(action, "fact")),
+                 *(_effect(e) for e in action["children"] if e["tag"] in EFFECTS)]
+        box = Box(f"corrective:{name}/{label}", lines, kind="corrective")
+        x += previous.w / 2 + GAP_X + box.w / 2 if index else head.w / 2 + GAP_X + box.w / 2
+        box.x = x
+        panel.boxes[box.key] = box
+        panel.arrows.append(Arrow(previous.key, box.key, "corrected by" if index == 0 else "then", "then"))
+        previous = box
+    head.x = head.w / 2
+    return panel
+
+
+def _layered(panel: Panel, start: str | None) -> None:
+    """Columns by distance from the start state along the actions; rows in order of discovery."""
+    keys = list(panel.boxes)
+    first = f"state:{start}" if start and f"state:{start}" in panel.boxes else (keys[0] if keys else None)
+    depth: dict[str, int] = {first: 0} if first else {}
+    frontier = [first] if first else []
+    while frontier:
+        current = frontier.pop(0)
+        for arrow in panel.arrows:
+            if arrow.source == current and arrow.target in panel.boxes and arrow.target not in depth:
+                depth[arrow.target] = depth[current] + 1
+                frontier.append(arrow.target)
+    for key in keys:
+        depth.setdefault(key, max(depth.values(), default=-1) + 1)
+    columns: dict[int, list[str]] = {}
+    for key in keys:
+        columns.setdefault(depth[key], []).append(key)
+    x = 0.0
+    for column in sorted(columns):
+        width = max(panel.boxes[k].w for k in columns[column])
+        y = 0.0
+        for key in columns[column]:
+            box = panel.boxes[key]
+            box.x, box.y = x + width / 2, y + box.h / 2
+            y += box.h + GAP_Y
+        x += width + GAP_X
+
+
+def _spread(panel: Panel) -> None:
+    """The editor's rule: scale the arrangement up until no two boxes overlap."""
+    boxes = list(panel.boxes.values())
+    labels: dict[frozenset, float] = {}  # two boxes an arrow joins: room for its label between them
+    for arrow in panel.arrows:
+        pair = frozenset((arrow.source, arrow.target))
+        labels[pair] = max(labels.get(pair, 0.0), len(arrow.label) * 6.0 + 24)
+    scale = 1.0
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            dx, dy = abs(a.x - b.x), abs(a.y - b.y)
+            gap = max(GAP_X, labels.get(frozenset((a.key, b.key)), 0.0))
+            need_x, need_y = (a.w + b.w) / 2 + gap, (a.h + b.h) / 2 + 30
+            if dx >= need_x or dy >= need_y:
+                continue
+            scale = max(scale, min(need_x / dx if dx else float("inf"), need_y / dy if dy else float("inf")))
+    scale = min(scale, 8.0)
+    for box in boxes:
+        box.x, box.y = box.x * scale, box.y * scale
+
+
+_FILL = {"state": "#ffffff", "rp": "#ffffff", "event": "#fff1e6", "corrective": "#fff8ec"}
+_STROKE = {"state": "#5b6b80", "rp": "#1d6b3a", "event": "#b35c00", "corrective": "#b35c00"}
+_LINE = {"action": "#5b6b80", "loop-back": "#6a3fb5", "loop-exit": "#1d6b3a", "then": "#b35c00"}
+
+
+def shapes(panels_: list[Panel]) -> tuple[float, float, list[Shape]]:
+    """The picture's size and its shapes, panel after panel."""
+    width = max((p.bounds()[2] - min(0, p.bounds()[0]) for p in panels_), default=200) + 80 + STUB
+    height = max((p.top + p.bounds()[3] for p in panels_), default=100) + 40
+    out: list[Shape] = []
+    for panel in panels_:
+        out += _panel_shapes(panel)
+    return width, height, out
+
+
+def _panel_shapes(panel: Panel) -> list[Shape]:
+    x0, y0 = 40 - min(0, panel.bounds()[0]), panel.top
+    x1, y1 = panel.bounds()[:2]
+    out = [Shape("text", (x0 + x1 - 20, y0 + y1 - 44), text=panel.title, bold=True, size=14, css="panel-title",
+                 start=True)]
+    deepest = max((depth for *_, depth in panel.groups), default=0)
+    for title, members, depth in sorted(panel.groups, key=lambda g: g[2]):  # the outer group first, larger
+        boxes = [panel.boxes[k] for k in members if k in panel.boxes]
+        if boxes:
+            island = title.startswith("island")
+            margin = 18 + 24 * (deepest - depth)
+            left = min(b.x - b.w / 2 for b in boxes) - margin + x0
+            top = min(b.y - b.h / 2 for b in boxes) - margin - 8 + y0
+            right = max(b.x + b.w / 2 for b in boxes) + margin + x0
+            bottom = max(b.y + b.h / 2 for b in boxes) + margin + y0
+            fill, stroke = ("#e4f1fe", "#6d9bd1") if island else ("#f6f0df", "#a08a4a")
+            out.append(Shape("rect", (left, top, right - left, bottom - top), fill, stroke, dashed=True,
+                             css="island" if island else "enabling", key=title))
+            out.append(Shape("text", ((left + right) / 2, top + 15), fill="#1f4f8a" if island else "#6b5a22",
+                             text=title, bold=True))
+    for arrow in panel.arrows:
+        out += _arrow_shapes(panel, arrow, x0, y0)
+    for box in panel.boxes.values():
+        left, top = box.x - box.w / 2 + x0, box.y - box.h / 2 + y0
+        out.append(Shape("rect", (left, top, box.w, box.h), _FILL[box.kind], _STROKE[box.kind],
+                         3 if box.kind == "rp" else 1.5, css=box.kind, key=box.key))
+        for i, line in enumerate(box.lines):
+            out.append(Shape("text", (box.x + x0, top + PAD + (i + 0.75) * LINE_H), fill="#1d2430", text=line,
+                             bold=i == 0))
+    return out
+
+
+def _arrow_shapes(panel: Panel, arrow: Arrow, x0: float, y0: float) -> list[Shape]:
+    source, target = panel.boxes.get(arrow.source), panel.boxes.get(arrow.target)
+    if source is None:
+        return []
+    points: tuple[float, ...]
+    if target is source:  # a self-loop above the box
+        top = source.y - source.h / 2 + y0
+        points = (source.x + x0 - 15, top, source.x + x0 - 25, top - 35, source.x + x0 + 25, top - 35,
+                  source.x + x0 + 15, top)
+    elif target is None:  # an open end: a short stub to the right, one below the other
+        ends = [a for a in panel.arrows if a.source == arrow.source and a.target not in panel.boxes]
+        y = source.y + y0 + (ends.index(arrow) - (len(ends) - 1) / 2) * 16
+        points = (source.x + source.w / 2 + x0, y, source.x + source.w / 2 + x0 + STUB, y)
+    else:
+        (x1, y1), (x2, y2) = _edge_point(source, target.x, target.y), _edge_point(target, source.x, source.y)
+        nx, ny = _offset(panel, arrow)
+        points = (x1 + x0 + nx, y1 + y0 + ny, x2 + x0 + nx, y2 + y0 + ny)
+    middle = len(points) // 4 * 2
+    mid_x = (points[middle - 2] + points[middle]) / 2 if len(points) > 4 else (points[0] + points[2]) / 2
+    mid_y = (points[middle - 1] + points[middle + 1]) / 2 if len(points) > 4 else (points[1] + points[3]) / 2
+    return [Shape("line", points, stroke=_LINE[arrow.kind], width=1.6, dashed=arrow.kind in ("loop-back", "then"),
+                  css=f"arrow {arrow.kind}", key=arrow.label, arrow=True),
+            Shape("text", (mid_x, mid_y - 4), fill="#1d2430", text=arrow.label, size=10)]
+
+
+def _offset(panel: Panel, arrow: Arrow) -> tuple[float, float]:
+    """Arrows between the same two states side by side, not on top of each other."""
+    pair = sorted((arrow.source, arrow.target))
+    same = [a for a in panel.arrows if sorted((a.source, a.target)) == pair]
+    if len(same) < 2:
+        return 0.0, 0.0
+    a, b = panel.boxes[pair[0]], panel.boxes[pair[1]]
+    length = math.hypot(b.x - a.x, b.y - a.y) or 1.0
+    shift = (same.index(arrow) - (len(same) - 1) / 2) * 18
+    return -(b.y - a.y) / length * shift, (b.x - a.x) / length * shift
+
+
+def _edge_point(box: Box, towards_x: float, towards_y: float) -> tuple[float, float]:
+    dx, dy = towards_x - box.x, towards_y - box.y
+    if dx == 0 and dy == 0:
+        return box.x, box.y - box.h / 2
+    scale = min((box.w / 2) / abs(dx) if dx else float("inf"), (box.h / 2) / abs(dy) if dy else float("inf"))
+    return box.x + dx * scale, box.y + dy * scale
+
+
+def svg(panels_: list[Panel]) -> str:
+    width, height, painted = shapes(panels_)
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
+           f'viewBox="0 0 {width:.0f} {height:.0f}" font-family="DejaVu Sans Mono, monospace">',
+           '<defs><marker id="arrow" viewBox="0 0 10 10" refX="10" refY="5" markerWidth="8" markerHeight="8" '
+           'orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#5b6b80"/></marker></defs>',
+           f'<rect width="{width:.0f}" height="{height:.0f}" fill="#ffffff"/>']
+    for shape in painted:
+        out.append(_svg_shape(shape))
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def _svg_shape(shape: Shape) -> str:
+    named = (f' class="{escape(shape.css)}"' if shape.css else "") + (f' data-key="{escape(shape.key)}"' if shape.key else "")
+    dash = ' stroke-dasharray="6 4"' if shape.dashed else ""
+    if shape.kind == "rect":
+        x, y, w, h = shape.points
+        return (f'<rect{named} x="{x:.1f}" y="{y:.1f}" width="{w:.1f}" height="{h:.1f}" rx="6" fill="{shape.fill}" '
+                f'stroke="{shape.stroke}" stroke-width="{shape.width}"{dash}/>')
+    if shape.kind == "line":
+        points = " ".join(f"{shape.points[i]:.1f},{shape.points[i + 1]:.1f}" for i in range(0, len(shape.points), 2))
+        marker = ' marker-end="url(#arrow)"' if shape.arrow else ""
+        return (f'<polyline{named} points="{points}" fill="none" stroke="{shape.stroke}" '
+                f'stroke-width="{shape.width}"{dash}{marker}/>')
+    weight = ' font-weight="bold"' if shape.bold else ""
+    anchor = "start" if shape.start else "middle"
+    return (f'<text{named} x="{shape.points[0]:.1f}" y="{shape.points[1]:.1f}" text-anchor="{anchor}" '
+            f'font-size="{shape.size}" fill="{shape.fill if shape.fill != "none" else "#1d2430"}"{weight} '
+            f'stroke="#ffffff" stroke-width="3" paint-order="stroke">{escape(shape.text)}</text>')
+
+
+def draw_file(model: Path, output: Path, only: str | None = None) -> Path:
+    """Write the picture; the file type follows the name (.svg or .png).
+
+    ``only``: one panel, ``flow`` (the nominal flow) or an event's name (its tab).
+    """
+    suffix = output.suffix.lower()
+    if suffix not in (".svg", ".png"):
+        raise DrawError(f"{output}: draw writes .svg or .png files")
+    drawn = panels(model)
+    if only is not None:
+        titles = {"flow": drawn[0], **{p.title.removeprefix("exogenous event "): p for p in drawn[1:]}}
+        if only not in titles:
+            raise DrawError(f"--panel {only}: choose flow or an event of the model ({', '.join(titles)})")
+        drawn = [titles[only]]
+        x1, y1, x2, y2 = drawn[0].bounds()
+        drawn[0].top = -y1 + 70
+    if suffix == ".svg":
+        _write(output, svg(drawn).encode())
+    else:
+        _write(output, png(*shapes(drawn)))
+    return output
+
+
+def _write(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, data)

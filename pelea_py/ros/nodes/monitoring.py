@@ -1,0 +1,110 @@
+"""MONITORING: keeps the believed state, checks every action's outcome, asks for new plans.
+
+The decisions — phases, authorizations, replans and their reasons, the
+cross-checks — are :class:`pelea_py.monitoring_decisions.MonitoringDecisions`,
+a plain class the tests drive without ROS. This node wires it: topics in, its
+messages out, the clock, and the session in node memory before every
+announcement (killed and restarted, it announces its status again, sends its
+pending request again and receives the results it missed from their writers).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from pelea_py.core.belief import Monitor
+from pelea_py.core.monitoring import Limits, MonitoringDecisions, Outgoing, Phase
+from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.ros.node import PeleaNode, run_node
+
+
+class Monitoring(PeleaNode):
+    def __init__(self) -> None:
+        super().__init__("monitoring")
+        reannounce = float(self.param("reannounce_period"))
+        if reannounce <= 0:
+            raise ValueError("monitoring.reannounce_period must be a number of seconds above 0")
+        limits = Limits(max_replans=int(self.param("max_replans")),
+                        result_deadline=float(self.param("action_timeout")) * 2 + 5.0, reannounce=reannounce)
+        self.startup_wait = float(self.param("startup_wait"))
+        nodes = self.param("wait_for_nodes")
+        self.wait_for_nodes = {n.strip() for n in nodes.split(",") if n.strip()}
+        self.wiring_done: float | None = None
+        self.start_file = self.param("start_file")  # the launcher's word that the trace is wired
+        self.told: list[str] = []  # the decisions' log lines, written once their messages are out
+        # The topics first, the task after: discovery goes on in DDS's own threads while
+        # unified-planning is imported and the PDDL read (~0.7 s, more on a busy machine) — the
+        # session's start waits for the slower of the two, not for both one after the other.
+        # No callback runs before this constructor has returned.
+        for topic in ("/pelea/replan_request", "/pelea/status", "/pelea/expected_state"):
+            self.publisher(topic)
+        self.listen("/pelea/plan", lambda plan: self.emit(self.decisions.on_plan(plan, time.monotonic())))
+        self.listen("/pelea/action_result",
+                    lambda result: self.emit(self.decisions.on_result(result, time.monotonic()), keep=True))
+        self.listen("/pelea/state", lambda state: self.emit(self.decisions.on_state(state, time.monotonic())))
+        self.create_timer(0.05, self.tick)
+        from pelea_py.core.pddl_input import load_task  # unified-planning
+
+        task = load_task(self.param("domain"), self.param("problem"))
+        usecase = self.param("usecase")
+        monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
+        self.decisions = MonitoringDecisions(
+            monitor, limits, refuse=lambda reason: self.rejections.count("/pelea/action_result", reason),
+            log=self.told.append)
+        self.started = time.monotonic()  # startup_wait counts from here: the task is read
+        self.node_memory()
+        memory = self.recall_memory()
+        if memory is not None:
+            self.emit(self.decisions.resume(memory, time.monotonic()))
+
+    def emit(self, messages: list[Outgoing], keep: bool = False) -> None:
+        """Publish the decisions' messages in order; the session is kept first if one announces it
+        (``keep``: in any case — a result changes the belief even when nothing is announced)."""
+        if keep or any(m.topic == "/pelea/status" and not m.again for m in messages):
+            self.keep_session()  # a restart must resume from what others were told
+        try:
+            for message in messages:
+                body = message.body()
+                if body is not None:
+                    self.send(message.topic, body, again=message.again)
+        finally:
+            for line in self.told:
+                self.log.info(line)
+            self.told.clear()
+
+    def keep_session(self) -> None:
+        """What changed in the session since it was last kept (never the whole of it again)."""
+        self.keep_memory(self.decisions.memory_changes())
+
+    def tick(self) -> None:
+        now = time.monotonic()
+        if self.decisions.phase is Phase.STARTING:
+            if self.peers_ready(now):
+                self.emit(self.decisions.start(now))
+            return
+        self.emit(self.decisions.on_timer(now))
+
+    def peers_ready(self, now: float) -> bool:
+        """Every node of the run discovered (and a moment for their endpoints to match), the robot sensed once.
+
+        Plans and requests are latched, but dispatches and commands are not: a session that
+        started before the run's trace matched every node would leave them out of it.
+        """
+        if self.wiring_done is None:
+            missing = self.wait_for_nodes - set(self.get_node_names())
+            waiting_for_trace = self.start_file and not Path(self.start_file).exists()
+            if (missing or waiting_for_trace) and now - self.started < self.startup_wait:
+                return False
+            self.wiring_done = now
+        # Plans, status, dispatches and commands are latched and results re-delivered, so a late
+        # match loses nothing; a quarter second lets the endpoints that are still matching settle.
+        return now - self.wiring_done >= 0.25 and (self.decisions.sensed_once or now - self.started > self.startup_wait)
+
+
+def main() -> None:
+    run_node(Monitoring)
+
+
+if __name__ == "__main__":
+    main()
