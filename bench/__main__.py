@@ -84,7 +84,7 @@ def report(results: dict) -> str:
               "`Planner.solve()` and `stop_after_no_improvement` end only on Kairos' 5 ms ticks (a 1.7 ms "
               "search returned after 5.2 ms). A search's state space is freed when the search object is "
               "destroyed — 1.2 ms for IPC blocks 10, 1.6 ms for blocks 12 — so decision support destroys it "
-              "once its answer is published (`Replanner.release`); this table times the answer, as "
+              "once its answer is published (`PlannerChain.release`); this table times the answer, as "
               "decision support gives it, and frees the search after each one, untimed. Under 50× in this "
               f"run: {under}. On IPC blocks 12, Kairos' first plan alone takes about 10 ms against Fast "
               "Downward's 400 ms; none of Kairos' search presets finds a first plan for blocks 12 in under "

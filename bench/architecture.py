@@ -16,10 +16,12 @@ import time
 from pathlib import Path
 
 from pelea_py.app.launcher import Launcher, model_config
+from pelea_py.core import topics
 from pelea_py.core.codec import MessageError
 from pelea_py.core.payloads import RobotEvent
 from pelea_py.ros.envelope import SessionWire
-from pelea_py.ros.node import qos_for, reader_qos, ros_environment
+from pelea_py.ros.node import ros_environment
+from pelea_py.ros.qos import qos_for, reader_qos
 from pelea_py.ros.seal import read_secret
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,9 +41,9 @@ class _Probe:
     def __init__(self, rclpy, node, String) -> None:
         self.rclpy, self.node, self.String = rclpy, node, String
         self.reset(None)
-        self.events = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
-        for topic, handler in (("/pelea/action_dispatch", self._dispatch), ("/robot/command", self._command),
-                               ("/pelea/plan", self._plan), ("/pelea/status", self._status)):
+        self.events = node.create_publisher(String, topics.ROBOT_EVENTS, qos_for(topics.ROBOT_EVENTS))
+        for topic, handler in ((topics.ACTION_DISPATCH, self._dispatch), (topics.ROBOT_COMMAND, self._command),
+                               (topics.PLAN, self._plan), (topics.STATUS, self._status)):
             node.create_subscription(String, topic, self._decoder(topic, handler), reader_qos(topic))
 
     def reset(self, wire: SessionWire | None) -> None:
@@ -81,7 +83,7 @@ class _Probe:
 
     def inject(self) -> float:
         started = time.perf_counter()
-        self.events.publish(self.String(data=self.wire.encode("/robot/events", RobotEvent("patient-left", ["p1"]))))
+        self.events.publish(self.String(data=self.wire.encode(topics.ROBOT_EVENTS, RobotEvent("patient-left", ["p1"]))))
         return started
 
     def spin_until(self, condition, timeout: float) -> bool:

@@ -19,7 +19,7 @@ from pathlib import Path
 from compiler import compile_file
 from compiler.output import write_outputs
 from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
-from pelea_py.planners.kairos import Replanner
+from pelea_py.planners.chain import PlannerChain
 from pelea_py.planners.up_engines import solve
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,14 +55,14 @@ def _compiled(name: str, target: str, folder: Path) -> Path:
     return out
 
 
-def _after(replanner: Replanner, steps, count: int):
+def _after(replanner: PlannerChain, steps, count: int):
     state = replanner.task.initial_state()
     for name, args in steps[:count]:
         state = replanner.task.apply(state, name, args)
     return state
 
 
-def _perturbed(replanner: Replanner, steps, seed: int):
+def _perturbed(replanner: PlannerChain, steps, seed: int):
     """Half-way through the plan, a later step happens out of turn (someone else did it): a state
     the plan never passes through. Without such a step, the half-way state itself."""
     half = len(steps) // 2
@@ -73,7 +73,7 @@ def _perturbed(replanner: Replanner, steps, seed: int):
     return replanner.task.apply(state, *random.Random(seed).choice(ahead))
 
 
-def _block_fell(replanner: Replanner, steps):
+def _block_fell(replanner: PlannerChain, steps):
     """The paper's section-6 example: a held block falls on the table (sensed; no restorer helps)."""
     state = replanner.task.initial_state()
     for name, args in steps[: len(steps) // 2]:
@@ -87,8 +87,8 @@ def _block_fell(replanner: Replanner, steps):
     raise AssertionError("nobody holds a block in this plan")
 
 
-def _case(label: str, replanner: Replanner, state, repetitions: int) -> dict:
-    # Decision support frees the search once the plan is published (Replanner.release): as it does.
+def _case(label: str, replanner: PlannerChain, state, repetitions: int) -> dict:
+    # Decision support frees the search once the plan is published (PlannerChain.release): as it does.
     replanner.release()  # the nominal plan's search, not to be freed inside the first timed call
     fast_samples, fast = _time(lambda: replanner.plan(state), repetitions, then=replanner.release)
     problem = replanner.task.problem_from(state)
@@ -109,7 +109,7 @@ def run(repetitions: int = 20, echo=print) -> list[dict]:
         for target in ("numeric", "classical"):
             out = _compiled("rehabilitation", target, folder)
             info = UseCaseInfo.load(out / "usecase.yaml")
-            replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+            replanner = PlannerChain(out / "domain.pddl", out / "problem.pddl")
             nominal = replanner.plan(replanner.task.initial_state())
             for island, executed in ((1, 3), (2, 9)):
                 state = interrupt_nominal_flow(info.apply_event(_after(replanner, nominal.steps, executed),
@@ -124,7 +124,7 @@ def run(repetitions: int = 20, echo=print) -> list[dict]:
         pairs += [(f"IPC blocks {p} (perturbed)", IPC / "blocks" / "domain.pddl", IPC / "blocks" / f"probBLOCKS-{p}.pddl")
                   for p in BLOCKS]
         for seed, (label, domain, problem) in enumerate(pairs):
-            replanner = Replanner(domain, problem)
+            replanner = PlannerChain(domain, problem)
             nominal = replanner.plan(replanner.task.initial_state())
             fell = label.startswith("blocks-game")
             state = _block_fell(replanner, nominal.steps) if fell else _perturbed(replanner, nominal.steps, seed)

@@ -16,6 +16,7 @@ from pathlib import Path
 from compiler import ModelError
 from compiler.output import write_outputs
 from compiler.pipeline import TARGETS
+from pelea_py.core import topics
 
 EXIT_USAGE = 2
 
@@ -229,7 +230,7 @@ def _inject(args: argparse.Namespace) -> int:
     from std_msgs.msg import String
 
     from pelea_py.core.payloads import RobotEvent
-    from pelea_py.ros.node import qos_for
+    from pelea_py.ros.qos import qos_for
     from pelea_py.ros.seal import SecretError
 
     try:
@@ -239,11 +240,11 @@ def _inject(args: argparse.Namespace) -> int:
     rclpy = _ros_context(run)
     try:
         node = rclpy.create_node("pelea_inject")
-        publisher = node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
-        if not _wait_for_robot(rclpy, node, publisher, "/robot/events", timeout=10.0):
+        publisher = node.create_publisher(String, topics.ros_name(topics.ROBOT_EVENTS), qos_for(topics.ROBOT_EVENTS))
+        if not _wait_for_robot(rclpy, node, publisher, topics.ROBOT_EVENTS, timeout=10.0):
             return _fail("pelea inject: the simulated robot (or the run's trace) is not listening on /robot/events; "
                          "nothing published")
-        publisher.publish(String(data=wire.encode("/robot/events", RobotEvent(args.event, list(args.args)))))
+        publisher.publish(String(data=wire.encode(topics.ROBOT_EVENTS, RobotEvent(args.event, list(args.args)))))
         if not publisher.wait_for_all_acked(rclpy.duration.Duration(seconds=10)):
             return _fail(f"pelea inject: {args.event} was sent but not acknowledged by every listener within 10 s "
                          "(a flood?); it may be lost")
@@ -278,8 +279,8 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
     from std_msgs.msg import String
 
     from pelea_py.core.codec import MessageError
-    from pelea_py.core.topics import TOPICS
-    from pelea_py.ros.node import reader_qos
+    from pelea_py.core.topics import TOPICS, ros_name
+    from pelea_py.ros.qos import reader_qos
     from pelea_py.ros.seal import SecretError
 
     if topic not in TOPICS:
@@ -294,7 +295,7 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
     received: list[str] = []
     try:
         node = rclpy.create_node("pelea_echo")
-        node.create_subscription(String, topic, lambda m: received.append(m.data), reader_qos(topic))
+        node.create_subscription(String, ros_name(topic), lambda m: received.append(m.data), reader_qos(topic))
         deadline = time.monotonic() + timeout
         shown = 0
         while time.monotonic() < deadline and (count <= 0 or shown < count):
@@ -322,7 +323,7 @@ def _status(args: argparse.Namespace) -> int:
         step = f" step={body['next_index'] + 1}" if body["phase"] == "executing" else ""  # numbered as the plan prints
         print(f"phase={body['phase']} plan={body['plan_id']}{step} replans={body['replans']}{outcome} {body['message']}")
 
-    return _listen(args, "/pelea/status", 1, args.timeout, show)
+    return _listen(args, topics.STATUS, 1, args.timeout, show)
 
 
 def _echo(args: argparse.Namespace) -> int:

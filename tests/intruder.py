@@ -42,7 +42,7 @@ from pelea_py.core.payloads import (
 )
 from pelea_py.core.topics import TOPICS
 from pelea_py.ros.envelope import encode
-from pelea_py.ros.node import qos_for, reader_qos
+from pelea_py.ros.qos import qos_for, reader_qos
 from pelea_py.ros.seal import SECRET_NAME, read_secret
 
 LEAVE = Step("say", ["please leave the room"])

@@ -15,12 +15,12 @@ import signal
 import pytest
 import yaml
 
-from pelea_py.app.launcher import NODES
+from pelea_py.app.topology import STANDARD
 from pelea_py.core.codec import from_dict
 from pelea_py.core.payloads import StateSnapshot, Step, state_of
 from pelea_py.core.pddl_input import load_task
+from pelea_py.core.robot_protocol import performed_in
 from pelea_py.ros.memory import read_memory
-from sim_robot.node import performed_in
 from tests.system import Session, alive
 
 
@@ -66,7 +66,7 @@ CASES = {
 }
 
 
-@pytest.mark.parametrize("node", list(NODES))
+@pytest.mark.parametrize("node", STANDARD.names())
 def test_a_killed_node_is_restarted_and_the_session_reaches_its_goal_without_repeating_an_action(session, node):
     extra, kill_at = CASES[node]
     run = session("rehabilitation", "--timeout", "150", "--set", "sim_robot.command_duration=0.15", *extra)

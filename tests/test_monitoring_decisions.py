@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import pytest
 
-from pelea_py.core.belief import Monitor
-from pelea_py.core.monitoring import Limits, MonitoringDecisions, Outgoing, Phase
+from pelea_py.core.belief import Belief
+from pelea_py.core.monitoring import Limits, MonitoringDecisions, Phase
+from pelea_py.core.outgoing import Outgoing
 from pelea_py.core.payloads import ActionResult, Plan, ReplanRequest, StateSnapshot, Status, Step, snapshot_of, state_of
 from pelea_py.core.task import Task
 from pelea_py.core.usecase import UseCaseInfo
-from pelea_py.planners.kairos import Replanner
+from pelea_py.planners.chain import PlannerChain
 
 
 class Rig:
@@ -22,9 +23,9 @@ class Rig:
     def __init__(self, out, limits: Limits = Limits()) -> None:
         self.task = Task.from_files(out / "domain.pddl", out / "problem.pddl")
         self.info = UseCaseInfo.load(out / "usecase.yaml")
-        self.planner = Replanner(out / "domain.pddl", out / "problem.pddl")
+        self.planner = PlannerChain(out / "domain.pddl", out / "problem.pddl")
         self.refused: list[str] = []
-        self.decisions = MonitoringDecisions(Monitor(self.task, self.info), limits, refuse=self.refused.append)
+        self.decisions = MonitoringDecisions(Belief(self.task, self.info), limits, refuse=self.refused.append)
         self.world = self.task.initial_state()
         self.now = 0.0
         self.sent: list[Outgoing] = []

@@ -20,7 +20,7 @@ import pytest
 from compiler import compile_file
 from compiler.output import write_outputs
 from pelea_py.core.pddl_input import PddlInputError, domain_mismatch, load_task
-from pelea_py.planners.kairos import Replanner
+from pelea_py.planners.chain import PlannerChain
 from pelea_py.planners.up_engines import describe_error, solve
 from tests.conftest import IPC, SCENARIO_NAMES, model_path
 from tests.system import private_domain_id, session_env
@@ -294,7 +294,7 @@ def test_a_planner_that_cannot_take_the_problem_says_what_it_lacks(durative, eng
 
 def test_no_plan_gives_every_engines_reason(durative):
     folder, task = durative
-    replanner = Replanner(folder / "domain.pddl", folder / "problem.pddl", engine="enhsp-opt")
+    replanner = PlannerChain(folder / "domain.pddl", folder / "problem.pddl", engine="enhsp-opt")
     replanner._task = task  # what load_task would refuse: the planners' own answer is under test
     outcome = replanner.plan(task.initial_state())
     assert outcome.steps is None

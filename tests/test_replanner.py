@@ -12,17 +12,19 @@ import random
 import pytest
 
 from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
-from pelea_py.planners.kairos import IN_PROCESS, Replanner
+from pelea_py.planners.chain import PlannerChain
+from pelea_py.planners.kairos import IN_PROCESS
 from pelea_py.planners.up_engines import CLASSICAL_ENGINE, NUMERIC_ENGINE, is_valid, plan_from_steps, solve
+from pelea_py.ports.planner import PlanOutcome
 from tests.conftest import IPC
 
 
-def _valid(replanner: Replanner, state, steps) -> bool:
+def _valid(replanner: PlannerChain, state, steps) -> bool:
     problem = replanner.task.problem_from(state)
     return is_valid(problem, plan_from_steps(problem, steps))
 
 
-def _states_along(replanner: Replanner, steps):
+def _states_along(replanner: PlannerChain, steps):
     state = replanner.task.initial_state()
     yield state
     for name, args in steps:
@@ -34,7 +36,7 @@ def _states_along(replanner: Replanner, steps):
 def test_every_rehabilitation_request_is_planned_in_process_and_valid(compiled_dir, target):
     out = compiled_dir("rehabilitation", target)
     info = UseCaseInfo.load(out / "usecase.yaml")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+    replanner = PlannerChain(out / "domain.pddl", out / "problem.pddl")
     nominal = replanner.plan(replanner.task.initial_state())
     assert nominal.engine == IN_PROCESS and len(nominal.steps) == 15
     for done, state in enumerate(list(_states_along(replanner, nominal.steps))[:-1]):
@@ -53,7 +55,7 @@ def test_every_rehabilitation_request_is_planned_in_process_and_valid(compiled_d
 def test_a_recovery_is_no_longer_than_the_optimal_plan(compiled_dir, target, optimal, executed):
     out = compiled_dir("rehabilitation", target)
     info = UseCaseInfo.load(out / "usecase.yaml")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+    replanner = PlannerChain(out / "domain.pddl", out / "problem.pddl")
     nominal = replanner.plan(replanner.task.initial_state())
     state = list(_states_along(replanner, nominal.steps))[executed]
     event = interrupt_nominal_flow(info.apply_event(state, "patient-left", ["p1"]))
@@ -69,7 +71,7 @@ def test_a_recovery_is_no_longer_than_the_optimal_plan(compiled_dir, target, opt
     ("gripper/domain.pddl", "gripper/prob02.pddl"),
 ])
 def test_ipc_tasks_and_perturbed_states_are_planned_in_process_and_valid(pair):
-    replanner = Replanner(IPC / pair[0], IPC / pair[1])
+    replanner = PlannerChain(IPC / pair[0], IPC / pair[1])
     assert replanner.in_process is not None
     nominal = replanner.plan(replanner.task.initial_state())
     assert nominal.engine == IN_PROCESS and _valid(replanner, replanner.task.initial_state(), nominal.steps)
@@ -86,12 +88,11 @@ def test_ipc_tasks_and_perturbed_states_are_planned_in_process_and_valid(pair):
 
 def test_what_kairos_declines_goes_to_the_unified_planning_planners(compiled_dir, monkeypatch):
     out = compiled_dir("blocksworld", "classical")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+    replanner = PlannerChain(out / "domain.pddl", out / "problem.pddl")
     assert replanner.engine_chain() == [IN_PROCESS, CLASSICAL_ENGINE]
 
-    def declined(state, timeout):
-        replanner.in_process.last_status = "timeout"
-        return None
+    def declined(state):
+        return PlanOutcome(None, IN_PROCESS, 0.0, "timeout")
 
     monkeypatch.setattr(replanner.in_process, "plan", declined)
     outcome = replanner.plan(replanner.task.initial_state())
@@ -101,7 +102,7 @@ def test_what_kairos_declines_goes_to_the_unified_planning_planners(compiled_dir
 
 def test_a_plan_the_validator_refuses_is_never_answered_and_the_next_engine_serves(compiled_dir, monkeypatch):
     out = compiled_dir("blocksworld", "classical")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+    replanner = PlannerChain(out / "domain.pddl", out / "problem.pddl")
     checked = []
 
     def refuse(problem_text, plan):
@@ -116,7 +117,7 @@ def test_a_plan_the_validator_refuses_is_never_answered_and_the_next_engine_serv
 
 def test_a_search_is_kept_until_released_and_the_next_plan_releases_the_last(compiled_dir):
     out = compiled_dir("blocksworld", "classical")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl")
+    replanner = PlannerChain(out / "domain.pddl", out / "problem.pddl")
     first = replanner.plan(replanner.task.initial_state())
     assert first.engine == IN_PROCESS and len(replanner.in_process.finished) == 1  # its state space still held
     replanner.plan(replanner.task.initial_state())
@@ -127,7 +128,7 @@ def test_a_search_is_kept_until_released_and_the_next_plan_releases_the_last(com
 
 def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_dir):
     out = compiled_dir("blocksworld", "classical")
-    replanner = Replanner(out / "domain.pddl", out / "problem.pddl", engine="no-such-planner")
+    replanner = PlannerChain(out / "domain.pddl", out / "problem.pddl", engine="no-such-planner")
     assert replanner.engine_chain() == ["no-such-planner", CLASSICAL_ENGINE] and replanner.in_process is None
     outcome = replanner.plan(replanner.task.initial_state())
     assert outcome.engine == CLASSICAL_ENGINE
@@ -136,7 +137,7 @@ def test_a_planner_that_fails_is_reported_and_another_engine_answers(compiled_di
 
 
 def test_an_unsolvable_problem_is_a_definite_no_plan():
-    replanner = Replanner(IPC / "gripper" / "domain.pddl", IPC.parent / "unreachable-gripper.pddl")
+    replanner = PlannerChain(IPC / "gripper" / "domain.pddl", IPC.parent / "unreachable-gripper.pddl")
     outcome = replanner.plan(replanner.task.initial_state())
     assert outcome.steps is None and outcome.status == "unsolvable_proven" and outcome.engine == IN_PROCESS
     # the search's states are not the boxes a use case draws: said as situations, counted plainly
@@ -150,7 +151,7 @@ def test_a_goal_no_action_can_reach_is_named_with_why(tmp_path):
   (:action do :parameters (?j - job) :precondition (ready) :effect (done ?j)))""")
     (tmp_path / "problem.pddl").write_text("""(define (problem p) (:domain chores) (:objects a b - job)
   (:init (done a)) (:goal (and (done a) (done b))))""")
-    replanner = Replanner(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    replanner = PlannerChain(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
     outcome = replanner.plan(replanner.task.initial_state())
     assert outcome.status == "unsolvable_proven"
     assert "(done b) can never be reached" in outcome.why and "(ready)" in outcome.why
@@ -168,7 +169,7 @@ def test_why_there_is_no_plan_follows_the_first_reason_and_names_the_other_goals
   (:action finish :parameters (?r - robot ?p - person) :precondition (offered ?r ?p) :effect (done ?p)))""")
     (tmp_path / "problem.pddl").write_text("""(define (problem p) (:domain visit) (:objects nao - robot ann - person)
   (:init) (:goal (and (done ann) (left ann))))""")
-    replanner = Replanner(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    replanner = PlannerChain(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
     why = replanner.plan(replanner.task.initial_state()).why
     assert "atoms" not in why and " - robot" not in why
     assert why.count("restore") <= 1  # the restorer's branch is not followed
@@ -181,7 +182,7 @@ def test_a_comment_that_mentions_init_does_not_move_the_rewritten_state(tmp_path
     out = compiled_dir("rehabilitation")
     problem = tmp_path / "problem.pddl"
     problem.write_text("; the robot's (:init is sensed, see below\n" + (out / "problem.pddl").read_text())
-    replanner = Replanner(out / "domain.pddl", problem)
+    replanner = PlannerChain(out / "domain.pddl", problem)
     assert replanner.in_process is not None
     outcome = replanner.plan(replanner.task.initial_state())
     assert outcome.engine == IN_PROCESS and len(outcome.steps) == 15

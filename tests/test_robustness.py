@@ -15,9 +15,9 @@ import sys
 
 import pytest
 
+from pelea_py.core.robot_protocol import performed_in
 from pelea_py.core.topics import TOPICS
 from pelea_py.ros.memory import read_memory
-from sim_robot.node import performed_in
 from tests.intruder import FORGERIES
 from tests.system import Session
 

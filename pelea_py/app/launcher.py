@@ -1,4 +1,4 @@
-"""Starting the six nodes as separate processes, and stopping every one of them.
+"""Starting a topology's nodes as separate processes, and stopping every one of them.
 
 There is no ``ros2 launch`` on PyPI, so this is ours: it prepares a run folder
 (compiled PDDL, parameters file, logs, the nodes' memory), starts each node with
@@ -28,6 +28,7 @@ from compiler.inputs import InputError, read_regular
 from compiler.output import write_outputs
 from pelea_py.app.preflight import Catalogues, CheckedModel, check_scenario, object_types
 from pelea_py.app.runs import prune_runs
+from pelea_py.app.topology import STANDARD, Topology
 from pelea_py.core.catalogue import CatalogueError, check_catalogues
 from pelea_py.core.files import write_atomically
 from pelea_py.core.usecase import UseCaseInfo
@@ -39,18 +40,6 @@ from sim_robot.script import ACTION_SCRIPTS
 
 if TYPE_CHECKING:
     from pelea_py.core.task import Task
-
-#: Node name -> module run as ``python -m MODULE`` (each declares its parameters in pelea_py.parameters).
-#: Started in this order: the two that load the task with unified-planning (the longest start) first.
-NODES = {
-    "monitoring": "pelea_py.ros.nodes.monitoring",
-    "sim_robot": "sim_robot.node",
-    "decision_support": "pelea_py.ros.nodes.decision_support",
-    "execution": "pelea_py.ros.nodes.execution",
-    "high_to_low": "pelea_py.ros.nodes.high_to_low",
-    "low_to_high": "pelea_py.ros.nodes.low_to_high",
-}
-
 
 class LaunchError(Exception):
     """A run that cannot start: unknown scenario, bad PDDL, a node that dies at once."""
@@ -70,6 +59,7 @@ class RunConfig:
     settings: dict[str, dict] = field(default_factory=dict)
     objects: dict[str, list[str]] = field(default_factory=dict)  # each object's types, for pelea inject
     model: Path | None = None  # the use-case model it was compiled from, for pelea edit --attach
+    topology: Topology = STANDARD  # the nodes to start
 
     @property
     def memory_dir(self) -> Path:
@@ -98,7 +88,8 @@ class RunConfig:
             per_node.setdefault("low_to_high", {})["catalogue"] = str(self.low_to_high)
             per_node.setdefault("sim_robot", {})["catalogue"] = str(self.low_to_high)
         monitoring = per_node.setdefault("monitoring", {})
-        monitoring.setdefault("wait_for_nodes", ",".join([*(n for n in NODES if n != "monitoring"), "pelea_observer"]))
+        others = (n for n in self.topology.names() if n != "monitoring")
+        monitoring.setdefault("wait_for_nodes", ",".join([*others, "pelea_observer"]))
         monitoring.setdefault("start_file", str(self.run_dir / "trace-ready"))
         document = {"/**": {"ros__parameters": common}}
         for name, values in per_node.items():
@@ -237,13 +228,13 @@ class Launcher:
         clean_stale()  # shared memory a killed run could not remove
         become_subreaper()
         self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
-        for name in NODES:
+        for name in self.config.topology.names():
             self.start_node(name)
 
     def start_node(self, name: str) -> None:
         log = open(self.config.run_dir / "logs" / f"{name}.log", "ab")
         self.logs.append(log)
-        command = [sys.executable, "-m", NODES[name], "--ros-args", "--params-file", str(self.params_file)]
+        command = [sys.executable, "-m", self.config.topology.module(name), "--ros-args", "--params-file", str(self.params_file)]
         self.processes[name] = subprocess.Popen(
             command, env=self.env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
             start_new_session=True, preexec_fn=die_with_parent,

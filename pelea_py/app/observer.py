@@ -23,11 +23,13 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from pelea_py.app.injection import Injector
+from pelea_py.core import topics
 from pelea_py.core.payloads import RobotEvent
-from pelea_py.core.topics import TOPICS
+from pelea_py.core.topics import TOPICS, ros_name
 from pelea_py.core.trace import exit_cause, is_real, trace_record
 from pelea_py.ros.envelope import SessionWire
-from pelea_py.ros.node import Rejections, qos_for, reader_qos
+from pelea_py.ros.node import Rejections
+from pelea_py.ros.qos import qos_for, reader_qos
 
 #: The trace of one run stops growing here (a flood of garbage for hours would fill the disk).
 TRACE_CAP = 256 * 1024 * 1024
@@ -55,18 +57,18 @@ class Observer(Node):
         self.first_plan_seen = False
         self.no_plan_said = ""  # why the last request got no plan, as the console said it
         self.last_dispatch = ""  # the dispatch shown last: a result of another one is said to be
-        self.event_publisher = self.create_publisher(String, "/robot/events", qos_for("/robot/events"))
+        self.event_publisher = self.create_publisher(String, ros_name(topics.ROBOT_EVENTS), qos_for(topics.ROBOT_EVENTS))
         self.last_phase_message = ""
         self.replans_shown = 0
         self.shown: set[tuple] = set()
         self.rejections = Rejections(self.say)  # "rejected a message on TOPIC: why", never shown as the session's
         self.subscriptions_by_topic = {
-            topic: self.create_subscription(String, topic, self._receiver(topic), reader_qos(topic)) for topic in TOPICS
+            topic: self.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic)) for topic in TOPICS
         }
 
     def matched_everything(self) -> bool:
         """Whether every topic a node publishes on is matched, so the trace will miss nothing."""
-        return all(s.get_publisher_count() >= 1 for t, s in self.subscriptions_by_topic.items() if t != "/robot/events")
+        return all(s.get_publisher_count() >= 1 for t, s in self.subscriptions_by_topic.items() if t != topics.ROBOT_EVENTS)
 
     def _receiver(self, topic: str):
         def receive(message: String) -> None:
@@ -122,20 +124,20 @@ class Observer(Node):
         if self.seen_before(topic, body):
             return  # sent again after a restart: in the trace, not twice on the timeline
         handler = {
-            "/pelea/plan": self.show_plan,
-            "/pelea/action_dispatch": self.show_dispatch,
-            "/pelea/action_result": self.show_result,
-            "/pelea/status": self.show_status,
-            "/robot/events": self.show_event,
+            topics.PLAN: self.show_plan,
+            topics.ACTION_DISPATCH: self.show_dispatch,
+            topics.ACTION_RESULT: self.show_result,
+            topics.STATUS: self.show_status,
+            topics.ROBOT_EVENTS: self.show_event,
         }.get(topic)
         if handler:
             handler(body)
 
     def seen_before(self, topic: str, body: dict) -> bool:
         identity = {
-            "/pelea/plan": lambda: body["plan_id"],
-            "/pelea/action_dispatch": lambda: body["dispatch_id"],
-            "/pelea/action_result": lambda: (body["dispatch_id"], body["status"]),
+            topics.PLAN: lambda: body["plan_id"],
+            topics.ACTION_DISPATCH: lambda: body["dispatch_id"],
+            topics.ACTION_RESULT: lambda: (body["dispatch_id"], body["status"]),
         }.get(topic)
         if identity is None:
             return False
@@ -173,7 +175,7 @@ class Observer(Node):
             self.publish_event(event)
 
     def publish_event(self, event: RobotEvent) -> None:
-        self.event_publisher.publish(String(data=self.wire.encode("/robot/events", event)))
+        self.event_publisher.publish(String(data=self.wire.encode(topics.ROBOT_EVENTS, event)))
 
     def show_result(self, result: dict) -> None:
         mark = "ok" if result["status"] == "succeeded" else result["status"].upper()

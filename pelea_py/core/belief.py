@@ -1,4 +1,4 @@
-"""Monitoring's reasoning, without ROS: the believed state and the checks made after every action.
+"""What monitoring believes, and the checks it makes after every action: the believed state, compared.
 
 The believed state takes internal facts from the actions' effects (UP's
 simulator) and sensed facts from the robot. After each action monitoring
@@ -38,13 +38,13 @@ def describe_differences(predicted: Iterable[GroundAtom], sensed: Iterable[Groun
     ]
 
 
-class Monitor:
-    """The believed state and the comparisons; the monitoring node feeds it messages."""
+class Belief:
+    """The believed state (:attr:`state`) and how what is sensed and predicted compares with it."""
 
     def __init__(self, task: Task, info: UseCaseInfo) -> None:
         self.task = task
         self.info = info
-        self.belief = task.initial_state()
+        self.state = task.initial_state()
         self.event_predicates = frozenset(a[0] for e in info.events.values() for a in e.add)
 
     def sensed_part(self, facts: Iterable[GroundAtom]) -> frozenset[GroundAtom]:
@@ -60,15 +60,15 @@ class Monitor:
 
     def new_events(self, sensed: Iterable[GroundAtom]) -> list[GroundAtom]:
         """Event facts the robot reports that the belief did not hold yet."""
-        return sorted(a for a in sensed if a[0] in self.event_predicates and a not in self.belief.facts)
+        return sorted(a for a in sensed if a[0] in self.event_predicates and a not in self.state.facts)
 
     def action_succeeded(self, name: str, args: Sequence[str], sensed: Iterable[GroundAtom] | None) -> list[str]:
         """Apply the action's effects, then the sensors; return the differences from the prediction."""
-        predicted = self.task.apply(self.belief, name, args)
+        predicted = self.task.apply(self.state, name, args)
         if predicted is None:
-            self.belief = self.merged(self.belief, sensed)
+            self.state = self.merged(self.state, sensed)
             return [f"({' '.join([name, *args])}) was not applicable in the believed state"]
-        self.belief = self.merged(predicted, sensed)
+        self.state = self.merged(predicted, sensed)
         if sensed is None:
             return []
         return describe_differences(self.sensed_part(predicted.facts), self.sensed_part(sensed))
@@ -76,16 +76,16 @@ class Monitor:
     def sensed(self, sensed: Iterable[GroundAtom]) -> list[str]:
         """Take the robot's sensed facts; return how they differ from what was believed."""
         sensed = frozenset(sensed)
-        differences = describe_differences(self.sensed_part(self.belief.facts), self.sensed_part(sensed))
-        self.belief = self.merged(self.belief, sensed)
+        differences = describe_differences(self.sensed_part(self.state.facts), self.sensed_part(sensed))
+        self.state = self.merged(self.state, sensed)
         return differences
 
     def interrupt(self) -> None:
-        self.belief = interrupt_nominal_flow(self.belief)
+        self.state = interrupt_nominal_flow(self.state)
 
     def remaining_plan_holds(self, steps: Sequence[Step]) -> Verdict:
         """Whether the rest of the plan still applies from the belief and reaches the goals."""
-        state = self.belief
+        state = self.state
         for name, args in steps:
             successor = self.task.apply(state, name, args)
             if successor is None:
@@ -96,5 +96,5 @@ class Monitor:
         return Verdict(True)
 
     def goals_hold(self) -> bool:
-        return self.task.goals_hold(self.belief)
+        return self.task.goals_hold(self.state)
 

@@ -24,8 +24,10 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Any
 
-from pelea_py.core.belief import Monitor
+from pelea_py.core import topics
+from pelea_py.core.belief import Belief
 from pelea_py.core.codec import MessageError, from_dict, to_plain
+from pelea_py.core.outgoing import Outgoing
 from pelea_py.core.payloads import (
     ActionResult,
     ExpectedState,
@@ -57,23 +59,6 @@ class Phase(str, Enum):
 
 
 @dataclass(frozen=True)
-class Outgoing:
-    """One message to publish; ``again``: the same once more, for a reader that may have missed it.
-
-    ``payload`` may be a function that makes it: made when sent, after the messages before it,
-    so that introspection (the predicted state) never holds up an authorization.
-    """
-
-    topic: str
-    payload: Any
-    again: bool = False
-
-    def body(self) -> Any:
-        """The payload (made now if it is a function; None: nothing to send)."""
-        return self.payload() if callable(self.payload) else self.payload
-
-
-@dataclass(frozen=True)
 class Limits:
     max_replans: int = 20  # replans in a row without progress before giving up
     result_deadline: float = 25.0  # seconds without a result before the action counts as timed out
@@ -95,9 +80,9 @@ def _facts(snapshot: StateSnapshot | None) -> frozenset[GroundAtom] | None:
 class MonitoringDecisions:
     """The session as monitoring runs it; every ``on_*`` returns what to publish, in order."""
 
-    def __init__(self, monitor: Monitor, limits: Limits = Limits(),
+    def __init__(self, belief: Belief, limits: Limits = Limits(),
                  refuse: Callable[[str], None] = lambda reason: None, log: Callable[[str], None] = lambda text: None) -> None:
-        self.monitor = monitor
+        self.belief = belief
         self.limits = limits
         self.refuse, self.log = refuse, log
         self.phase = Phase.STARTING
@@ -150,12 +135,12 @@ class MonitoringDecisions:
         self._added[HANDLED + key] = True
         sensed = _facts(result.sensed)
         if sensed is not None:
-            self.pending_events += self.monitor.new_events(sensed)
+            self.pending_events += self.belief.new_events(sensed)
         differences: list[str] = []
         if result.status == "succeeded":
-            differences = self.monitor.action_succeeded(result.step.name, result.step.args, sensed)
+            differences = self.belief.action_succeeded(result.step.name, result.step.args, sensed)
         elif sensed is not None:
-            differences = self.monitor.sensed(sensed)
+            differences = self.belief.sensed(sensed)
         if self.awaiting is None or result.dispatch_id != self.awaiting[0]:
             return self.late_result(result, differences)
         self.awaiting = None
@@ -165,10 +150,10 @@ class MonitoringDecisions:
         self.now = now
         sensed = _facts(snapshot) or frozenset()
         self.sensed_once = True
-        self.pending_events += self.monitor.new_events(sensed)
+        self.pending_events += self.belief.new_events(sensed)
         if self.awaiting is not None:
             return []  # the action's own result brings the sensed state it left behind
-        self.monitor.sensed(sensed)
+        self.belief.sensed(sensed)
         if self.pending_events and self.phase is Phase.PLANNING:
             return self.react_to_events([])
         return []
@@ -193,22 +178,22 @@ class MonitoringDecisions:
         if self.status is None or self.phase is Phase.FINISHED or self.now - self.announced < self.limits.reannounce:
             return []
         self.announced = self.now
-        out = [Outgoing("/pelea/replan_request", self.request, again=True)] if (
+        out = [Outgoing(topics.REPLAN_REQUEST, self.request, again=True)] if (
             self.phase is Phase.PLANNING and self.request is not None) else []
-        return out + [Outgoing("/pelea/status", self.status, again=True)]
+        return out + [Outgoing(topics.STATUS, self.status, again=True)]
 
     def announce(self, outcome: str = "", message: str = "") -> Outgoing:
         plan_id = self.plan.plan_id if self.plan else 0
         self.status = Status(self.phase.value, plan_id, self.next_index, self.replans, outcome, message)
         self.announced = self.now
-        return Outgoing("/pelea/status", self.status)
+        return Outgoing(topics.STATUS, self.status)
 
     def request_plan(self, reason: str) -> list[Outgoing]:
         self.phase = Phase.PLANNING
         self.awaiting = None
         self.request_id += 1
-        self.request = ReplanRequest(self.request_id, reason, snapshot_of(self.monitor.belief))
-        return [Outgoing("/pelea/replan_request", self.request), self.announce(message=reason)]  # the planner first
+        self.request = ReplanRequest(self.request_id, reason, snapshot_of(self.belief.state))
+        return [Outgoing(topics.REPLAN_REQUEST, self.request), self.announce(message=reason)]  # the planner first
 
     def replan(self, reason: str) -> list[Outgoing]:
         self.replans += 1
@@ -228,7 +213,7 @@ class MonitoringDecisions:
         assert self.plan is not None
         self.next_index = index
         if index >= len(self.plan.steps):
-            if self.monitor.goals_hold():
+            if self.belief.goals_hold():
                 return self.finish("goal-reached", f"all goals hold after {len(self.plan.steps)} step(s) of plan "
                                    f"{self.plan.plan_id}")
             return self.replan("the plan ended before the goals")
@@ -240,12 +225,12 @@ class MonitoringDecisions:
         # The authorization first, the prediction made only once it is out: the robot should not
         # wait for introspection (a prediction is one simulated action, ~1 ms).
         return [self.announce(message=f"next: {step.text()}"),
-                Outgoing("/pelea/expected_state", functools.partial(self.expected, self.monitor.belief,
+                Outgoing(topics.EXPECTED_STATE, functools.partial(self.expected, self.belief.state,
                                                                     self.plan.plan_id, index, step))]
 
     def expected(self, belief: WorldState, plan_id: int, index: int, step: Step) -> ExpectedState | None:
         """What step ``index`` of plan ``plan_id`` should leave behind, from the belief it was authorized in."""
-        predicted = self.monitor.task.apply(belief, step.name, step.args)
+        predicted = self.belief.task.apply(belief, step.name, step.args)
         if predicted is None:
             return None
         return ExpectedState(plan_id, index, [list(f) for f in sorted(predicted.facts)])
@@ -271,7 +256,7 @@ class MonitoringDecisions:
         if not differences:  # the world is as predicted: the rest of a valid plan is still valid
             self.stalled = 0
             return self.authorize(result.index + 1)
-        verdict = self.monitor.remaining_plan_holds(self.plan.steps[result.index + 1:])
+        verdict = self.belief.remaining_plan_holds(self.plan.steps[result.index + 1:])
         if verdict.keep_plan:
             return self.authorize(result.index + 1)
         return self.replan(f"mismatch after {step.text()}: {verdict.reason}{detail}")
@@ -280,7 +265,7 @@ class MonitoringDecisions:
         """The paper's reaction to an exogenous event: no (can-continue), then a new plan."""
         events = sorted(set(self.pending_events))
         self.pending_events = []
-        self.monitor.interrupt()
+        self.belief.interrupt()
         detail = f"; sensed {' '.join(differences)}" if differences else ""
         return self.replan(f"exogenous event {' '.join(atom_text(e) for e in events)}: the nominal flow is interrupted "
                            f"(can-continue removed){detail}")
@@ -314,7 +299,7 @@ class MonitoringDecisions:
             "next_index": self.next_index,
             "awaiting": self.awaiting[0] if self.awaiting else None,
             "pending_events": [list(e) for e in self.pending_events],
-            "belief": self._plain("belief", self.monitor.belief, snapshot_of),
+            "belief": self._plain("belief", self.belief.state, snapshot_of),
         }
 
     def _plain(self, name: str, value: Any, view: Callable[[Any], Any] = lambda value: value) -> Any:
@@ -339,15 +324,15 @@ class MonitoringDecisions:
         self.pending_events = [tuple(e) for e in memory["pending_events"]]
         self.handled = {name[len(HANDLED):] for name in memory if name.startswith(HANDLED)}
         self.authorized = {name[len(AUTHORIZED):]: step for name, step in memory.items() if name.startswith(AUTHORIZED)}
-        self.monitor.belief = state_of(from_dict(StateSnapshot, memory["belief"]))
+        self.belief.state = state_of(from_dict(StateSnapshot, memory["belief"]))
         self.sensed_once = True
         self.log(f"restarted: resuming the session in phase {self.phase.value}, plan step {self.next_index + 1}")
         out = []
         if memory["status"]:
             self.status = from_dict(Status, memory["status"])
             self.announced = now
-            out.append(Outgoing("/pelea/status", self.status))
+            out.append(Outgoing(topics.STATUS, self.status))
         if self.phase is Phase.PLANNING:
-            self.request = ReplanRequest(self.request_id, "resumed after a restart", snapshot_of(self.monitor.belief))
-            out.append(Outgoing("/pelea/replan_request", self.request))
+            self.request = ReplanRequest(self.request_id, "resumed after a restart", snapshot_of(self.belief.state))
+            out.append(Outgoing(topics.REPLAN_REQUEST, self.request))
         return out

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from pelea_py.app.runs import current_run
+from pelea_py.core import topics
 from pelea_py.core.trace import trace_record
 from pelea_py.report.story import read_trace
 
@@ -67,8 +68,8 @@ class SessionLink:
         from rclpy.executors import SingleThreadedExecutor
         from std_msgs.msg import String
 
-        from pelea_py.core.topics import TOPICS
-        from pelea_py.ros.node import qos_for, reader_qos
+        from pelea_py.core.topics import TOPICS, ros_name
+        from pelea_py.ros.qos import qos_for, reader_qos
 
         self._string = String
         from rclpy.signals import SignalHandlerOptions
@@ -77,9 +78,9 @@ class SessionLink:
         rclpy.init(context=self.context, domain_id=int(run["domain_id"]), signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("pelea_editor", context=self.context, start_parameter_services=False,
                                       enable_rosout=False)
-        self._subscriptions = [self.node.create_subscription(String, topic, self._receiver(topic), reader_qos(topic))
+        self._subscriptions = [self.node.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic))
                                for topic in TOPICS]
-        self.events = self.node.create_publisher(String, "/robot/events", qos_for("/robot/events"))
+        self.events = self.node.create_publisher(String, ros_name(topics.ROBOT_EVENTS), qos_for(topics.ROBOT_EVENTS))
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._running = True
@@ -136,7 +137,7 @@ class SessionLink:
             raise LiveError(f"the session {self.run.get('session', '')} has ended; nothing published (start a new one)")
         if self.events.get_subscription_count() < 1:
             raise LiveError("the simulated robot is not listening on /robot/events; nothing published")
-        self.events.publish(self._string(data=self.wire.encode("/robot/events", RobotEvent(event, list(args)))))
+        self.events.publish(self._string(data=self.wire.encode(topics.ROBOT_EVENTS, RobotEvent(event, list(args)))))
         return f"published {' '.join([event, *args])} to /robot/events"
 
     def close(self) -> None:

@@ -465,13 +465,13 @@ def _compiled_files(document: ModelDocument, file_name: str, target: str) -> dic
 
 def _solve(domain: str, problem: str) -> dict[str, Any]:
     """The plan for the problem's initial state, by decision support's own planner."""
-    from pelea_py.planners.kairos import Replanner
+    from pelea_py.planners.chain import PlannerChain
 
     with tempfile.TemporaryDirectory(prefix="pelea-editor-") as folder:
         paths = Path(folder) / "domain.pddl", Path(folder) / "problem.pddl"
         paths[0].write_text(domain, encoding="utf-8")
         paths[1].write_text(problem, encoding="utf-8")
-        replanner = Replanner(*paths, timeout=30.0)
+        replanner = PlannerChain(*paths, timeout=30.0)
         outcome = replanner.plan(replanner.task.initial_state())
     steps = [{"action": action, "args": list(args)} for action, args in outcome.steps or ()]
     return {"solved": outcome.steps is not None, "status": outcome.status, "why": outcome.why,

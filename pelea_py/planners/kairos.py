@@ -1,4 +1,4 @@
-"""Decision support's planning: every request planned cold and in-process, every plan validated.
+"""Kairos in-process: every request planned cold in decision support's own process, every plan validated.
 
 Kairos (``kairos-planner``, a compiled numeric and temporal PDDL planner with a
 Python API) plans in decision support's own process: the domain is parsed once
@@ -19,9 +19,9 @@ search goes on; a finished search is destroyed once the answer is out
 blocks 10 and 12); and nothing but the ``(:init …)`` block is rewritten per request.
 
 Whatever Kairos declines — a domain it cannot read, a search that ends without a
-plan — goes to unified-planning's ``OneshotPlanner`` chain (ENHSP for numeric
-tasks, Fast Downward for classical ones), whose plans UP's validator checks. Only
-an unsolvability Kairos has proven by exhausting the search is reported as is.
+plan — goes to the next planner of the chain (:mod:`pelea_py.planners.chain`):
+unified-planning's engines, whose plans UP's validator checks. Only an
+unsolvability Kairos has proven by exhausting the search ends the chain.
 """
 
 from __future__ import annotations
@@ -30,16 +30,13 @@ import re
 import time
 from fractions import Fraction
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import kairos
 
 from pelea_py.core.payloads import Step
 from pelea_py.core.state import WorldState
-from pelea_py.planners.up_engines import CLASSICAL_ENGINE, NUMERIC_ENGINE, PlanOutcome, describe_error, engine_for, solve
-
-if TYPE_CHECKING:
-    from pelea_py.core.task import Task
+from pelea_py.planners.up_engines import describe_error
+from pelea_py.ports.planner import PlanningTask, PlanOutcome
 
 IN_PROCESS = "kairos"
 #: After a plan, the search goes on for a better one for this share of the time the first plan
@@ -54,10 +51,13 @@ IMPROVEMENT_FLOOR = 0.001
 SEARCH_LIMIT = 30.0
 
 
-class InProcessPlanner:
+class KairosPlanner:
     """Kairos through its own API, for one domain and problem; ``plan`` takes only a state."""
 
-    def __init__(self, domain_text: str, problem_text: str) -> None:
+    name = IN_PROCESS
+
+    def __init__(self, domain_text: str, problem_text: str, timeout: float | None = None) -> None:
+        self.timeout = timeout
         self.domain = kairos.parse_domain(domain_text, "domain.pddl")
         self.checking_domain = kairos.parse_domain(domain_text, "domain.pddl")  # the validator's (see valid)
         self.head, self.tail = _around_init(problem_text)
@@ -68,18 +68,25 @@ class InProcessPlanner:
         self.finished: list[kairos.Search] = []  # stopped, destroyed by release()
 
     @classmethod
-    def for_files(cls, domain: Path, problem: Path) -> InProcessPlanner | None:
-        """The planner, or None if Kairos cannot read the pair (the plain chain then serves)."""
+    def for_task(cls, name: str, task: PlanningTask) -> KairosPlanner | None:
+        """The planner (the registry's factory), or None if Kairos cannot read the pair (the rest of
+        the chain then serves)."""
+        return cls.for_files(task.domain, task.problem, task.timeout)
+
+    @classmethod
+    def for_files(cls, domain: Path, problem: Path, timeout: float | None = None) -> KairosPlanner | None:
+        """The planner, or None if Kairos cannot read the pair."""
         problem_text = problem.read_text(encoding="utf-8", errors="replace")
         try:
-            return cls(domain.read_text(encoding="utf-8", errors="replace"), problem_text)
+            return cls(domain.read_text(encoding="utf-8", errors="replace"), problem_text, timeout)
         except (kairos.PddlError, ValueError, RuntimeError):
             pass
-        from pelea_py.core.pddl_input import distinct_declaration_parameters  # a known quirk of published domains
+        # A known quirk of published domains; read with the pddl parser, imported only for it.
+        from pelea_py.core.pddl_input import distinct_declaration_parameters
 
         repaired = distinct_declaration_parameters(domain)
         try:
-            return None if repaired is None else cls(repaired, problem_text)
+            return None if repaired is None else cls(repaired, problem_text, timeout)
         except (kairos.PddlError, ValueError, RuntimeError):
             return None
 
@@ -90,7 +97,21 @@ class InProcessPlanner:
     def problem_text(self, state: WorldState) -> str:
         return f"{self.head}(:init {init_text(state)})\n{self.tail}"
 
-    def plan(self, state: WorldState, timeout: float | None) -> tuple[Step, ...] | None:
+    def plan(self, state: WorldState) -> PlanOutcome:
+        """A validated plan from ``state``, or why there is none: proven unsolvable (with Kairos'
+        reason), out of time, or Kairos failing on the task."""
+        started = time.perf_counter()
+        try:
+            steps = self.search(state, self.timeout)
+        except (kairos.PddlError, RuntimeError, ValueError) as error:
+            steps, self.last_status = None, f"failed: {describe_error(error)}"
+        seconds = time.perf_counter() - started
+        if steps is not None:
+            return PlanOutcome(steps, IN_PROCESS, seconds, "solved")
+        why = self.last_reason if self.last_status == "unsolvable_proven" else ""
+        return PlanOutcome(None, IN_PROCESS, seconds, self.last_status, why)
+
+    def search(self, state: WorldState, timeout: float | None) -> tuple[Step, ...] | None:
         """A validated plan from ``state``; None when Kairos has none (see ``last_status``)."""
         self.release()
         text = self.problem_text(state)
@@ -272,81 +293,3 @@ def init_text(state: WorldState) -> str:
     facts = [f"({' '.join(atom)})" for atom in sorted(state.facts)]
     values = [f"(= ({' '.join(key)}) {_number(value)})" for key, value in sorted(state.values.items())]
     return " ".join(facts + values)
-
-
-class Replanner:
-    """Plans for states: in-process first, the plain planner call behind it; says which served."""
-
-    def __init__(self, domain: str | Path, problem: str | Path, engine: str | None = None,
-                 timeout: float | None = None) -> None:
-        self.domain, self.problem = Path(domain), Path(problem)
-        self.engine = engine
-        self.timeout = timeout
-        self._task: Task | None = None
-        self.in_process = InProcessPlanner.for_files(self.domain, self.problem) if IN_PROCESS in self.asked() else None
-
-    @property
-    def task(self) -> Task:
-        """The task in unified-planning, loaded when first needed: only the fallback plans with it,
-        and importing unified-planning takes ~1.6 s of a node's start-up."""
-        if self._task is None:
-            from pelea_py.core.pddl_input import load_task
-
-            self._task = load_task(self.domain, self.problem)
-        return self._task
-
-    def plan(self, state: WorldState) -> PlanOutcome:
-        started = time.perf_counter()
-        failures: list[str] = []
-        if self.in_process is not None:
-            try:
-                steps = self.in_process.plan(state, self.timeout)
-            except (kairos.PddlError, RuntimeError, ValueError) as error:
-                steps, self.in_process.last_status = None, f"failed: {describe_error(error)}"
-            if steps is not None:
-                return PlanOutcome(steps, IN_PROCESS, time.perf_counter() - started, "solved")
-            if self.in_process.last_status == "unsolvable_proven":
-                return PlanOutcome(None, IN_PROCESS, time.perf_counter() - started, "unsolvable_proven",
-                                   self.in_process.last_reason)
-            failures.append(f"{IN_PROCESS}: {self.in_process.last_status}")
-        return self.plan_with_engines(state, failures, started)
-
-    def release(self) -> None:
-        """Free what the last plan left behind; decision support calls it once its answer is out."""
-        if self.in_process is not None:
-            self.in_process.release()
-
-    def plan_with_engines(self, state: WorldState, failures: list[str] | None = None,
-                          started: float | None = None) -> PlanOutcome:
-        """The plain call, engine after engine: a planner that crashes, times out or returns an
-        invalid plan does not end the session while another engine can still answer."""
-        failures = list(failures or [])
-        started = time.perf_counter() if started is None else started
-        problem = self.task.problem_from(state)
-        for engine in (e for e in self.engine_chain() if e != IN_PROCESS):
-            try:
-                outcome = solve(problem, engine=engine, timeout=self.timeout)
-            except Exception as error:
-                failures.append(f"{engine} failed: {describe_error(error)}")
-                continue
-            if outcome.steps is not None or outcome.status == "unsolvable_proven":
-                note = "; ".join(failures)
-                status = f"{outcome.status} (after {note})" if note else outcome.status
-                return PlanOutcome(outcome.steps, outcome.engine, time.perf_counter() - started, status)
-            failures.append(f"{engine}: {outcome.status}")
-        return PlanOutcome(None, "none", time.perf_counter() - started, "; ".join(failures) or "no engine")
-
-    def asked(self) -> list[str]:
-        """The engines asked for, in order (``auto``: Kairos in-process)."""
-        asked = [e.strip() for e in (self.engine or "auto").split(",") if e.strip()]
-        return [IN_PROCESS if e == "auto" else e for e in asked]
-
-    def engine_chain(self) -> list[str]:
-        """The engines to try, in order: those asked for, then the unified-planning default for the
-        problem's kind (told by Kairos when it read the domain, so unified-planning need not load)."""
-        asked = self.asked()
-        if self.in_process is not None:
-            default = NUMERIC_ENGINE if self.in_process.numeric else CLASSICAL_ENGINE
-        else:
-            default = engine_for(self.task.problem)
-        return asked + ([default] if default not in asked else [])

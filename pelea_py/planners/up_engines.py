@@ -1,19 +1,20 @@
-"""Planning through unified-planning: engine choice, solving, plan validation.
+"""unified-planning's engines behind the planner port: engine choice, solving, plan validation.
 
 Decision support and the tests share this module so that a plan the tests
 accept is exactly a plan the running system would dispatch. unified-planning is
 imported by the functions that use it, not here: decision support plans with
-Kairos and loads unified-planning (~1.6 s) only if it has to fall back.
+Kairos and loads unified-planning (it is slow to import) only if it has to fall back.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from pelea_py.core.payloads import Step
+from pelea_py.core.state import WorldState
+from pelea_py.ports.planner import PlanningTask, PlanOutcome
 
 if TYPE_CHECKING:
     from unified_planning.model import Problem
@@ -22,19 +23,17 @@ if TYPE_CHECKING:
 CLASSICAL_ENGINE = "fast-downward"
 NUMERIC_ENGINE = "enhsp-opt"
 
-@dataclass(frozen=True)
-class PlanOutcome:
-    """What one planner call produced, with the engine and the wall time it took."""
+class EnginePlanner:
+    """One of unified-planning's engines, by its name, planning from a state of the task."""
 
-    steps: tuple[Step, ...] | None
-    engine: str
-    seconds: float
-    status: str
-    why: str = ""  # with no plan: the planner's own words on why (which goal can never be reached)
+    def __init__(self, name: str, task: PlanningTask) -> None:
+        self.name, self.task = name, task
 
-    @property
-    def solved(self) -> bool:
-        return self.steps is not None
+    def plan(self, state: WorldState) -> PlanOutcome:
+        return solve(self.task.load_task().problem_from(state), engine=self.name, timeout=self.task.timeout)
+
+    def release(self) -> None:
+        """Nothing is kept between calls."""
 
 
 def engine_for(problem: Problem) -> str:

@@ -16,6 +16,7 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
+from pelea_py.core import topics
 from pelea_py.core.trace import is_real, told_once
 
 MAX_TRACE = 64 * 1024 * 1024  # bytes of trace read for a report or a replay
@@ -84,7 +85,7 @@ def session_of(records: list[dict[str, Any]]) -> str | None:
         if record.get("topic") == "launcher" and record.get("started") and isinstance(record.get("session"), str):
             return record["session"]
         message = record.get("message")
-        if isinstance(message, dict) and record.get("topic") == "/pelea/status" and "rejected" not in record:
+        if isinstance(message, dict) and record.get("topic") == topics.STATUS and "rejected" not in record:
             return message.get("session")
     return None
 
@@ -150,22 +151,22 @@ def _why_rejected(record: dict[str, Any], session: str | None) -> str:
 
 
 def _note(story: Story, spans: dict[str, Span], topic: str, body: dict, t: float, last_reason: str) -> str:
-    if topic == "/pelea/action_dispatch":
+    if topic == topics.ACTION_DISPATCH:
         key = str(body["dispatch_id"])
         if key not in spans:
             step = body["step"]
             spans[key] = Span(key, str(step["name"]), [str(a) for a in step.get("args", [])], t)
             story.spans.append(spans[key])
-    elif topic == "/pelea/action_result":
+    elif topic == topics.ACTION_RESULT:
         span = spans.get(str(body["dispatch_id"]))
         if span is not None and span.end is None:
             span.end, span.status = t, str(body.get("status", ""))
-    elif topic == "/robot/events":
+    elif topic == topics.ROBOT_EVENTS:
         story.events.append((t, " ".join([str(body["name"]), *map(str, body.get("args", []))])))
-    elif topic == "/pelea/plan":
+    elif topic == topics.PLAN:
         steps = [" ".join([s["name"], *s.get("args", [])]) for s in body.get("steps", [])]
         story.plans.append((t, int(body["plan_id"]), steps, str(body.get("engine", ""))))
-    elif topic == "/pelea/status":
+    elif topic == topics.STATUS:
         phase, reason = body.get("phase"), str(body.get("message", ""))
         if phase == "planning" and int(body.get("replans", 0)) > 0 and reason != last_reason:
             story.replans.append((t, reason))

@@ -1,4 +1,4 @@
-"""What every pelea node shares: QoS, JSON topics that never crash a node, the spin loop, the environment.
+"""What every pelea node shares: sealed topics that never crash a node, memory, the spin loop, the environment.
 
 Measured pitfalls this module exists for (DESIGN.md §3): an executor with no
 timer can ignore SIGTERM, so nodes spin with ``spin_once`` and a timeout; a
@@ -22,60 +22,18 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
 from pelea_py.core.codec import MessageError
-from pelea_py.core.topics import KEPT_TOPICS, LATCHED_TOPICS, REDELIVERED_TOPICS, TOPICS
+from pelea_py.core.outgoing import Outgoing
+from pelea_py.core.topics import KEPT_TOPICS, TOPICS, ros_name
 from pelea_py.ros import parameters
 from pelea_py.ros.envelope import SessionWire
 from pelea_py.ros.memory import NodeMemory
 from pelea_py.ros.node_log import NodeLog
 from pelea_py.ros.processes import ExitGuard, launcher_pid, stop_children
+from pelea_py.ros.qos import qos_for, reader_qos
 from pelea_py.ros.seal import read_secret
-
-#: Commands and results must not be lost (ROSPlan lost feedback with depth 1).
-RELIABLE_QUEUE = QoSProfile(
-    reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=100
-)
-#: The plan, the status and the pending replan request are state, not events: a late or
-#: restarted node gets the latest one (a request sent before decision support is up is not lost).
-LATCHED = QoSProfile(
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1,
-)
-#: Actions and outcomes (dispatches, commands, results, feedback): the last few stay with their
-#: writer and reach a restarted reader (readers take a dispatch id once: a restarted highToLow or
-#: robot gets the action in flight again and it is done at most once).
-REDELIVERED = QoSProfile(
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10,
-)
-
-
-def qos_for(topic: str) -> QoSProfile:
-    """The writer's QoS of a topic (what a late reader gets: the latest state, the last outcomes)."""
-    if topic in LATCHED_TOPICS:
-        return LATCHED
-    return REDELIVERED if topic in REDELIVERED_TOPICS else RELIABLE_QUEUE
-
-
-def reader_qos(topic: str) -> QoSProfile:
-    """The writer's reliability and durability with a reader that keeps every sample until taken.
-
-    A KEEP_LAST reader drops its oldest sample when a burst overruns it — a stranger's flood
-    or two states back to back pushed real messages out before the node took them. A
-    reliable KEEP_ALL reader refuses a sample while it is full instead, and the writer sends
-    it again later: a flood slows the session down, never loses a real message.
-    """
-    writer = qos_for(topic)
-    return QoSProfile(reliability=writer.reliability, durability=writer.durability,
-                      history=HistoryPolicy.KEEP_ALL, depth=writer.depth)
-
 
 REPLAY_KEY = "replay_guard"
 
@@ -196,12 +154,22 @@ class PeleaNode(Node):
         """The topic's publisher; nodes create theirs at start-up so that discovery is done before
         the first message (a writer created on first use loses its first messages to late readers)."""
         if topic not in self._publishers_by_topic:
-            self._publishers_by_topic[topic] = self.create_publisher(String, topic, qos_for(topic))
+            self._publishers_by_topic[topic] = self.create_publisher(String, ros_name(topic), qos_for(topic))
         return self._publishers_by_topic[topic]
 
     def send(self, topic: str, payload: Any, again: bool = False) -> None:
         """Publish ``payload``; ``again``: once more, because a reader may have missed it."""
         self.publisher(topic).publish(String(data=self.wire.encode(topic, payload, again)))
+
+    def emit(self, messages: list[Outgoing], keep: dict[str, Any] | None = None, drop: Iterable[str] = ()) -> None:
+        """Publish a decisions class's messages in order; ``keep`` (and ``drop``): memory entries kept
+        (and forgotten) first, so that a restart resumes from what others were told."""
+        if keep is not None or drop:
+            self.keep_memory(keep or {}, drop)
+        for message in messages:
+            body = message.body()
+            if body is not None:
+                self.send(message.topic, body, again=message.again)
 
     def listen(self, topic: str, handler: Callable[[Any], None]) -> None:
         expected = TOPICS[topic]
@@ -222,7 +190,7 @@ class PeleaNode(Node):
             except Exception:  # one bad message must never stop the node
                 self.rejections.count(topic, f"its handler failed:\n{traceback.format_exc(limit=4)}")
 
-        self.create_subscription(String, topic, receive, reader_qos(topic))
+        self.create_subscription(String, ros_name(topic), receive, reader_qos(topic))
 
 
 def spin(node: Node, period: float = 0.05) -> None:

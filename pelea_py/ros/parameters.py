@@ -17,6 +17,7 @@ COMMON: dict[str, Any] = {"domain": "", "problem": "", "usecase": "", "memory_di
 
 NODE_PARAMETERS: dict[str, dict[str, Any]] = {
     "sim_robot": {
+        "driver": "sim",
         "catalogue": "",
         "command_duration": 0.1,
         "failure_probability": 0.0,

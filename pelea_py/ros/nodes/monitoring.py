@@ -1,7 +1,7 @@
-"""MONITORING: keeps the believed state, checks every action's outcome, asks for new plans.
+"""MONITORING's node: keeps the believed state, checks every action's outcome, asks for new plans.
 
 The decisions — phases, authorizations, replans and their reasons, the
-cross-checks — are :class:`pelea_py.monitoring_decisions.MonitoringDecisions`,
+cross-checks — are :class:`pelea_py.core.monitoring.MonitoringDecisions`,
 a plain class the tests drive without ROS. This node wires it: topics in, its
 messages out, the clock, and the session in node memory before every
 announcement (killed and restarted, it announces its status again, sends its
@@ -13,13 +13,15 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from pelea_py.core.belief import Monitor
-from pelea_py.core.monitoring import Limits, MonitoringDecisions, Outgoing, Phase
+from pelea_py.core import topics
+from pelea_py.core.belief import Belief
+from pelea_py.core.monitoring import Limits, MonitoringDecisions, Phase
+from pelea_py.core.outgoing import Outgoing
 from pelea_py.core.usecase import UseCaseInfo
 from pelea_py.ros.node import PeleaNode, run_node
 
 
-class Monitoring(PeleaNode):
+class MonitoringNode(PeleaNode):
     def __init__(self) -> None:
         super().__init__("monitoring")
         reannounce = float(self.param("reannounce_period"))
@@ -37,53 +39,47 @@ class Monitoring(PeleaNode):
         # unified-planning is imported and the PDDL read (~0.7 s, more on a busy machine) — the
         # session's start waits for the slower of the two, not for both one after the other.
         # No callback runs before this constructor has returned.
-        for topic in ("/pelea/replan_request", "/pelea/status", "/pelea/expected_state"):
+        for topic in (topics.REPLAN_REQUEST, topics.STATUS, topics.EXPECTED_STATE):
             self.publisher(topic)
-        self.listen("/pelea/plan", lambda plan: self.emit(self.decisions.on_plan(plan, time.monotonic())))
-        self.listen("/pelea/action_result",
-                    lambda result: self.emit(self.decisions.on_result(result, time.monotonic()), keep=True))
-        self.listen("/pelea/state", lambda state: self.emit(self.decisions.on_state(state, time.monotonic())))
+        self.listen(topics.PLAN, lambda plan: self.tell(self.decisions.on_plan(plan, time.monotonic())))
+        self.listen(topics.ACTION_RESULT,
+                    lambda result: self.tell(self.decisions.on_result(result, time.monotonic()), keep=True))
+        self.listen(topics.STATE, lambda state: self.tell(self.decisions.on_state(state, time.monotonic())))
         self.create_timer(0.05, self.tick)
         from pelea_py.core.pddl_input import load_task  # unified-planning
 
         task = load_task(self.param("domain"), self.param("problem"))
         usecase = self.param("usecase")
-        monitor = Monitor(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
+        belief = Belief(task, UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"))
         self.decisions = MonitoringDecisions(
-            monitor, limits, refuse=lambda reason: self.rejections.count("/pelea/action_result", reason),
+            belief, limits, refuse=lambda reason: self.rejections.count(topics.ACTION_RESULT, reason),
             log=self.told.append)
         self.started = time.monotonic()  # startup_wait counts from here: the task is read
         self.node_memory()
         memory = self.recall_memory()
         if memory is not None:
-            self.emit(self.decisions.resume(memory, time.monotonic()))
+            self.tell(self.decisions.resume(memory, time.monotonic()))
 
-    def emit(self, messages: list[Outgoing], keep: bool = False) -> None:
+    def tell(self, messages: list[Outgoing], keep: bool = False) -> None:
         """Publish the decisions' messages in order; the session is kept first if one announces it
-        (``keep``: in any case — a result changes the belief even when nothing is announced)."""
-        if keep or any(m.topic == "/pelea/status" and not m.again for m in messages):
-            self.keep_session()  # a restart must resume from what others were told
+        (``keep``: in any case — a result changes the belief even when nothing is announced), so
+        that a restart resumes from what others were told."""
+        announces = keep or any(m.topic == topics.STATUS and not m.again for m in messages)
         try:
-            for message in messages:
-                body = message.body()
-                if body is not None:
-                    self.send(message.topic, body, again=message.again)
+            # What changed in the session since it was last kept (never the whole of it again).
+            self.emit(messages, keep=self.decisions.memory_changes() if announces else None)
         finally:
             for line in self.told:
                 self.log.info(line)
             self.told.clear()
 
-    def keep_session(self) -> None:
-        """What changed in the session since it was last kept (never the whole of it again)."""
-        self.keep_memory(self.decisions.memory_changes())
-
     def tick(self) -> None:
         now = time.monotonic()
         if self.decisions.phase is Phase.STARTING:
             if self.peers_ready(now):
-                self.emit(self.decisions.start(now))
+                self.tell(self.decisions.start(now))
             return
-        self.emit(self.decisions.on_timer(now))
+        self.tell(self.decisions.on_timer(now))
 
     def peers_ready(self, now: float) -> bool:
         """Every node of the run discovered (and a moment for their endpoints to match), the robot sensed once.
@@ -103,7 +99,7 @@ class Monitoring(PeleaNode):
 
 
 def main() -> None:
-    run_node(Monitoring)
+    run_node(MonitoringNode)
 
 
 if __name__ == "__main__":

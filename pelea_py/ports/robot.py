@@ -1,0 +1,90 @@
+"""The robot port: what the robot's side of the architecture needs of a robot, and the drivers by name.
+
+The protocol every robot keeps — perform only the step monitoring authorized,
+at most once, hold a command whose authorization is on its way, abandon one
+monitoring stopped waiting for — is the core's
+(:class:`pelea_py.core.robot_protocol.RobotProtocol`), as PlanSys2 keeps it in
+``ActionExecutorClient`` and a performer overrides ``do_work()``. A driver only
+performs: it begins a step's commands, says when and how they ended, cancels
+them, and reports what its sensors read. ``sim`` is the simulated robot
+(:mod:`sim_robot.driver`); another driver plugs in with
+:meth:`DriverRegistry.register` and ``--set sim_robot.driver=NAME``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from pelea_py.core.payloads import Reading, RobotCommand, RobotEvent
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """How a step's commands ended: ``succeeded`` or ``failed``, with the robot's own words."""
+
+    status: str
+    message: str
+
+
+class RobotDriver(Protocol):
+    """Performs the commands of one step at a time (the protocol around it decides which, and when).
+
+    A step with no commands is the architecture's bookkeeping (a restorer): nothing physical
+    to do, and it never fails; a driver acknowledges it (a simulated one keeps its world in step).
+    """
+
+    def begin(self, command: RobotCommand, now: float) -> None:
+        """Start performing ``command``'s commands, in order."""
+
+    def outcome(self, command: RobotCommand, now: float) -> Outcome | None:
+        """How ``command`` ended, once it has; None while the robot is still at it."""
+
+    def cancel(self, command: RobotCommand) -> None:
+        """Stop ``command`` without its effects: monitoring stopped waiting for it."""
+
+    def readings(self) -> list[Reading]:
+        """What the robot's sensors report now (a reading not listed is false)."""
+
+    def apply_event(self, event: RobotEvent) -> None:
+        """An exogenous event, for a simulated world (``pelea inject``); a real robot's sensors see
+        events for themselves, and its driver refuses this with a :class:`ValueError`."""
+
+    def memory(self) -> dict[str, Any]:
+        """What a restarted driver must find again (JSON): kept before each outcome is told."""
+
+    def restore(self, memory: dict[str, Any]) -> None:
+        """Take up what :meth:`memory` kept, after a restart."""
+
+
+#: Makes a driver from the robot node's settings: ``setting(name)`` gives one of its parameters.
+DriverFactory = Callable[[Callable[[str], Any]], RobotDriver]
+
+
+class DriverRegistry:
+    """Driver names -> the ``module:callable`` making them, imported only when a session asks for it."""
+
+    def __init__(self) -> None:
+        self._named: dict[str, str] = {}
+
+    def register(self, name: str, where: str) -> None:
+        self._named[name] = where
+
+    def names(self) -> list[str]:
+        return sorted(self._named)
+
+    def create(self, name: str, setting: Callable[[str], Any]) -> RobotDriver:
+        if name not in self._named:
+            raise ValueError(f"unknown robot driver '{name}' (drivers: {', '.join(self.names())})")
+        module, _, attribute = self._named[name].partition(":")
+        found: Any = importlib.import_module(module)
+        for part in attribute.split("."):
+            found = getattr(found, part)
+        driver: RobotDriver = found(setting)
+        return driver
+
+
+DRIVERS = DriverRegistry()
+DRIVERS.register("sim", "sim_robot.driver:SimulatedDriver.from_settings")
