@@ -23,13 +23,15 @@ from typing import Any
 
 from lxml import etree
 
+from pelea_py.errors import PeleaError
+
 Tree = dict[str, Any]  # {"tag": str, "attrs": {str: str}, "text": str | None, "children": [Tree]}
 INDENT = "  "
 # Attributes that name an element among its siblings: a change of any other attribute keeps the element.
 _IDENTITY = ("id", "name", "predicate", "function", "state")
 
 
-class EditError(ValueError):
+class EditError(PeleaError, ValueError):
     """An edit from the page that is not a model tree: answered in the page, the document untouched."""
 
 

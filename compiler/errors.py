@@ -10,6 +10,8 @@ import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from pelea_py.errors import PeleaError
+
 
 def did_you_mean(name: str, known: Iterable[str]) -> str:
     """`` (did you mean 'greeted'?)`` for a name close to one the model (or catalogue) has, else
@@ -26,7 +28,7 @@ class SourceRef:
     line: int
 
 
-class ModelError(Exception):
+class ModelError(PeleaError):
     """A model that cannot be compiled: malformed, invalid or inconsistent."""
 
     def __init__(self, where: SourceRef, message: str) -> None:

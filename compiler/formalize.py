@@ -25,23 +25,22 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from typing import Any
 
+from compiler import vocabulary
 from compiler.errors import ModelError, SourceRef
 from compiler.model import Action, CorrectiveAction, Fact, FactKind, Island, Signature, UseCase
 from compiler.syntax import Action as PddlAction
 from compiler.syntax import Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Or
 
-CAN_CONTINUE = Atom("can-continue")
-RESTORE = Atom("restore")
-RESTORE_ACTION = Atom("restore-action")
-ISLAND_NUMBER = Fluent("island-number")
-
-#: Recovery before any island was entered: nothing to undo, the flow resumes where it stopped.
-RESUME_NOMINAL_FLOW = "resume-nominal-flow"
+CAN_CONTINUE = Atom(vocabulary.CAN_CONTINUE)
+RESTORE = Atom(vocabulary.RESTORE)
+RESTORE_ACTION = Atom(vocabulary.RESTORE_ACTION)
+ISLAND_NUMBER = Fluent(vocabulary.ISLAND_NUMBER)
+RESUME_NOMINAL_FLOW = vocabulary.RESUME_NOMINAL_FLOW
 
 
 def restorer_name(island: Island) -> str:
     """The restorer's action name, stable so that plans and tests can refer to it."""
-    return f"restore-island-{island.number}"
+    return vocabulary.restorer_name(island.number)
 
 
 def literal(fact: Fact) -> Atom | Not:

@@ -10,10 +10,12 @@ import os
 import stat
 from pathlib import Path
 
+from pelea_py.errors import PeleaError
+
 MAX_INPUT = 16 * 1024 * 1024  # bytes: a model of 10 000 states is about 2 MB
 
 
-class InputError(ValueError):
+class InputError(PeleaError, ValueError):
     """A file that cannot be an input: the message names it and says why."""
 
 

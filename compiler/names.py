@@ -12,12 +12,14 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator
 
+from compiler import vocabulary
 from compiler.errors import ModelError, SourceRef
 from compiler.model import UseCase
 
 #: Names the formalization declares itself (paper, section 5; the classical target).
 RESERVED = frozenset(
-    {"can-continue", "restore", "restore-action", "island-number", "count", "next", "less", "object"}
+    {vocabulary.CAN_CONTINUE, vocabulary.RESTORE, vocabulary.RESTORE_ACTION, vocabulary.ISLAND_NUMBER,
+     "count", "next", "less", "object"}
 )
 
 #: PDDL words a reader takes as syntax wherever they appear.
@@ -31,9 +33,9 @@ PDDL_KEYWORDS = frozenset(
 
 #: Names the compiler generates per island and per counter value.
 _GENERATED = (
-    (re.compile(r"restore-island-\d+"), "the restorer action of an island"),
+    (re.compile(re.escape(vocabulary.RESTORER_PREFIX) + r"\d+"), "the restorer action of an island"),
     (re.compile(r"in-island-\d+"), "the classical target's island flag"),
-    (re.compile(r"resume-nominal-flow"), "the recovery before any island"),
+    (re.compile(re.escape(vocabulary.RESUME_NOMINAL_FLOW)), "the recovery before any island"),
 )
 #: Counter values of the classical target: objects ``n0 … nK`` (only with functions).
 _COUNT_OBJECT = re.compile(r"n\d+")

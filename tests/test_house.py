@@ -67,3 +67,20 @@ def test_importing_every_core_module_loads_no_ros():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+def test_every_error_pelea_raises_for_its_user_derives_from_one_base():
+    import importlib
+    import inspect
+
+    from pelea_py.errors import PeleaError
+
+    strays = []
+    for path in sorted([*ROOT.glob("compiler/*.py"), *ROOT.glob("pelea_py/**/*.py"), *ROOT.glob("sim_robot/*.py")]):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        module = importlib.import_module(".".join(parts[:-1] if parts[-1] == "__init__" else parts))
+        for name, value in vars(module).items():
+            if (inspect.isclass(value) and issubclass(value, Exception) and value.__module__ == module.__name__
+                    and not name.startswith("_") and not issubclass(value, PeleaError)):
+                strays.append(f"{module.__name__}.{name}")
+    assert strays == []

@@ -32,6 +32,7 @@ from pelea_py.app.topology import STANDARD, Topology
 from pelea_py.core.catalogue import CatalogueError, check_catalogues
 from pelea_py.core.files import write_atomically
 from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.errors import PeleaError
 from pelea_py.ros.node import ros_environment
 from pelea_py.ros.processes import LAUNCHER_PID_VARIABLE, become_subreaper, children_of, stop_children
 from pelea_py.ros.seal import SECRET_NAME, make_secret
@@ -41,7 +42,7 @@ from sim_robot.script import ACTION_SCRIPTS
 if TYPE_CHECKING:
     from pelea_py.core.task import Task
 
-class LaunchError(Exception):
+class LaunchError(PeleaError):
     """A run that cannot start: unknown scenario, bad PDDL, a node that dies at once."""
 
 

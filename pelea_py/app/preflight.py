@@ -18,6 +18,7 @@ from compiler.model import UseCase
 from compiler.reader import read_model
 from pelea_py.core.catalogue import CatalogueError, check_catalogues
 from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.errors import PeleaError
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
@@ -25,7 +26,7 @@ CATALOGUES = ROOT / "catalogues"
 HIGH, LOW = "high_to_low.yaml", "low_to_high.yaml"
 
 
-class PreflightError(Exception):
+class PreflightError(PeleaError):
     """A run that must not start: the message names the file, line and what to do."""
 
 

@@ -25,9 +25,10 @@ from compiler.errors import did_you_mean
 from pelea_py.core.payloads import Command, Reading, Step
 from pelea_py.core.state import GroundAtom
 from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.errors import PeleaError
 
 
-class CatalogueError(ValueError):
+class CatalogueError(PeleaError, ValueError):
     """A catalogue file that cannot be used, or an action/reading it cannot translate."""
 
 

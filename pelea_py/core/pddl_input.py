@@ -27,6 +27,8 @@ from pddl.core import Domain
 from pddl.formatter import domain_to_string
 from pddl.logic import Predicate, Variable
 
+from pelea_py.errors import PeleaError
+
 if TYPE_CHECKING:  # unified-planning is imported when a task is loaded: ~1.6 s nobody else should pay
     from unified_planning.environment import Environment
     from unified_planning.model import Problem
@@ -34,7 +36,7 @@ if TYPE_CHECKING:  # unified-planning is imported when a task is loaded: ~1.6 s 
     from pelea_py.core.task import Task
 
 
-class PddlInputError(Exception):
+class PddlInputError(PeleaError):
     """A domain or problem file that cannot be loaded, with where and why."""
 
 

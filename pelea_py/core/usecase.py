@@ -14,16 +14,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from compiler import vocabulary
 from compiler.yaml_text import dump, load
 from pelea_py.core.state import GroundAtom, WorldState
+from pelea_py.errors import PeleaError
 
 if TYPE_CHECKING:  # unified-planning is slow to import; the CLI reads use cases without it
     from pelea_py.core.task import Task
 
-CAN_CONTINUE: GroundAtom = ("can-continue",)
+CAN_CONTINUE: GroundAtom = (vocabulary.CAN_CONTINUE,)
 
 
-class UnknownEventError(ValueError):
+class UnknownEventError(PeleaError, ValueError):
     """An event name or argument list the use case does not define."""
 
 

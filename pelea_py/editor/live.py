@@ -26,12 +26,13 @@ from typing import Any
 from pelea_py.app.runs import current_run
 from pelea_py.core import topics
 from pelea_py.core.trace import trace_record
+from pelea_py.errors import PeleaError
 from pelea_py.report.story import read_trace
 
 Listener = Callable[[dict[str, Any]], None]
 
 
-class LiveError(Exception):
+class LiveError(PeleaError):
     """Something the Run panel cannot do now; the message is for the page."""
 
 

@@ -41,6 +41,7 @@ from pelea_py.app.runs import current_run
 from pelea_py.core.files import write_atomically
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
 from pelea_py.editor.live import LiveError, RunControl
+from pelea_py.errors import PeleaError
 from pelea_py.report.story import read_trace, tell, timeline_svg
 
 COOKIE = "pelea-editor-token"
@@ -64,7 +65,7 @@ class _Revalidated(StaticFiles):
         return response
 
 
-class BadRequest(Exception):
+class BadRequest(PeleaError):
     """A request the page should not have sent: answered 400 with the reason."""
 
 

@@ -21,6 +21,7 @@ from compiler.document import ModelDocument, Tree
 from compiler.formalize import Formalizer
 from compiler.reader import read_model
 from pelea_py.core.files import write_atomically
+from pelea_py.errors import PeleaError
 from pelea_py.report.raster import png
 from pelea_py.report.shapes import Shape
 
@@ -30,7 +31,7 @@ STUB = 100.0  # an action with no next state: an arrow this long, to the right
 EFFECTS = ("add", "delete", "increase", "decrease", "assign")
 
 
-class DrawError(ValueError):
+class DrawError(PeleaError, ValueError):
     """A picture that cannot be made: an unknown file type."""
 
 

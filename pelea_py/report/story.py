@@ -16,11 +16,11 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
+from compiler.vocabulary import is_bookkeeping
 from pelea_py.core import topics
 from pelea_py.core.trace import is_real, told_once
 
 MAX_TRACE = 64 * 1024 * 1024  # bytes of trace read for a report or a replay
-BOOKKEEPING = ("restore-island-", "resume-nominal-flow")
 
 
 @dataclass
@@ -201,7 +201,7 @@ def timeline_svg(story: Story, width: int = 1100) -> str:
                    f'text-anchor="middle" fill="#6b7687">{second} s</text>')
     for index, name in enumerate(names):
         y = top + index * row
-        weight = "#6b7687" if name.startswith(BOOKKEEPING) else "#1d2430"
+        weight = "#6b7687" if is_bookkeeping(name) else "#1d2430"
         out.append(f'<text x="{left - 8}" y="{y + 14}" text-anchor="end" fill="{weight}">{escape(name)}</text>')
     for span_ in story.spans:
         y = top + names.index(span_.action) * row

@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from pelea_py.core.files import write_atomically
+from pelea_py.errors import PeleaError
 
 #: A journal larger than this (and than twice the whole memory) is compacted to one line.
 COMPACT_BYTES = 1 << 20
@@ -163,9 +164,9 @@ def _write_all(descriptor: int, data: bytes) -> None:
         view = view[os.write(descriptor, view):]
 
 
-class UnreadableMemory(Exception):
+class UnreadableMemory(PeleaError):
     """A memory file that cannot be read back: the node says so instead of guessing a state."""
 
 
-class MemoryInUse(Exception):
+class MemoryInUse(PeleaError):
     """Another live process of the same node holds its memory."""

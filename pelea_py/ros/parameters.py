@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from pelea_py.errors import PeleaError
+
 #: Parameters the launcher gives every node (not for ``--set``).
 COMMON: dict[str, Any] = {"domain": "", "problem": "", "usecase": "", "memory_dir": "", "session": "", "secret_file": ""}
 
@@ -42,7 +44,7 @@ NODE_PARAMETERS: dict[str, dict[str, Any]] = {
 }
 
 
-class SettingError(ValueError):
+class SettingError(PeleaError, ValueError):
     """A ``--set`` that names no parameter or gives a value of the wrong kind."""
 
 

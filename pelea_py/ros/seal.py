@@ -24,17 +24,19 @@ import secrets
 import stat
 from pathlib import Path
 
+from pelea_py.errors import PeleaError
+
 SECRET_NAME = "secret"
 _MAC_FIELD = ',"mac":"'
 #: ``…,"mac":"<64 hex digits>"}``: the encoder always ends an envelope so.
 _TAIL = re.compile(r',"mac":"([0-9a-f]{64})"\}\Z')
 
 
-class AuthError(ValueError):
+class AuthError(PeleaError, ValueError):
     """A message that is not sealed with this run's secret, or one already taken."""
 
 
-class SecretError(RuntimeError):
+class SecretError(PeleaError, RuntimeError):
     """The run's secret is missing, unreadable, or readable by others."""
 
 
