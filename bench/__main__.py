@@ -43,6 +43,31 @@ def main() -> int:
     return 0
 
 
+#: What a docstring once said in numbers: the measurements behind the code's shape.
+DESIGN_FACTS = (
+    "rclpy's `RcutilsLogger` finds its caller with `inspect.getframeinfo`: 1.7 ms a line in a node that has "
+    "loaded unified-planning (~1500 modules), hence `pelea_py/ros/node_log.py`.",
+    "Importing unified-planning takes ~1.6 s, 1.1 s of it ConfigSpace and scipy.stats, which pelea never uses: "
+    "`pelea_py/core/deferred_imports.py` defers that import. Reading the PDDL after it: ~0.7 s (1–1.3 s on a busy "
+    "machine), so monitoring and the robot make their topics first.",
+    "Checking a payload field by field took 2.3 ms for a 200-fact state; one reader per type, made once, is what "
+    "`pelea_py/core/codec.py` does.",
+    "Monitoring's JSON of the plan and the belief: 0.1–0.2 ms a conversion, made once per value; a prediction "
+    "(one simulated action) ~1 ms, sent after the authorization.",
+    "A node's memory appends one short line per message taken: ~0.1 ms.",
+    "Kairos: 2–4 ms to plan a rehabilitation recovery, 0.2 ms to validate it; a planner started through "
+    "unified-planning 0.3–0.9 s. `Planner.solve()` ends on 5 ms ticks; `Search.next_plan` waits whole "
+    "milliseconds (0.9 ms asked: none); destroying a search frees its state space in 1.2–1.6 ms on IPC blocks "
+    "10 and 12 (after the answer is out). The rehabilitation's recoveries are proven optimal within 0.5 ms of "
+    "the first plan.",
+    "The pure-Python YAML emitter took 6.5 of 7.4 s of a 10 000-state compilation: `compiler/yaml_text.py` uses "
+    "libyaml.",
+    "Every node of a run exits on SIGTERM within 0.8–1.3 s (launcher included); Ctrl-C ends a run in under 2 s.",
+    "The robot senses every 50 ms until the session starts: at its usual 0.5 s period, the first reading cost up "
+    "to 0.5 s of every start.",
+)
+
+
 def report(results: dict) -> str:
     m = results["machine"]
     seen = results["sessions"]
@@ -149,6 +174,10 @@ def report(results: dict) -> str:
     lines += ["", "## Targets, judged on this run", "", "| target | measured | met |", "|---|---|---|"]
     for label, measured, met in targets(results):
         lines.append(f"| {label} | {measured} | {'yes' if met else '**no**'} |")
+    lines += ["", "## Measured facts the code is shaped by", "",
+              "Measured on this machine when each change was made (not re-run by `make bench`); the code's "
+              "docstrings say what each choice does and why, and point here for the figures.", "",
+              *(f"- {fact}" for fact in DESIGN_FACTS)]
     return "\n".join(lines) + "\n"
 
 

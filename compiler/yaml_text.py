@@ -1,5 +1,5 @@
 """YAML in and out through libyaml when PyYAML has it: the pure-Python emitter took most of a
-10 000-state compilation (6.5 of 7.4 s) writing the manifest and the catalogue skeleton."""
+large compilation's time writing the manifest and the catalogue skeleton (docs/performance.md)."""
 
 from __future__ import annotations
 

@@ -11,3 +11,8 @@ from __future__ import annotations
 
 class PeleaError(Exception):
     """Something pelea refuses, with a message meant for the person who gave it."""
+
+
+def describe_error(error: BaseException) -> str:
+    """An exception in one line: its message, or its kind when it has none (``NotImplementedError``)."""
+    return " ".join(str(error).split())[:200] or type(error).__name__

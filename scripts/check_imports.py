@@ -1,4 +1,4 @@
-"""The house's two rules, checked from the code's own imports: no import circle, and a core without ROS.
+"""The house's rules, checked from the code's own imports: rooms in layers, no import circle, a core without ROS.
 
 Every ``import`` and ``from … import`` of the project's packages is read with
 :mod:`ast` — imports inside functions too, since they run as soon as the function
@@ -7,7 +7,8 @@ modules that import each other, through any number of others, are a circle: one
 of them cannot be understood, tested or moved without the other. And nothing
 under ``pelea_py/core`` may import ``rclpy`` or a ROS message package, directly
 or through another module of the project: the core's decisions are plain classes,
-unit-tested without DDS.
+unit-tested without DDS. And each room imports only the rooms below it
+(:data:`LAYERS`): the core never reaches up into the ROS ring or the application.
 
 Usage: ``python scripts/check_imports.py [ROOT]`` (ROOT: the checkout, by default
 the folder above this script). Prints one line per broken rule and exits 1, or
@@ -23,6 +24,9 @@ from pathlib import Path
 
 PACKAGES = ("compiler", "pelea_py", "sim_robot")
 CORE = "pelea_py.core"
+#: The rooms from the bottom up: a module may import its own room and the rooms before it.
+LAYERS = ("pelea_py.errors", "compiler", "pelea_py.core", "pelea_py.ports", "pelea_py.planners", "sim_robot",
+          "pelea_py.ros", "pelea_py.report", "pelea_py.app", "pelea_py.editor", "pelea_py.cli")
 #: Top-level modules that are ROS: the client library and the interface packages.
 ROS_PREFIXES = ("rclpy", "rcl_", "rosidl", "rmw", "rpyutils")
 
@@ -144,6 +148,26 @@ def ros_reached_from_core(edges: dict[str, dict[str, int]], outside: dict[str, d
     return broken
 
 
+def layer(module: str) -> int | None:
+    """The room's place in :data:`LAYERS` (None: a package's own ``__init__``, in no room)."""
+    for index, room in enumerate(LAYERS):
+        if module == room or module.startswith(room + "."):
+            return index
+    return None
+
+
+def upward(edges: dict[str, dict[str, int]]) -> list[str]:
+    """Imports that reach a room above their own: ``a (room) -> b (room), line N``."""
+    found = []
+    for module in sorted(edges):
+        own = layer(module)
+        for target, line in sorted(edges[module].items()):
+            theirs = layer(target)
+            if own is not None and theirs is not None and theirs > own:
+                found.append(f"{module} (line {line}) imports {target}: {LAYERS[own]} is below {LAYERS[theirs]}")
+    return found
+
+
 def problems(root: Path) -> list[str]:
     edges, outside = graph(root)
     known = modules(root)
@@ -151,6 +175,8 @@ def problems(root: Path) -> list[str]:
     for members in circles(edges):
         ties = [f"{a} -> {b} (line {edges[a][b]})" for a in members for b in sorted(edges[a]) if b in members]
         said.append(f"import circle of {len(members)} modules: {'; '.join(ties)}")
+    for line in upward(edges):
+        said.append(f"an import up the house: {line}")
     for chain in ros_reached_from_core(edges, outside):
         first = chain.split(" -> ")[0]
         said.append(f"{known[first].relative_to(root)}: the core imports ROS: {chain}")
@@ -164,7 +190,8 @@ def main(argv: list[str]) -> int:
         print(line)
     if said:
         return 1
-    print(f"imports: {len(modules(root))} modules, no import circle, the core imports no ROS")
+    print(f"imports: {len(modules(root))} modules, each room imports only the rooms below it, no import circle, "
+          "the core imports no ROS")
     return 0
 
 

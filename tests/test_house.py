@@ -29,7 +29,7 @@ def _tree(root: Path, files: dict[str, str]) -> Path:
 def test_the_project_has_no_circle_and_its_core_no_ros():
     done = _check(ROOT)
     assert done.returncode == 0, done.stdout
-    assert "no import circle, the core imports no ROS" in done.stdout
+    assert "each room imports only the rooms below it, no import circle, the core imports no ROS" in done.stdout
 
 
 def test_a_circle_hidden_in_a_function_is_found(tmp_path):
@@ -58,6 +58,19 @@ def test_the_core_reaching_ros_through_another_module_is_found(tmp_path, ros):
     assert done.returncode == 1
     assert ("pelea_py/core/decisions.py: the core imports ROS: pelea_py.core.decisions -> pelea_py.core.helpers -> "
             "pelea_py.ros.wire -> ") in done.stdout
+
+
+def test_a_room_reaching_up_the_house_is_found(tmp_path):
+    root = _tree(tmp_path, {
+        "pelea_py/core/decisions.py": "def plan():\n    from pelea_py.planners.fast import solve\n",
+        "pelea_py/planners/fast.py": "from pelea_py.core.decisions import plan\n\ndef solve():\n    pass\n",
+        "pelea_py/report/story.py": "from pelea_py.core.decisions import plan\n",  # downwards: fine
+    })
+    done = _check(root)
+    assert done.returncode == 1
+    assert ("an import up the house: pelea_py.core.decisions (line 2) imports pelea_py.planners.fast: "
+            "pelea_py.core is below pelea_py.planners") in done.stdout.splitlines()
+    assert "report" not in done.stdout
 
 
 def test_importing_every_core_module_loads_no_ros():

@@ -20,8 +20,9 @@ import pytest
 from compiler import compile_file
 from compiler.output import write_outputs
 from pelea_py.core.pddl_input import PddlInputError, domain_mismatch, load_task
+from pelea_py.errors import describe_error
 from pelea_py.planners.chain import PlannerChain
-from pelea_py.planners.up_engines import describe_error, solve
+from pelea_py.planners.up_engines import solve
 from tests.conftest import IPC, SCENARIO_NAMES, model_path
 from tests.system import private_domain_id, session_env
 

@@ -266,8 +266,7 @@ class Launcher:
     def stop(self, grace: float = 1.0) -> None:
         """SIGTERM every child, wait ``grace`` seconds, SIGKILL what is left; reap all.
 
-        A node exits on SIGTERM in well under a second (0.8-1.3 s for the whole run, launcher
-        included); one that does not — decision support in the middle of a planner call — is
+        A node exits on SIGTERM in well under a second; one that does not — decision support in the middle of a planner call — is
         killed, so that Ctrl-C takes under 2 s every time."""
         for process in self.processes.values():
             if process.poll() is None:

@@ -5,7 +5,7 @@ never raised), prints what a person wants to follow — plans with engine and
 planning time, dispatches, results, events, replans and why, the outcome — and
 can inject an exogenous event when a given action starts, for demos and tests.
 
-It checks every message as the nodes do (:class:`pelea_py.messages.SessionWire`):
+It checks every message as the nodes do (:class:`pelea_py.ros.envelope.SessionWire`):
 what they would refuse — a stranger's, forged or replayed message — is traced
 with ``rejected`` and its reason and shown briefly on the timeline, never as
 part of the session.

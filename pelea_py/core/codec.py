@@ -54,7 +54,7 @@ class _Misfit(Exception):
 @functools.cache
 def _reader(kind: Any) -> Callable[[Any], Any]:
     """The function that checks a JSON value against ``kind`` and builds it: a payload type is looked
-    at once, not at every message (a 200-fact state took 2.3 ms to read field by field)."""
+    at once, not at every message (a large state read field by field cost milliseconds)."""
     origin = typing.get_origin(kind)
     if origin in (typing.Union, types.UnionType):
         (inner,) = [o for o in typing.get_args(kind) if o is not type(None)]

@@ -12,14 +12,16 @@ again cannot change a plan. The last answers are kept in the node's memory
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pelea_py.core import topics
 from pelea_py.core.codec import from_dict, to_plain
 from pelea_py.core.outgoing import Outgoing
 from pelea_py.core.payloads import Plan, ReplanRequest, Step, state_of
-from pelea_py.planners.up_engines import describe_error
-from pelea_py.ports.planner import Planner
+from pelea_py.errors import describe_error
+
+if TYPE_CHECKING:  # the port: planners implement it, decision support only calls it
+    from pelea_py.ports.planner import Planner
 
 #: Answered requests whose plans are kept, to be sent again when asked again.
 KEPT_PLANS = 16

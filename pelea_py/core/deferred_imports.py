@@ -2,8 +2,8 @@
 
 unified-planning's ``engines`` package imports ConfigSpace only to name what
 ``Engine.get_configuration_space()`` returns (for tuning engine parameters), and
-ConfigSpace imports scipy.stats: 1.1 of the 1.6 s it takes a node to import
-unified-planning. Installed before unified-planning is first imported, this
+ConfigSpace imports scipy.stats: most of the time it takes a node to import
+unified-planning (docs/performance.md). Installed before unified-planning is first imported, this
 stand-in module gives unified-planning a ``ConfigurationSpace`` that imports the
 real ConfigSpace the first time anything uses it, and puts the real module in
 its place then; until then nothing is imported.

@@ -223,7 +223,7 @@ class MonitoringDecisions:
         self.authorized[ident] = self._added[AUTHORIZED + ident] = step.text()
         self.awaiting = (ident, self.now + self.limits.result_deadline)
         # The authorization first, the prediction made only once it is out: the robot should not
-        # wait for introspection (a prediction is one simulated action, ~1 ms).
+        # wait for introspection (a prediction is one simulated action).
         return [self.announce(message=f"next: {step.text()}"),
                 Outgoing(topics.EXPECTED_STATE, functools.partial(self.expected, self.belief.state,
                                                                     self.plan.plan_id, index, step))]
@@ -304,7 +304,7 @@ class MonitoringDecisions:
 
     def _plain(self, name: str, value: Any, view: Callable[[Any], Any] = lambda value: value) -> Any:
         """The JSON form of an immutable value, made once per value: the plan is kept at every
-        action, the belief again when a plan comes (one conversion each, 0.1-0.2 ms, spared)."""
+        action, the belief again when a plan comes (one conversion each, spared)."""
         if value is None:
             return None
         made = self._plains.get(name)

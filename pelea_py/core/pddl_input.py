@@ -27,9 +27,10 @@ from pddl.core import Domain
 from pddl.formatter import domain_to_string
 from pddl.logic import Predicate, Variable
 
+from pelea_py.core.task_kind import describe_features
 from pelea_py.errors import PeleaError
 
-if TYPE_CHECKING:  # unified-planning is imported when a task is loaded: ~1.6 s nobody else should pay
+if TYPE_CHECKING:  # unified-planning is imported when a task is loaded: a cost nobody else should pay
     from unified_planning.environment import Environment
     from unified_planning.model import Problem
 
@@ -395,8 +396,6 @@ def _check_executable(read: Problem, domain: str | Path, problem: str | Path) ->
         raise PddlInputError(f"{found[0]}:{found[1]}: {unset[0]} has no initial value{more}: monitoring and the "
                              f"simulated robot apply the actions to the state, and need every number the domain "
                              f"declares; give it one in (:init ...), like (= {unset[0]} 0)")
-    from pelea_py.planners.up_engines import describe_features
-
     names = describe_features(missing)
     raise PddlInputError(f"{domain}:1: this task cannot be executed: unified-planning's sequential simulator, "
                          f"which monitoring and the simulated robot use, does not support {names}")

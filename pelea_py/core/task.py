@@ -15,7 +15,7 @@ from pathlib import Path
 
 from pelea_py.core.deferred_imports import defer_configspace
 
-defer_configspace()  # before unified-planning is imported: 1.1 s less for every node that simulates
+defer_configspace()  # before unified-planning is imported: most of its import time spared
 
 from unified_planning.engines.compilers.grounder import GrounderHelper  # noqa: E402
 from unified_planning.engines.sequential_simulator import UPSequentialSimulator  # noqa: E402

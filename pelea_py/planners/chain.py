@@ -18,8 +18,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pelea_py.core.state import WorldState
+from pelea_py.errors import describe_error
 from pelea_py.planners.kairos import IN_PROCESS, KairosPlanner
-from pelea_py.planners.up_engines import CLASSICAL_ENGINE, NUMERIC_ENGINE, describe_error, engine_for
+from pelea_py.planners.up_engines import CLASSICAL_ENGINE, NUMERIC_ENGINE, engine_for
 from pelea_py.ports.planner import PLANNERS, Planner, PlanningTask, PlanOutcome
 
 if TYPE_CHECKING:

@@ -4,19 +4,19 @@ Kairos (``kairos-planner``, a compiled numeric and temporal PDDL planner with a
 Python API) plans in decision support's own process: the domain is parsed once
 per session, and per request only the problem's initial state is written anew
 from the requested state. Its plan is checked by Kairos' validator against the
-domain and that state (parsed again for it) before it is published. Measured
-here (docs/performance.md): 2–4 ms to plan a rehabilitation recovery and 0.2 ms
-to validate it, against 0.3–0.9 s for a planner started through unified-planning.
+domain and that state (parsed again for it) before it is published: a few
+milliseconds where a planner started through unified-planning takes a large part
+of a second (docs/performance.md has the figures).
 
 Four details decide the speed: the search runs in Kairos' own thread and each
 plan is taken the moment it is found (``Search.next_plan``), where
-``Planner.solve()`` and ``stop_after_no_improvement`` end only on Kairos' 5 ms
+``Planner.solve()`` and ``stop_after_no_improvement`` end only on Kairos' own
 ticks; the search goes on for better plans for a share of the time the first one
 took (:data:`IMPROVEMENT_SHARE`), so the robot is not sent round a needless detour
 and a task is not held for a fixed time, and each plan is validated while the
 search goes on; a finished search is destroyed once the answer is out
-(:meth:`Replanner.release`: Kairos frees its state space then, 1.2–1.6 ms for IPC
-blocks 10 and 12); and nothing but the ``(:init …)`` block is rewritten per request.
+(:meth:`KairosPlanner.release`: Kairos frees its state space then, which takes
+time on large tasks); and nothing but the ``(:init …)`` block is rewritten per request.
 
 Whatever Kairos declines — a domain it cannot read, a search that ends without a
 plan — goes to the next planner of the chain (:mod:`pelea_py.planners.chain`):
@@ -35,16 +35,17 @@ import kairos
 
 from pelea_py.core.payloads import Step
 from pelea_py.core.state import WorldState
-from pelea_py.planners.up_engines import describe_error
+from pelea_py.errors import describe_error
 from pelea_py.ports.planner import PlanningTask, PlanOutcome
 
 IN_PROCESS = "kairos"
 #: After a plan, the search goes on for a better one for this share of the time the first plan
 #: took (at least IMPROVEMENT_FLOOR seconds; the plan's validation counts toward it, and the wait is
 #: rounded to Kairos' whole milliseconds), the window opening again with each better plan. A
-#: first plan can carry a stray step (a greeting again after the exercise was restored): the
-#: rehabilitation recoveries are improved and proven optimal within 0.5 ms of the first plan. A
-#: share, not a fixed time: a bigger task, or a busy machine, gets a window in proportion.
+#: first plan can carry a stray step (a greeting again after the exercise was restored), which
+#: the next plans of the search remove (the rehabilitation's recoveries are proven optimal soon
+#: after the first plan: docs/performance.md). A share, not a fixed time: a bigger task, or a
+#: busy machine, gets a window in proportion.
 IMPROVEMENT_SHARE = 0.25
 IMPROVEMENT_FLOOR = 0.001
 #: The search's own limit when decision support sets none (Kairos' default).
@@ -177,7 +178,7 @@ def unreachable_goal(domain_text: str, problem_text: str, timeout: float) -> str
 
 def _whole_ms(seconds: float) -> float:
     """``seconds`` to the nearest whole millisecond: ``Search.next_plan`` waits whole milliseconds
-    only (asked 0.9 ms, it waits none at all; 1.9 ms, it waits 1)."""
+    only (asked less than one, it waits none at all)."""
     return max(0, round(seconds * 1000)) / 1000
 
 

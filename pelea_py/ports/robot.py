@@ -15,18 +15,10 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, Protocol
 
 from pelea_py.core.payloads import Reading, RobotCommand, RobotEvent
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """How a step's commands ended: ``succeeded`` or ``failed``, with the robot's own words."""
-
-    status: str
-    message: str
+from pelea_py.core.robot_protocol import Outcome
 
 
 class RobotDriver(Protocol):

@@ -1,9 +1,9 @@
 """What every pelea node shares: sealed topics that never crash a node, memory, the spin loop, the environment.
 
-Measured pitfalls this module exists for (DESIGN.md §3): an executor with no
-timer can ignore SIGTERM, so nodes spin with ``spin_once`` and a timeout; a
-malformed message must be logged and dropped, never raised; discovery must
-stay on this machine.
+The pitfalls this module exists for (docs/performance.md says how they were
+found): an executor with no timer can ignore SIGTERM, so nodes spin with
+``spin_once`` and a timeout; a malformed message must be logged and dropped,
+never raised; discovery must stay on this machine.
 """
 
 from __future__ import annotations
@@ -105,7 +105,7 @@ class PeleaNode(Node):
         self.wire = SessionWire(session, read_secret(secret_file), name)
         self.session = session
         self._publishers_by_topic: dict[str, Any] = {}
-        self.log = NodeLog(self.get_logger().name)  # rclpy's own logger costs 1.7 ms a line here
+        self.log = NodeLog(self.get_logger().name)  # rclpy's own logger is slow (see node_log)
         self.rejections = Rejections(self.log.warning)
         self.keeps_senders = False  # see remember_senders
         self.memory = NodeMemory("", name)  # nothing kept until node_memory()
@@ -125,7 +125,7 @@ class PeleaNode(Node):
         and re-delivered topics (the ones a new reader is handed again), before the message is acted
         on. Restarted, the node refuses an older message replayed to it and takes the last one it took
         of each topic once more (what DDS hands a new reader) — as the nodes that keep a memory do.
-        One short line appended per message taken (~0.1 ms)."""
+        One short line appended per message taken."""
         self.node_memory()
         self.recall_memory()
         self.keeps_senders = True
@@ -215,7 +215,7 @@ def spin(node: Node, period: float = 0.05) -> None:
 
 
 def run_node(factory: Callable[[], Node]) -> None:
-    """Entry point of a node process: ``python -m pelea_py.nodes.X --ros-args --params-file F``."""
+    """Entry point of a node process: ``python -m pelea_py.ros.nodes.X --ros-args --params-file F``."""
     rclpy.init(args=sys.argv)
     # From here on the process ends if its launcher is gone or stopping takes too long — also while
     # the node is still being made (reading the task takes a second or two).

@@ -2,9 +2,9 @@
 
 rclpy's ``RcutilsLogger.info`` finds the line that called it with
 ``inspect.getframeinfo``, which looks the caller's module up among every loaded
-module: 1.7 ms a line in a node that has loaded unified-planning (1500
-modules), on the way of the next message — a log line after each plan or event
-cost the reaction more than a DDS hop. This logger hands rcutils the same
+module: slow in a node that has loaded unified-planning (well over a thousand
+modules), and on the way of the next message — a log line after each plan or
+event cost the reaction more than a DDS hop (docs/performance.md). This logger hands rcutils the same
 fields (severity, logger name, message, function, file, line) from the caller's
 frame, so the lines read exactly as before (``[INFO] [time] [node]: message``)
 and go where rclpy's go (the console the launcher captures, ROS's log files).

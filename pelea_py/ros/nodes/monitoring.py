@@ -36,7 +36,7 @@ class MonitoringNode(PeleaNode):
         self.start_file = self.param("start_file")  # the launcher's word that the trace is wired
         self.told: list[str] = []  # the decisions' log lines, written once their messages are out
         # The topics first, the task after: discovery goes on in DDS's own threads while
-        # unified-planning is imported and the PDDL read (~0.7 s, more on a busy machine) — the
+        # unified-planning is imported and the PDDL read (most of a second) — the
         # session's start waits for the slower of the two, not for both one after the other.
         # No callback runs before this constructor has returned.
         for topic in (topics.REPLAN_REQUEST, topics.STATUS, topics.EXPECTED_STATE):

@@ -40,7 +40,7 @@ class RobotNode(PeleaNode):
         self.listen(topics.ROBOT_EVENTS, self.on_event)
         self.create_timer(0.01, lambda: self.tell(self.protocol.on_timer(time.monotonic())))
         # Until monitoring's first word, the sensors are sent often: monitoring starts the session
-        # only once it has heard them, and waiting for a 0.5 s period cost up to that at every start.
+        # only once it has heard them, and waiting for a whole period cost up to that at every start.
         self.sensor_timer = self.create_timer(min(self.sensor_period, STARTUP_SENSOR_PERIOD), self.publish_sensors)
         self.steady = False
         driver = DRIVERS.create(driver_name, self.param)
