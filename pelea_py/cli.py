@@ -8,22 +8,68 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
 from pathlib import Path
+from typing import NoReturn
 
 from compiler import ModelError
 from compiler.output import write_outputs
 from compiler.pipeline import TARGETS
 from pelea_py.core import topics
+from pelea_py.errors import PeleaError
 
 EXIT_USAGE = 2
 
 
+class UsageError(PeleaError):
+    """A command-line value pelea cannot use: said in one line, nothing started."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a wrong value said in one line (no usage block above it), exit 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def _seconds(text: str) -> float:
+    """A number of seconds above 0, finite (``-5``, ``0``, ``nan``, ``1e309`` are no time-out)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds above 0")
+    return value
+
+
+def _count(text: str) -> int:
+    """A whole number from 0."""
+    if not (text.isascii() and text.isdigit() and len(text) <= 9):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number from 0")
+    return int(text)
+
+
+def _port(text: str) -> int:
+    """A TCP port, 1 to 65535, or 0 for a free one."""
+    if not (text.isascii() and text.isdigit() and int(text) <= 65535):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a port (1 to 65535, or 0 for a free one)")
+    return int(text)
+
+
 def _runs_root(args: argparse.Namespace) -> Path:
-    root = Path(args.runs_dir or os.environ.get("PELEA_RUNS_DIR", "runs")).resolve()
-    root.mkdir(parents=True, exist_ok=True)
+    """The runs folder, made if need be: one that cannot be a folder of ours is a usage error."""
+    given = args.runs_dir or os.environ.get("PELEA_RUNS_DIR", "runs")
+    root = Path(given).resolve()
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"--runs-dir {given}: cannot be a runs folder ({error.strerror})") from None
+    if not os.access(root, os.W_OK | os.X_OK):
+        raise UsageError(f"--runs-dir {given}: cannot write there")
     return root
 
 
@@ -391,8 +437,8 @@ def _report(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pelea", description=__doc__)
-    commands = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="pelea", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     compile_cmd = commands.add_parser("compile", help="compile a use-case model (XML) into PDDL")
     compile_cmd.add_argument("model", help="the use-case model file (.xml) or a shipped scenario's name")
@@ -418,8 +464,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--catalogue", metavar="DIR", help="the folder with high_to_low.yaml / low_to_high.yaml "
                      "(default: the model's folder, else identity)")
     run.add_argument("--target", choices=TARGETS, default="numeric", help="compile a scenario for this target")
-    run.add_argument("--timeout", type=float, default=300.0, help="give up after this many seconds")
-    run.add_argument("--max-restarts", type=int, default=3, metavar="N",
+    run.add_argument("--timeout", type=_seconds, default=300.0, help="give up after this many seconds")
+    run.add_argument("--max-restarts", type=_count, default=3, metavar="N",
                      help="restart a node that dies mid-session up to N times (default 3; 0: a death ends the run)")
     run.add_argument("--inject-after", nargs=2, action="append", metavar=("ACTION", "EVENT"),
                      help='inject EVENT (e.g. "patient-left p1") right after ACTION is dispatched; ACTION may give '
@@ -436,18 +482,18 @@ def build_parser() -> argparse.ArgumentParser:
     inject.set_defaults(handler=_inject)
 
     status = commands.add_parser("status", help="show the running session's status")
-    status.add_argument("--timeout", type=float, default=5.0)
+    status.add_argument("--timeout", type=_seconds, default=5.0)
     status.set_defaults(handler=_status)
 
     echo = commands.add_parser("echo", help="print the messages on a topic of the running system")
     echo.add_argument("topic")
-    echo.add_argument("--count", type=int, default=0, help="stop after N messages (default: until Ctrl-C)")
-    echo.add_argument("--timeout", type=float, default=3600.0)
+    echo.add_argument("--count", type=_count, default=0, help="stop after N messages (default: until Ctrl-C)")
+    echo.add_argument("--timeout", type=_seconds, default=3600.0)
     echo.set_defaults(handler=_echo)
 
     edit = commands.add_parser("edit", help="draw and check a use case in the browser (served on 127.0.0.1)")
     edit.add_argument("model", nargs="?", help="the model .xml (or a shipped scenario's name); none: a new use case")
-    edit.add_argument("--port", type=int, default=0, help="the port to serve on (default: a free one)")
+    edit.add_argument("--port", type=_port, default=0, help="the port to serve on (default: a free one)")
     edit.add_argument("--no-browser", action="store_true", help="only print the URL; do not open a browser")
     edit.add_argument("--attach", action="store_true",
                       help="follow the session running in the runs folder (and edit its model if none is given)")
@@ -474,6 +520,8 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.handler(args)
+    except UsageError as error:
+        return _fail(f"pelea {args.command}: {error}")
     except BrokenPipeError:  # `pelea echo ... | head`: the reader has what it wanted; not an error to show
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # the exit's flush must not fail again
         return 0

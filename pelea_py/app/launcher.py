@@ -101,10 +101,13 @@ class RunConfig:
 def new_run_dir(runs_root: Path, name: str) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     run_dir = runs_root / f"{stamp}-{name[:60]}-{os.getpid()}"  # a long use-case name still makes a folder name
-    runs_root.mkdir(parents=True, exist_ok=True)
-    run_dir.mkdir(mode=0o700)  # ours only, and new: a folder someone prepared is never taken (FileExistsError)
-    (run_dir / "logs").mkdir()
-    make_secret(run_dir)
+    try:
+        runs_root.mkdir(parents=True, exist_ok=True)
+        run_dir.mkdir(mode=0o700)  # ours only, and new: a folder someone prepared is never taken (FileExistsError)
+        (run_dir / "logs").mkdir()
+        make_secret(run_dir)
+    except OSError as error:
+        raise LaunchError(f"{runs_root}: cannot make a run folder there ({error.strerror})") from None
     prune_runs(runs_root, spare=run_dir)
     return run_dir
 

@@ -14,14 +14,31 @@ KEEP_RUNS = 50
 _RUN_FOLDER = re.compile(r"^\d{8}-\d{6}-.+-\d+$")
 
 
+#: What ``current-run.json`` must hold, and of which type, to name a live run.
+_SHAPE = {"pid": int, "domain_id": int, "session": str, "run_dir": str}
+
+
 def current_run(runs_root: Path) -> dict[str, Any] | None:
-    """The live session of a runs folder, or None: no file, a corrupt one, or a launcher that is gone."""
+    """The live session of a runs folder, or None: no file, a corrupt one (any field of the wrong
+    type), or a launcher that is gone."""
     try:
         run = json.loads((runs_root / "current-run.json").read_text())
-        os.kill(int(run["pid"]), 0)
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, RecursionError):
         return None
-    return run if isinstance(run, dict) else None
+    if not isinstance(run, dict) or any(type(run.get(key)) is not kind for key, kind in _SHAPE.items()):
+        return None
+    return run if launcher_alive(run["pid"]) else None
+
+
+def launcher_alive(pid: int) -> bool:
+    """Whether ``pid`` is a live process other than init (a pid of 0 or 1 names no launcher)."""
+    if pid <= 1:
+        return False
+    try:
+        os.kill(pid, 0)
+    except OSError:
+        return False
+    return True
 
 
 def prune_runs(runs_root: Path, keep: int | None = None, spare: Path | None = None) -> list[str]:

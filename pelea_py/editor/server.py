@@ -153,7 +153,23 @@ class TokenGate:
         port = host.rpartition(":")[2] if ":" in host else "80"
         return f"{COOKIE}-{port if port.isdigit() else '80'}"
 
+    @staticmethod
+    def host_is_ours(scope: Scope) -> bool:
+        """Whether the request names this editor: ``127.0.0.1`` or ``localhost`` with its own port. A page
+        of another site that a DNS rebinding pointed at 127.0.0.1 names its own host, and is refused."""
+        host = dict(scope.get("headers") or []).get(b"host", b"").decode("latin-1").lower()
+        name, colon, port = host.rpartition(":") if host.rpartition(":")[2].isdigit() else (host, "", "")
+        server = scope.get("server") or ("", 80)
+        return name in ("127.0.0.1", "localhost") and (int(port) if colon else 80) == server[1]
+
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] in ("http", "websocket") and not self.host_is_ours(scope):
+            if scope["type"] == "websocket":
+                await WebSocket(scope, receive, send).close(code=1008)
+            else:
+                await Response("forbidden: the editor answers only to the address pelea edit printed (127.0.0.1)",
+                               403)(scope, receive, send)
+            return
         if scope["type"] == "websocket":
             await self._websocket(scope, receive, send)
             return
@@ -192,6 +208,16 @@ class TokenGate:
             await socket.close(code=1008)
             return
         await self.app(scope, receive, send)
+
+
+def _count(request: Request, name: str, default: int | None) -> int | None:
+    """A whole-number query parameter (``default`` when absent); 400 for anything else, however long."""
+    text = request.query_params.get(name)
+    if text is None or text == "":
+        return default
+    if not (text.isascii() and text.isdigit() and len(text) <= 9):
+        raise BadRequest(f"{name} must be a whole number of at most 9 digits")
+    return int(text)
 
 
 async def _body(request: Request) -> dict[str, Any]:
@@ -315,10 +341,10 @@ def create_app(state: EditorState) -> Starlette:
 
     async def timeline(request: Request) -> Response:
         records = records_of(request.query_params.get("run"))
-        upto, width = request.query_params.get("upto", ""), request.query_params.get("width", "1000")
-        if upto.isdigit():
-            records = records[: int(upto)]
-        width_px = min(4000, max(400, int(width))) if width.isdigit() else 1000
+        upto = _count(request, "upto", None)
+        if upto is not None:
+            records = records[:upto]
+        width_px = min(4000, max(400, _count(request, "width", 1000) or 1000))
         return Response(timeline_svg(tell(records), width=width_px), media_type="image/svg+xml",
                         headers={"Cache-Control": "no-store"})
 

@@ -44,6 +44,20 @@ NODE_PARAMETERS: dict[str, dict[str, Any]] = {
 }
 
 
+#: The values a number parameter may take: (lowest, highest, whether the lowest itself is allowed).
+#: A negative duration or a probability of 2 would start a session that can only misbehave.
+RANGES: dict[str, tuple[float, float, bool]] = {
+    "command_duration": (0.0, math.inf, True),
+    "failure_probability": (0.0, 1.0, True),
+    "sensor_period": (0.0, math.inf, False),
+    "action_timeout": (0.0, math.inf, False),
+    "planner_timeout": (0.0, math.inf, False),
+    "max_replans": (0.0, math.inf, True),
+    "startup_wait": (0.0, math.inf, False),
+    "reannounce_period": (0.0, math.inf, False),
+}
+
+
 class SettingError(PeleaError, ValueError):
     """A ``--set`` that names no parameter or gives a value of the wrong kind."""
 
@@ -88,12 +102,26 @@ def parse_setting(node: str, name: str, text: str) -> Any:
         if not math.isfinite(number):
             raise ValueError(value)
         if kind is float:
-            return number
-        if number.is_integer():
-            return int(number) if "." in value or "e" in value.lower() else int(value, 10)
+            read: Any = number
+        elif number.is_integer():
+            read = int(number) if "." in value or "e" in value.lower() else int(value, 10)
+        else:
+            raise ValueError(value)
     except (KeyError, ValueError, OverflowError):
-        pass
-    raise SettingError(f"--set {node}.{name}={text}: {name} takes {_WANTED[kind]}")
+        raise SettingError(f"--set {node}.{name}={text}: {name} takes {_WANTED[kind]}") from None
+    return _in_range(node, name, read, text)
+
+
+def _in_range(node: str, name: str, number: Any, text: Any) -> Any:
+    """``number`` if the parameter may take it; SettingError saying which numbers it takes."""
+    if name not in RANGES:
+        return number
+    low, high, low_allowed = RANGES[name]
+    if (number > low or (low_allowed and number == low)) and number <= high:
+        return number
+    above = f"from {low:g}" if low_allowed else f"above {low:g}"
+    upto = f" to {high:g}" if math.isfinite(high) else ""
+    raise SettingError(f"--set {node}.{name}={text}: {name} takes a number {above}{upto}")
 
 
 def coerce(node: str, name: str, value: Any) -> Any:
@@ -104,11 +132,11 @@ def coerce(node: str, name: str, value: Any) -> Any:
         if isinstance(value, bool):
             return value
     elif kind is float:
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return float(value)
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
+            return _in_range(node, name, float(value), value)
     elif kind is int:
         if isinstance(value, int) and not isinstance(value, bool):
-            return value
+            return _in_range(node, name, value, value)
     elif isinstance(value, (str, int, float)) and not isinstance(value, bool):
         return str(value)
     raise SettingError(f"--set {node}.{name}={value}: {name} takes {_WANTED[kind]}")
