@@ -73,3 +73,25 @@ def test_without_its_senders_numbers_a_restarted_reader_would_take_the_replay(ro
     fresh.hear(sent[1])
     assert fresh.taken == [1]  # what the kept numbers prevent
     fresh.destroy_node()
+
+
+def test_a_dead_senders_last_message_replayed_to_a_restarted_reader_is_refused(ros, tmp_path):
+    """A dead monitoring's last status, replayed to a restarted execution, was taken: it dispatched old
+    step 1:5 as new while the session was at step 9. Only the latest monitoring's latched copy can come
+    again from DDS; the earlier monitoring died with its copies."""
+    secret = read_secret(tmp_path / "secret")
+    old_monitoring = ros
+    old = _statuses(old_monitoring, 6)  # steps 0..5, then monitoring is killed and restarted
+    new_monitoring = SessionWire(SESSION, secret, "monitoring")
+    new = [new_monitoring.encode("/pelea/status", Status("executing", 1, index, 0)) for index in range(6, 10)]
+    before = Reader(remember=True)
+    for text in old + new:
+        before.hear(text)
+    before.destroy_node()  # execution killed in turn
+
+    after = Reader(remember=True)
+    after.hear(old[-1])  # the dead monitoring's last status, replayed
+    after.hear(new[-1])  # the living monitoring's latched copy
+    assert after.taken == [9]
+    assert after.rejections.by_topic == {"/pelea/status": 1}
+    after.destroy_node()

@@ -78,13 +78,16 @@ def test_garbage_on_every_topic_is_dropped_and_the_session_reaches_its_goal(sess
         assert "rejected a message" in logs[node], node
         assert "Traceback" not in logs[node], node
     records = session.records()
-    assert any(r.get("malformed") for r in records) and any("rejected" in r for r in records)
+    refused = [r for r in records if "rejected" in r]
+    assert any(r["rejected"].startswith("not sealed") for r in refused)  # not JSON at all: refused unread
+    # a refused message is traced by its size and digest, never its text
+    assert all(set(r) == {"t", "topic", "rejected", "size", "digest"} for r in refused)
     # a message over the size limit is one short line in a log and its size in the trace, never its payload
     assert {r["topic"] for r in records if r.get("oversized", 0) >= 5 * 1024 * 1024} == set(TOPICS)  # 5 MB on each
     for node, text in logs.items():
         assert max(map(len, text.splitlines())) < 4000, node
         assert text.count("rejected a message on /pelea/status") <= 5, node  # a flood is not a flood of lines
-    assert max(map(len, session.trace_path().read_text().splitlines())) < 600 * 1024
+    assert max(map(len, session.trace_path().read_text().splitlines())) < 64 * 1024  # a 1 MB body was kept whole
 
 
 @pytest.mark.parametrize("forgery", list(FORGERIES))

@@ -13,7 +13,9 @@ part of the session.
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -31,8 +33,26 @@ from pelea_py.ros.envelope import SessionWire
 from pelea_py.ros.node import Rejections
 from pelea_py.ros.qos import qos_for, reader_qos
 
-#: The trace of one run stops growing here (a flood of garbage for hours would fill the disk).
-TRACE_CAP = 256 * 1024 * 1024
+#: The trace of one run stops growing here (a flood of garbage for hours would fill the disk); a refused
+#: message is one short line in it (its size and digest), so this holds a flood of hundreds of thousands.
+TRACE_CAP = 64 * 1024 * 1024
+#: A whole run folder (trace, logs, ROS's logs, memory, compiled files) stops the trace here: the runs
+#: folder keeps 50 runs, and each must stay small whatever a stranger sends.
+RUN_FOLDER_CAP = 128 * 1024 * 1024
+#: Seconds between two measures of the run folder (its logs grow beside the trace).
+MEASURE_EVERY = 5.0
+
+
+def folder_bytes(folder: Path, skip: Path | None = None) -> int:
+    """The bytes of every file under ``folder`` (but ``skip``); files that vanish meanwhile count nothing."""
+    total = 0
+    for root, _, files in os.walk(folder):
+        for name in files:
+            path = Path(root) / name
+            if path != skip:
+                with contextlib.suppress(OSError):
+                    total += path.lstat().st_size
+    return total
 
 
 class Observer(Node):
@@ -41,8 +61,12 @@ class Observer(Node):
         super().__init__("pelea_observer")
         self.session = session
         self.wire = SessionWire(session, secret, "pelea_observer")
+        self.trace_path = trace_path
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
         self.trace_bytes, self.trace_full = 0, False
+        self.disk_trouble = ""  # why the trace could not be written (a full disk): the session stops
+        self.budget = TRACE_CAP
+        self.measured = -MEASURE_EVERY
         self.unflushed = False
         self.last_heard = time.monotonic()  # when the last message came: the end of a run waits for quiet
         self.create_timer(0.1, self.flush)  # written in batches: a flood must not cost a system call per message
@@ -61,6 +85,7 @@ class Observer(Node):
         self.last_phase_message = ""
         self.replans_shown = 0
         self.shown: set[tuple] = set()
+        self.other_runs: set[str] = set()  # sessions of other runs heard on this domain
         self.rejections = Rejections(self.say)  # "rejected a message on TOPIC: why", never shown as the session's
         self.subscriptions_by_topic = {
             topic: self.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic)) for topic in TOPICS
@@ -77,6 +102,8 @@ class Observer(Node):
             self._write(record)
             if "rejected" in record:
                 self.rejections.count(topic, record["rejected"])
+            elif "other_run" in record:
+                self.note_other_run(record["other_run"])
             elif is_real(record, self.session):
                 try:
                     self.show(topic, record["message"]["body"])
@@ -84,6 +111,12 @@ class Observer(Node):
                     pass  # not ours to judge: the nodes reject it and the trace keeps it
 
         return receive
+
+    def note_other_run(self, session: str) -> None:
+        """Another run on the same ROS domain: said once per run, counted apart, never shown as rejected."""
+        if session not in self.other_runs:
+            self.other_runs.add(session)
+            self.say(f"another run is on this ROS domain (session {session}): its messages are ignored")
 
     def note_restart(self, node: str, code: int, count: int, pid: int) -> None:
         """The launcher restarted a dead node: in the trace and on the timeline."""
@@ -93,22 +126,48 @@ class Observer(Node):
         self.say(f"NODE {node} {cause}: restarted ({count})")
 
     def _write(self, record: dict) -> None:
+        if self.disk_trouble:
+            return
         line = json.dumps(record) + "\n"
-        if self.trace_bytes + len(line) > TRACE_CAP:  # a flood must not fill the disk: say so once, then count
+        if self.trace_bytes + len(line) > self._budget():  # a flood must not fill the disk: say so once, then count
             if not self.trace_full:
                 self.trace_full = True
-                self.trace.write(json.dumps({"t": record["t"], "topic": "observer", "trace_full": TRACE_CAP}) + "\n")
-                self.trace.flush()
-                self.say(f"the trace reached {TRACE_CAP // (1024 * 1024)} MB: later messages are not traced")
+                self._append(json.dumps({"t": record["t"], "topic": "observer", "trace_full": self.trace_bytes}) + "\n")
+                self.flush()
+                self.say(f"the run folder reached its cap ({RUN_FOLDER_CAP // (1024 * 1024)} MB in all, the trace at "
+                         f"most {TRACE_CAP // (1024 * 1024)} MB): later messages are not traced")
             return
         self.trace_bytes += len(line)
-        self.trace.write(line)
+        self._append(line)
+
+    def _budget(self) -> int:
+        """What the trace may still hold: its own cap, and what the run folder's cap leaves beside the
+        logs (measured every few seconds, not at every message)."""
+        now = time.monotonic()
+        if now - self.measured >= MEASURE_EVERY:
+            self.measured = now
+            others = folder_bytes(self.trace_path.parent, skip=self.trace_path)
+            self.budget = max(0, min(TRACE_CAP, RUN_FOLDER_CAP - others))
+        return self.budget
+
+    def _append(self, line: str) -> None:
+        try:
+            self.trace.write(line)
+        except OSError as error:
+            self._cannot_write(error)
         self.unflushed = True
 
     def flush(self) -> None:
-        if self.unflushed:
+        if self.unflushed and not self.disk_trouble:
             self.unflushed = False
-            self.trace.flush()
+            try:
+                self.trace.flush()
+            except OSError as error:
+                self._cannot_write(error)
+
+    def _cannot_write(self, error: OSError) -> None:
+        """A full disk (or one gone): the trace stops, and the session is stopped (see session)."""
+        self.disk_trouble = f"cannot write the trace {self.trace_path} ({error.strerror or error})"
 
     def say(self, text: str) -> None:
         self.echo(f"[{time.monotonic() - self.started:7.2f}s] {text}")
@@ -204,4 +263,7 @@ class Observer(Node):
             self.outcome_line = f"{label} ({why}{status['replans']} replan(s))"
 
     def close(self) -> None:
-        self.trace.close()  # flushes what is left
+        try:
+            self.trace.close()  # flushes what is left
+        except OSError as error:
+            self._cannot_write(error)

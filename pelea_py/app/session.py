@@ -22,6 +22,8 @@ from pelea_py.ros.seal import read_secret
 
 EXIT_USAGE = 2
 EXIT_GOAL, EXIT_FAILED, EXIT_TIMEOUT, EXIT_NODE_DIED, EXIT_REJECTED, EXIT_INTERRUPTED = 0, 1, 3, 4, 5, 130
+#: The run folder's disk is full: the trace cannot be kept, so the session is stopped.
+EXIT_DISK_FULL = 6
 #: How each outcome monitoring announces ends ``pelea run`` (2 is a model, catalogue or usage
 #: error found before any node started).
 EXIT_BY_OUTCOME = {"goal-reached": EXIT_GOAL, "rejected": EXIT_REJECTED}
@@ -52,8 +54,12 @@ def run_session(
     try:
         # The nodes first: each takes a second or more to start, the trace a tenth of one, and
         # monitoring starts the session only once the trace has matched every topic.
-        launcher.start()
-        current = launcher.write_current_run(runs_root, config.objects)
+        try:
+            launcher.start()
+            current = launcher.write_current_run(runs_root, config.objects)
+        except OSError as error:  # a full disk: the parameters or the run's file cannot be written
+            echo(f"FAILED: cannot write the run folder {config.run_dir} ({error.strerror or error}): nothing started")
+            return EXIT_DISK_FULL
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         info = UseCaseInfo.load(config.usecase) if config.usecase else None
         observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
@@ -88,6 +94,9 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
         if observer.refused:
             echo(f"FAILED: {observer.refused}")
             return EXIT_USAGE
+        if observer.disk_trouble:
+            echo(f"FAILED: {observer.disk_trouble}: the session is stopped (free some space and run it again)")
+            return EXIT_DISK_FULL
         if observer.outcome is not None:
             _drain(executor, observer)  # messages still on their way (or queued behind a flood) when the outcome came
             observer.say_outcome()
@@ -106,7 +115,10 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
                      + "".join(f"\n{line}" for line in launcher.log_tail(name).splitlines()))
                 return EXIT_NODE_DIED
             count = launcher.restart_node(name)
-            launcher.update_current_run()
+            try:
+                launcher.update_current_run()
+            except OSError as error:  # pelea status shows the old pids: the session itself goes on
+                echo(f"warning: could not update {launcher.current_run} ({error.strerror or error})")
             observer.note_restart(name, code, count, launcher.processes[name].pid)
         if time.monotonic() > deadline:
             echo(f"FAILED: no outcome within {timeout:g} s")

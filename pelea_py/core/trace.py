@@ -9,6 +9,7 @@ one of the session's.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from collections.abc import Callable, Iterable, Iterator
@@ -18,30 +19,46 @@ from pelea_py.core.codec import MAX_BYTES, MessageError
 
 
 def trace_record(topic: str, text: str, check: Callable[[str, str], Any] | None = None) -> dict[str, Any]:
-    """One message as a trace keeps it: parsed if it is JSON, cut if it is not, only its size if too big.
+    """One message as a trace keeps it: the session's own parsed, any other only by size and digest.
 
     ``check`` (the reader's own decoder) judges it: what it refuses is kept with ``rejected`` and
-    the reason, so nobody reading the trace takes a forged or replayed message for a real one.
-    A trace never raises on what it hears and never repeats a huge payload.
+    the reason — or ``other_run`` and the session, for a whole message of another run on the same
+    domain (the check raises a :class:`MessageError` with a ``session``) — so nobody reading the
+    trace takes a forged or replayed message for a real one, and a flood of refused messages costs
+    the trace a short line each, never their text. A trace never raises on what it hears.
     """
     record: dict[str, Any] = {"t": round(time.time(), 6), "topic": topic}
     if len(text) > MAX_BYTES:
         record["oversized"] = len(text)
         return record
-    try:
-        envelope = json.loads(text)
-    except (ValueError, RecursionError):
-        envelope = None
-    if isinstance(envelope, dict):
-        record["message"] = envelope
-    else:
-        record["malformed"] = text[:500]
+    refusal = None
     if check is not None:
         try:
             check(topic, text)
         except MessageError as error:
-            record["rejected"] = str(error)[:300]
+            refusal = error
+    if refusal is None:
+        try:
+            envelope = json.loads(text)
+        except (ValueError, RecursionError):
+            envelope = None
+        if isinstance(envelope, dict):
+            record["message"] = envelope
+            return record
+        refusal = MessageError("not a JSON object")
+    other = getattr(refusal, "session", None)
+    if isinstance(other, str):
+        record["other_run"] = other
+    else:
+        record["rejected"] = str(refusal)[:300]
+    record["size"] = len(text)
+    record["digest"] = hashlib.sha256(text.encode("utf-8", "surrogateescape")).hexdigest()[:16]
     return record
+
+
+def refused(record: dict[str, Any]) -> bool:
+    """A record of a message the session's processes refused (rejected, oversized, another run's)."""
+    return "rejected" in record or "oversized" in record or "other_run" in record
 
 
 def is_real(record: dict[str, Any], session: str) -> bool:

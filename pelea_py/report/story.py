@@ -18,9 +18,12 @@ from typing import Any
 
 from compiler.vocabulary import is_bookkeeping
 from pelea_py.core import topics
-from pelea_py.core.trace import is_real, told_once
+from pelea_py.core.trace import is_real, refused, told_once
 
-MAX_TRACE = 64 * 1024 * 1024  # bytes of trace read for a report or a replay
+#: Refused records a report keeps as they are; the others of a flood are only counted.
+KEPT_REFUSED = 5000
+#: A trace line longer than this is no record of ours (refused messages are traced by size and digest).
+MAX_LINE = 1024 * 1024
 
 
 @dataclass
@@ -51,6 +54,11 @@ class Story:
     #: replayed or unreadable one. Shown as such, never as part of the session.
     rejected: list[tuple[float, str, str]] = field(default_factory=list)
     other_runs: int = 0  # messages of other sessions on the same domain, ignored
+    rejected_more: int = 0  # refused messages beyond those the report keeps: counted, not listed
+
+    @property
+    def rejected_count(self) -> int:
+        return len(self.rejected) + self.rejected_more
     restarts: list[tuple[float, str]] = field(default_factory=list)  # (t, which node died, how; restarted)
 
     @property
@@ -62,19 +70,34 @@ class Story:
 
 
 def read_trace(path: Path) -> list[dict[str, Any]]:
-    """The records of a trace file, in order; unreadable lines are skipped."""
+    """The records of a trace file, in order, read to its end line by line; unreadable lines are skipped.
+
+    Memory stays bounded whatever fills the trace: the first :data:`KEPT_REFUSED` refused records
+    are kept as they are (a flood: the first ones tell it), the others only counted, in a last
+    record ``{"topic": "trace", "refused_more": {"rejected": N, "other_run": M}}``.
+    """
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no trace.jsonl (not a run folder?)")
+    records: list[dict[str, Any]] = []
+    kept, more = 0, {"rejected": 0, "other_run": 0}
     with path.open("rb") as handle:
-        data = handle.read(MAX_TRACE)
-    records = []
-    for line in data.splitlines():
-        try:
-            record = json.loads(line)
-        except (ValueError, RecursionError):
-            continue
-        if isinstance(record, dict) and isinstance(record.get("t"), (int, float)):
+        for line in handle:
+            if len(line) > MAX_LINE:
+                continue
+            try:
+                record = json.loads(line)
+            except (ValueError, RecursionError):
+                continue
+            if not (isinstance(record, dict) and isinstance(record.get("t"), (int, float))):
+                continue
+            if refused(record) or _of_another_run(record, None):
+                kept += 1
+                if kept > KEPT_REFUSED:
+                    more["other_run" if _of_another_run(record, None) else "rejected"] += 1
+                    continue
             records.append(record)
+    if any(more.values()):
+        records.append({"t": records[-1]["t"] if records else 0.0, "topic": "trace", "refused_more": more})
     return records
 
 
@@ -100,6 +123,11 @@ def tell(records: list[dict[str, Any]], session: str | None = None) -> Story:
     for record in records:
         message: Any = record.get("message")  # any JSON: one not a message of its topic is told as rejected below
         t, topic = float(record["t"]), str(record.get("topic"))
+        if topic == "trace":  # what a flood left beyond the records kept: counted
+            more = record.get("refused_more") or {}
+            story.rejected_more += int(more.get("rejected", 0))
+            story.other_runs += int(more.get("other_run", 0))
+            continue
         if topic in ("launcher", "observer"):
             if record.get("started") and story.start is None:  # the console's time zero
                 story.start = t
@@ -132,11 +160,11 @@ def _restart_text(restart: dict[str, Any]) -> str:
 
 
 def _of_another_run(record: dict[str, Any], session: str | None) -> bool:
-    """A message that names another session: a second run on the same ROS domain, sealed with its own
-    secret. This run's processes ignore it (its seal fails here), but it claims nothing of this
-    session: it is counted apart, not told as a forgery. One that names this session and fails is."""
-    message = record.get("message")
-    return isinstance(message, dict) and isinstance(message.get("session"), str) and message.get("session") != session
+    """A whole message of a second run on the same ROS domain, sealed with its own secret (the trace
+    says ``other_run``): this run's processes ignore it, but it claims nothing of this session, so it
+    is counted apart, not told as a forgery. Anything less — a message naming another session that
+    is not whole, or one naming this session whose seal fails — is rejected."""
+    return isinstance(record.get("other_run"), str)
 
 
 def _why_rejected(record: dict[str, Any], session: str | None) -> str:
@@ -222,9 +250,9 @@ def timeline_svg(story: Story, width: int = 1100) -> str:
         out.append(f'<g class="replan"><line x1="{x(t):.1f}" y1="28" x2="{x(t):.1f}" y2="{height - 30}" '
                    f'stroke="#6a3fb5" stroke-dasharray="4 3"/><text x="{x(t) + 4:.1f}" y="32" fill="#6a3fb5">'
                    f'replan<title>{escape(reason)}</title></text></g>')
-    if story.rejected:
+    if story.rejected_count:
         out.append(f'<text x="{left - 8}" y="{height - 30}" text-anchor="end" fill="#c62828">'
-                   f'rejected ({len(story.rejected)})</text>')
+                   f'rejected ({story.rejected_count})</text>')
     if story.other_runs:
         out.append(f'<text class="other-runs" x="{left - 8}" y="{height - 16}" text-anchor="end" fill="#6b7687">'
                    f'other runs ignored ({story.other_runs})<title>messages of other sessions on this ROS domain, '
@@ -251,11 +279,13 @@ def report_html(run_dir: Path, story: Story) -> str:
     restarts = "".join(f"<li>{t - (story.start or 0):.2f} s: {escape(r)}</li>" for t, r in story.restarts) or "<li>none</li>"
     plans = "".join(f"<li>plan {pid} ({escape(engine)}): {len(steps)} steps<br><code>"
                     f"{escape(' · '.join(steps))}</code></li>" for _, pid, steps, engine in story.plans)
-    refused: dict[tuple[str, str], int] = {}
+    by_reason: dict[tuple[str, str], int] = {}
     for _, topic, why in story.rejected:
-        refused[(topic, why)] = refused.get((topic, why), 0) + 1
+        by_reason[(topic, why)] = by_reason.get((topic, why), 0) + 1
     rejected = "".join(f"<li>{count} on <code>{escape(topic)}</code>: {escape(why)}</li>"
-                       for (topic, why), count in sorted(refused.items(), key=lambda item: -item[1])[:50]) or "<li>none</li>"
+                       for (topic, why), count in sorted(by_reason.items(), key=lambda item: -item[1])[:50]) or "<li>none</li>"
+    if story.rejected_more:
+        rejected += f"<li>{story.rejected_more} more, not listed (a flood)</li>"
     outcome = (f"{escape(story.outcome[1])}: {escape(story.outcome[2])}" if story.outcome
                else "no outcome in the trace (the run was stopped or is still going)")
     return f"""<!DOCTYPE html>

@@ -12,17 +12,44 @@ anything else, so a node logs and drops it and never sees a malformed message.
 from __future__ import annotations
 
 import json
+import re
 import time
 from dataclasses import dataclass
 from typing import Any
 
 from pelea_py.core.codec import MAX_BYTES, MessageError, from_dict, to_plain
 from pelea_py.core.topics import KEPT_TOPICS, TOPICS
-from pelea_py.ros.seal import AuthError, ReplayGuard, seal, sender_id, unseal
+from pelea_py.ros.seal import AuthError, ReplayGuard, seal, sender_id, strip_mac, unseal
 
 SCHEMA_VERSION = 2
 #: A message on a topic whose writers keep nothing is news: one sent before its reader started is a replay.
 REPLAY_GRACE = 2.0
+#: A sender on the wire: a node's name and a random id (:func:`pelea_py.ros.seal.sender_id`).
+_SENDER = re.compile(r"[A-Za-z_]\w{0,99}\.[0-9a-f]{8}")
+
+
+class OtherRun(MessageError):
+    """A whole message of another run on the same ROS domain: refused here, but no forgery of this one."""
+
+    def __init__(self, session: str) -> None:
+        super().__init__(f"a message of another run (session '{session[:100]}')")
+        self.session = session[:100]
+
+
+def another_run(topic: str, text: str, session: str) -> str | None:
+    """The session a refused message belongs to, when it is whole as another run's messages are: sealed
+    (a MAC of the right form, with a secret that is not this run's), of the topic's type, from a sender
+    named as senders are, naming a session that is not this one. Anything less is no run's message."""
+    envelope_text = strip_mac(text) if len(text) <= MAX_BYTES and topic in TOPICS else None
+    if envelope_text is None:
+        return None
+    try:
+        envelope = decode(envelope_text, TOPICS[topic])
+    except MessageError:
+        return None
+    if envelope.session == session or not _SENDER.fullmatch(envelope.sender):
+        return None
+    return envelope.session
 
 
 def encode(payload: Any, session: str, seq: int, *, sender: str, topic: str, secret: bytes,
@@ -121,7 +148,14 @@ class SessionWire:
         return envelope
 
     def check(self, topic: str, text: str) -> None:
-        """:meth:`decode` for a trace, which keeps every message and only marks what it refuses."""
-        self.decode(topic, text)
+        """:meth:`decode` for a trace, which keeps every message and only marks what it refuses: a
+        whole message of another run is refused as :class:`OtherRun`, told apart from forgeries."""
+        try:
+            self.decode(topic, text)
+        except MessageError as error:
+            other = another_run(topic, text, self.session)
+            if other is not None:
+                raise OtherRun(other) from None
+            raise error
 
 

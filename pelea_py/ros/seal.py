@@ -79,6 +79,13 @@ def seal(secret: bytes, topic: str, envelope_text: str) -> str:
     return f"{envelope_text[:-1]}{_MAC_FIELD}{_mac(secret, topic, envelope_text)}\"}}"
 
 
+def strip_mac(text: str) -> str | None:
+    """The envelope text without its MAC when it ends as a sealed one does (None: it does not);
+    nothing is checked: a message of another run, sealed with its own secret, is read so."""
+    match = _TAIL.search(text)
+    return None if match is None else text[: match.start()] + "}"
+
+
 def unseal(secret: bytes, topic: str, text: str) -> str:
     """The envelope text without its MAC; :class:`AuthError` unless the MAC is right."""
     match = _TAIL.search(text)
@@ -103,10 +110,18 @@ class ReplayGuard:
     def restore(self, state: dict[str, int]) -> None:
         """Numbers taken by a previous run of this node: anything older is refused, and the last one
         itself is taken once more — DDS hands a restarted reader the latest message of a latched
-        topic again, and that copy is the state, not a replay."""
+        topic again, and that copy is the state, not a replay. Only the latest sender of each node
+        on each topic is still there to hand it: a node that restarted since (a new sender of the same
+        name, heard after it) took its latched copies with it, so a copy of its last message can only
+        be a replay, and is refused. (``state`` lists senders in the order they were first heard.)"""
+        latest: dict[tuple[str, str], str] = {}
+        for key in state:
+            sender, _, topic = key.partition("|")
+            latest[(_node(sender), topic)] = sender
         for key, seq in state.items():
             sender, _, topic = key.partition("|")
-            self._last[(sender, topic)] = max(self._last.get((sender, topic), 0), int(seq) - 1)
+            once_more = latest[(_node(sender), topic)] == sender
+            self._last[(sender, topic)] = max(self._last.get((sender, topic), 0), int(seq) - once_more)
 
     def take(self, sender: str, topic: str, seq: int) -> None:
         key = (sender, topic)
@@ -114,6 +129,11 @@ class ReplayGuard:
         if seq <= last:
             raise AuthError(f"replayed: message {seq} of {sender} on {topic} (last taken: {last})")
         self._last[key] = seq
+
+
+def _node(sender: str) -> str:
+    """The node a sender speaks for: ``monitoring`` of ``monitoring.1a2b3c4d``."""
+    return sender.rpartition(".")[0] or sender
 
 
 def sender_id(name: str) -> str:
