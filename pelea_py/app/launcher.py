@@ -9,6 +9,7 @@ started — SIGTERM, a short wait, then SIGKILL — so no process is ever left b
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import json
 import os
@@ -36,7 +37,7 @@ from pelea_py.errors import PeleaError
 from pelea_py.ros.node import ros_environment
 from pelea_py.ros.processes import LAUNCHER_PID_VARIABLE, become_subreaper, children_of, stop_children
 from pelea_py.ros.seal import SECRET_NAME, make_secret
-from pelea_py.ros.shared_memory import clean_stale
+from pelea_py.ros.shared_memory import clean_domain, clean_stale
 from sim_robot.script import ACTION_SCRIPTS
 
 if TYPE_CHECKING:
@@ -226,14 +227,37 @@ class Launcher:
         self.params_file = config.run_dir / "params.yaml"
         self.processes: dict[str, subprocess.Popen] = {}
         self.logs: list = []
+        self.reaper: subprocess.Popen | None = None
+        self.current_run: Path | None = None
 
-    def start(self) -> None:
+    def start(self, runs_root: Path | None = None) -> None:
         self.tmp.mkdir(exist_ok=True)
         clean_stale()  # shared memory a killed run could not remove
+        clean_domain(self.domain_id)  # ports of this domain no participant reads from any more
         become_subreaper()
         self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
+        self.start_reaper(runs_root or self.config.run_dir.parent)
         for name in self.config.topology.names():
             self.start_node(name)
+        self.tell_reaper()
+
+    def start_reaper(self, runs_root: Path) -> None:
+        """The process that ends the run if this one is killed (:mod:`pelea_py.app.reaper`)."""
+        log = open(self.config.run_dir / "logs" / "reaper.log", "ab")
+        self.logs.append(log)
+        command = [sys.executable, "-m", "pelea_py.app.reaper", str(self.config.run_dir),
+                   str(runs_root / "current-run.json"), str(self.domain_id)]
+        self.reaper = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT,
+                                       start_new_session=True, text=True)
+
+    def tell_reaper(self, last: bool = False) -> None:
+        """The nodes' process ids (or, ``last``, that the run ended normally) to the reaper."""
+        if self.reaper is None or self.reaper.stdin is None:
+            return
+        line = "done" if last else " ".join(str(p.pid) for p in self.processes.values() if p.poll() is None)
+        with contextlib.suppress(OSError, ValueError):  # a reaper gone: nothing to tell
+            self.reaper.stdin.write(line + "\n")
+            self.reaper.stdin.flush()
 
     def start_node(self, name: str) -> None:
         log = open(self.config.run_dir / "logs" / f"{name}.log", "ab")
@@ -260,6 +284,7 @@ class Launcher:
         """Start a dead node again; returns how many times it has been restarted."""
         self.restarts[name] = self.restarts.get(name, 0) + 1
         self.start_node(name)
+        self.tell_reaper()
         return self.restarts[name]
 
     def log_tail(self, name: str, lines: int = 5) -> str:
@@ -282,11 +307,28 @@ class Launcher:
             except subprocess.TimeoutExpired:
                 _signal_group(process, signal.SIGKILL)
                 process.wait(timeout=5)
+        self.stop_reaper()
         stop_children(grace, keep=self.strangers)  # planners handed over by a node that died mid-call
         clean_stale(min_age=1.0)  # a node that had to be killed could not remove its shared memory
+        clean_domain(self.domain_id, min_age=0.0)  # every participant of the run is gone
         for log in self.logs:
             log.close()
         shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def stop_reaper(self) -> None:
+        """The run ended here, normally: the reaper has nothing to do."""
+        if self.reaper is None:
+            return
+        self.tell_reaper(last=True)
+        with contextlib.suppress(OSError, ValueError):
+            if self.reaper.stdin is not None:
+                self.reaper.stdin.close()
+        try:
+            self.reaper.wait(timeout=2)
+        except subprocess.TimeoutExpired:
+            self.reaper.kill()
+            self.reaper.wait(timeout=2)
+        self.reaper = None
 
     def write_current_run(self, runs_root: Path, objects: dict[str, list[str]]) -> Path:
         """What ``pelea inject`` and ``pelea status`` need to find this run."""
@@ -306,6 +348,7 @@ class Launcher:
         """Rewrite ``current-run.json`` with the nodes' present pids (after a restart)."""
         info = {**self._current_info, "nodes": {name: process.pid for name, process in self.processes.items()},
                 "restarts": dict(self.restarts)}
+        assert self.current_run is not None, "write_current_run first"
         write_atomically(self.current_run, json.dumps(info, indent=2))
         return self.current_run
 

@@ -55,7 +55,7 @@ def run_session(
         # The nodes first: each takes a second or more to start, the trace a tenth of one, and
         # monitoring starts the session only once the trace has matched every topic.
         try:
-            launcher.start()
+            launcher.start(runs_root)
             current = launcher.write_current_run(runs_root, config.objects)
         except OSError as error:  # a full disk: the parameters or the run's file cannot be written
             echo(f"FAILED: cannot write the run folder {config.run_dir} ({error.strerror or error}): nothing started")

@@ -73,3 +73,49 @@ def clean_stale(directory: Path = SHM, min_age: float = MIN_AGE) -> int:
             path.unlink()
             removed += path.name.endswith(("_el", "_sl"))
     return removed
+
+
+#: Fast DDS's port numbers: each domain has 250 of its own, from 7400 (the RTPS well-known ports).
+PORT_BASE, DOMAIN_GAIN = 7400, 250
+_PORT = re.compile(r"^fastrtps_port(\d{1,5})$")
+
+
+def readerless_ports(domain_id: int, directory: Path = SHM, min_age: float = MIN_AGE) -> list[Path]:
+    """The port files of a domain that no reader holds: ``fastrtps_portN`` (and its
+    ``sem.fastrtps_portN_mutex``) without any lock file beside it. Fast DDS locks a port's
+    ``_el``/``_sl`` file for as long as a participant reads from it; writers hold none, so a port
+    left without its lock is a dead one that the last writer did not remove (found after normal
+    runs too). Only the given domain's: another domain may be another user's live ROS."""
+    low = PORT_BASE + DOMAIN_GAIN * domain_id
+    try:
+        names = set(os.listdir(directory))
+    except OSError:
+        return []
+    found: list[Path] = []
+    now = time.time()
+    for name in sorted(names):
+        match = _PORT.match(name)
+        if match is None or not low <= int(match.group(1)) < low + DOMAIN_GAIN:
+            continue
+        if f"{name}_el" in names or f"{name}_sl" in names:
+            continue
+        path = directory / name
+        try:
+            if now - path.stat().st_mtime < min_age:
+                continue  # a reader may be creating it now
+        except OSError:
+            continue
+        found.append(path)
+        if f"sem.{name}_mutex" in names:
+            found.append(directory / f"sem.{name}_mutex")
+    return found
+
+
+def clean_domain(domain_id: int, directory: Path = SHM, min_age: float = MIN_AGE) -> int:
+    """Remove the port files of ``domain_id`` that no reader holds (see :func:`readerless_ports`)."""
+    removed = 0
+    for path in readerless_ports(domain_id, directory, min_age):
+        with contextlib.suppress(OSError):
+            path.unlink()
+            removed += not path.name.startswith("sem.")
+    return removed
