@@ -131,3 +131,37 @@ def test_a_killed_launcher_leaves_no_node_no_file_and_no_shared_memory(run):
     assert not (session.runs / "current-run.json").exists()
     assert not (run_dir / "tmp").exists()
     assert _domain_ports(int(session.env["ROS_DOMAIN_ID"])) == []
+
+
+def test_two_runs_on_one_domain_say_each_other_is_another_run_never_an_attack(tmp_path):
+    """The terminal timeline listed another run's real traffic as 'rejected … wrong MAC' (the report
+    counted it apart): both now say the other run is there, once, and reach their goals."""
+    import sys
+
+    from pelea_py.report.story import read_trace, tell
+    from tests.system import private_domain_id, session_env
+
+    domain = private_domain_id()
+    processes = []
+    try:
+        for name in ("a", "b"):
+            env = session_env(tmp_path / name / "runs", domain)
+            out = open(tmp_path / f"{name}.out", "wb")
+            processes.append((subprocess.Popen(
+                [sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set", "sim_robot.command_duration=0.2"],
+                env=env, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True), out))
+        for process, out in processes:
+            assert process.wait(timeout=180) == 0, (tmp_path / f"{Path(out.name).stem}.out").read_text()
+    finally:
+        for process, out in processes:
+            if process.poll() is None:
+                os.killpg(process.pid, 9)
+                process.wait(timeout=10)
+            out.close()
+    for name in ("a", "b"):
+        output = (tmp_path / f"{name}.out").read_text()
+        assert "rejected a message" not in output, output
+        assert output.count("another run is on this ROS domain") == 1, output
+        (trace,) = (tmp_path / name / "runs").glob("*/trace.jsonl")
+        story = tell(read_trace(trace))
+        assert story.other_runs > 0 and story.rejected_count == 0
