@@ -274,16 +274,19 @@ def test_the_live_socket_needs_the_token_and_the_page_origin(tmp_path):
     from starlette.websockets import WebSocketDisconnect
 
     client, state = _open(tmp_path)
-    cookie = f"pelea-editor-token-80={state.token}"  # the test client's websockets go to host "testserver"
-    with client.websocket_connect("/ws", headers={"origin": "http://testserver", "cookie": cookie}) as socket:
+    cookie = f"pelea-editor-token-80={state.token}"
+    ws = "ws://127.0.0.1/ws"  # the editor's own address (the test client's websockets go to "testserver" else)
+    with client.websocket_connect(ws, headers={"origin": "http://127.0.0.1", "cookie": cookie}) as socket:
         assert socket.receive_json() == {"kind": "attached", "session": None, "records": []}
-    for headers in ({"origin": "http://evil.example", "cookie": cookie}, {"cookie": cookie},
-                    {"origin": "http://testserver", "cookie": "pelea-editor-token-80=guess"},
-                    {"origin": "http://testserver"}):
+    stranger = TestClient(client.app, base_url="http://127.0.0.1")  # no cookie of the token
+    for who, url, headers in ((client, ws, {"origin": "http://evil.example", "cookie": cookie}),
+                              (client, ws, {"cookie": cookie}),
+                              (client, ws, {"origin": "http://127.0.0.1", "cookie": "pelea-editor-token-80=guess"}),
+                              (stranger, ws, {"origin": "http://127.0.0.1"}),
+                              (client, "/ws", {"origin": "http://testserver", "cookie": cookie})):  # another host
         with pytest.raises(WebSocketDisconnect):
-            with client.websocket_connect("/ws", headers=headers) as socket:
+            with who.websocket_connect(url, headers=headers) as socket:
                 socket.receive_json()
-    stranger = TestClient(client.app, base_url="http://127.0.0.1")
     assert client.post("/api/run/inject", json={"event": "patient-left", "args": ["p1"]}).status_code == 400
     assert stranger.post("/api/run/stop", json={}).status_code == 403
 

@@ -1,0 +1,121 @@
+// The toolbar's commands: new state, action, island and event, delete, save, plan, export.
+
+import {S} from './state.js';
+import {
+  actions, allActionNames, child, el, events, findState, flow, islandKey, islands, kids, loops, moveInto,
+  remove, section, states, uniqueName
+} from './tree.js';
+import {api, edit, setStatus, snapshot, summarize} from './edits.js';
+import {nodeFor} from './placement.js';
+import {render, select, showPanel} from './panels.js';
+
+export function newState() {
+  const taken = states().map(s => s.node.attrs.id);
+  const id = uniqueName('state', taken);
+  const placed = S.cy.nodes('.state');  // right of the rightmost state, so that no two boxes overlap
+  const x = placed.length ? placed.boundingBox().x2 + 160 : 100;
+  const y = placed.length ? (placed.boundingBox().y1 + placed.boundingBox().y2) / 2 : 100;
+  edit(() => {
+    const island = S.selected && S.selected.startsWith('island:') ? nodeFor(S.selected) : null;
+    const node = el('state', {id, x: String(Math.round(x)), y: String(Math.round(y))});
+    (island || section('workflow')).children.push(node);
+    if (!section('workflow').attrs.start) section('workflow').attrs.start = id;
+  });
+  select(`state:${id}`);
+}
+export function connect(fromId, toId) {
+  const name = uniqueName('action', allActionNames());
+  edit(() => {
+    const from = findState(fromId);  // an action goes where the state it leaves is (island, enabling group)
+    from.parent.children.push(el('action', {name, from: fromId, to: toId}));
+  });
+  S.connectFrom = null;
+  select(`action:${name}`);
+}
+export function newIsland() {
+  const state = S.selected && S.selected.startsWith('state:') ? findState(S.selected.slice(6)) : null;
+  if (!state) { setStatus('select the state that will be the island\'s restoration point first', true); return; }
+  const name = uniqueName('island', islands().map(i => islandKey(i.node)));
+  edit(() => {
+    const island = el('island', {name, 'restoration-point': state.node.attrs.id});
+    const workflow = section('workflow');
+    workflow.children.splice(workflow.children.indexOf(state.group || state.node) + 1, 0, island);
+    moveInto(state, island);
+  });
+  select(`island:${name}`);
+}
+export function newEvent() {
+  const name = uniqueName('event', events().map(e => e.attrs.name));
+  const sensed = kids(child(S.tree, 'predicates'), 'predicate').find(p => p.attrs.kind === 'sensed');
+  edit(() => {
+    section('events').children.push(el('event', {name}, [
+      el('unexpected', {}, [el('add', {predicate: sensed ? sensed.attrs.name : '', args: ''})]),
+      el('corrective-action', {name: uniqueName('correction', allActionNames())})]));
+  });
+  select(`event:${name}`);
+}
+export function deleteSelected() {
+  const key = S.selected;
+  if (!key) return;
+  edit(() => {
+    const kind = key.slice(0, key.indexOf(':')), node = nodeFor(key);
+    if (!node) return;
+    const owner = (n) => [S.tree, ...flow().map(f => f.node), ...events()].find(p => p.children.includes(n)) || section('workflow');
+    if (kind === 'state') {
+      const workflow = section('workflow');
+      if (workflow.attrs.start === node.attrs.id) delete workflow.attrs.start;
+      const gone = actions().filter(({node: a}) => a.attrs.from === node.attrs.id || a.attrs.to === node.attrs.id);
+      for (const {node: a, parent} of gone) remove(parent, a);
+      for (const {node: l, parent} of loops()) if (l.attrs.state === node.attrs.id) remove(parent, l);
+      // an action cannot stay without its state: said, so nothing goes unnoticed (Undo brings all back)
+      S.done = `deleted state ${node.attrs.id}` + (gone.length ? ` and its action(s) ${gone.map(g => g.node.attrs.name).join(', ')}`
+                                                                  : '') + ' (Undo brings them back)';
+    }
+    if (kind === 'island') {  // its states and actions stay, in the nominal flow
+      const workflow = section('workflow');
+      const at = workflow.children.indexOf(node);
+      workflow.children.splice(at, 1, ...node.children);
+      return;
+    }
+    remove(owner(node), node);
+    if (kind === 'event') S.tab = 'flow';
+  });
+  S.selected = null;
+  render();
+}
+export async function save() {
+  let fileName;
+  if (!S.file) {
+    fileName = prompt('File name for the new use case (saved in the folder pelea edit was started in):', `${S.tree.attrs.name || 'use-case'}.xml`);
+    if (!fileName) return;
+  }
+  const sent = snapshot();  // what is saved: an edit made while the answer comes stays unsaved
+  let answer = await api('/api/save', {tree: S.tree, catalogues: S.catalogues, file_name: fileName});
+  if (answer && answer.conflict) {
+    if (!confirm(`${answer.error}\n\nOK: save anyway. Cancel: keep the file; reload the page to see it.`)) {
+      setStatus(answer.error, true);
+      return;
+    }
+    answer = await api('/api/save', {tree: JSON.parse(sent).tree, catalogues: S.catalogues, file_name: fileName, force: true});
+  }
+  if (!answer) return;
+  S.file = answer.file; S.analysis = answer.analysis; S.saved = sent;
+  render();
+  summarize();
+  setStatus(`saved ${answer.saved.join(', ')} in ${answer.folder}` + (S.analysis.messages.some(m => m.severity === 'error') ? ' (with errors: see Checks)' : ''));
+}
+export async function plan() {
+  const problem = document.getElementById('problem').value;
+  setStatus('planning…');
+  const answer = await api('/api/plan', {tree: S.tree, catalogues: S.catalogues, problem, target: 'numeric'});
+  if (!answer) return;
+  S.plan = answer; S.planStep = null;
+  render();
+  showPanel('plan-panel');
+  setStatus(answer.solved ? `plan found: ${answer.steps.length} steps` : `no plan: ${answer.why || answer.status}`, !answer.solved);
+}
+export async function exportPddl() {
+  const target = document.getElementById('pddl-target').value;
+  const answer = await api('/api/export', {tree: S.tree, catalogues: S.catalogues, target});
+  if (answer) document.getElementById('export-status').textContent = `written to ${answer.folder}: ${answer.written.join(', ')}`;
+}
