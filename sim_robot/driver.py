@@ -19,8 +19,16 @@ from typing import Any
 
 from pelea_py.core.catalogue import LowToHigh
 from pelea_py.core.codec import from_dict, to_plain
-from pelea_py.core.payloads import Reading, RobotCommand, RobotEvent, StateSnapshot, Step, snapshot_of, state_of
-from pelea_py.core.robot_protocol import Outcome
+from pelea_py.core.payloads import (
+    Outcome,
+    Reading,
+    RobotCommand,
+    RobotEvent,
+    StateSnapshot,
+    Step,
+    snapshot_of,
+    state_of,
+)
 from pelea_py.core.state import WorldState
 from pelea_py.core.usecase import UseCaseInfo
 from sim_robot.script import delays, names

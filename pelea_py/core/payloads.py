@@ -154,6 +154,15 @@ class RobotFeedback:
 
 
 @dataclass(frozen=True)
+class Outcome:
+    """How a step's commands ended on the robot: ``succeeded`` or ``failed``, with the robot's own words
+    (what a robot driver says, and what the robot's feedback carries)."""
+
+    status: str
+    message: str
+
+
+@dataclass(frozen=True)
 class RobotEvent:
     """An exogenous event for the simulated robot: ``patient-left p1``."""
 

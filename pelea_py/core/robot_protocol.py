@@ -19,14 +19,22 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from pelea_py.core import topics
 from pelea_py.core.authorization import authorized_step, comes_after
 from pelea_py.core.codec import from_dict, to_plain
 from pelea_py.core.outgoing import Outgoing
-from pelea_py.core.payloads import Plan, RobotCommand, RobotEvent, RobotFeedback, SensorReadings, Status, Step
+from pelea_py.core.payloads import (
+    Outcome,
+    Plan,
+    RobotCommand,
+    RobotEvent,
+    RobotFeedback,
+    SensorReadings,
+    Status,
+    Step,
+)
 
 if TYPE_CHECKING:  # the port: drivers implement it, the protocol only calls it
     from pelea_py.ports.robot import RobotDriver
@@ -36,14 +44,6 @@ HELD = 8
 #: The memory entries of the completed dispatches are named this, then their rank.
 DONE = "done "
 ABANDONED = "abandoned: monitoring stopped waiting for it (its time ran out); not performed"
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """How a step's commands ended: ``succeeded`` or ``failed``, with the robot's own words."""
-
-    status: str
-    message: str
 
 
 def _completed(memory: dict) -> list[dict]:

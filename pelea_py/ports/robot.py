@@ -17,8 +17,7 @@ import importlib
 from collections.abc import Callable
 from typing import Any, Protocol
 
-from pelea_py.core.payloads import Reading, RobotCommand, RobotEvent
-from pelea_py.core.robot_protocol import Outcome
+from pelea_py.core.payloads import Outcome, Reading, RobotCommand, RobotEvent
 
 
 class RobotDriver(Protocol):
