@@ -101,6 +101,24 @@ def test_a_port_is_readerless_only_without_its_lock_and_only_in_its_domain(tmp_p
     assert found == ["fastrtps_port17911", "sem.fastrtps_port17911_mutex"]
 
 
+def test_a_port_a_live_writer_still_maps_is_kept(tmp_path):
+    """Removed while the bench's probe still wrote to it, a port came back as a new file for the next
+    session's robot, and the probe's events went into the old one: the next 30 events were never heard."""
+    import mmap
+
+    from pelea_py.ros.shared_memory import readerless_ports
+
+    port = tmp_path / "fastrtps_port17911"
+    port.write_bytes(b"\0" * 4096)
+    os.utime(port, (0, 0))
+    with open(port, "r+b") as handle, mmap.mmap(handle.fileno(), 4096) as mapping:
+        mapping[0] = 1  # this process writes to it, as a Fast DDS writer does
+        os.utime(port, (0, 0))
+        assert readerless_ports(42, tmp_path) == []
+    os.utime(port, (0, 0))  # its writes made it new: long dead again, and now mapped by no one
+    assert readerless_ports(42, tmp_path) == [port]
+
+
 def _in_domain(name: str, domain_id: int) -> bool:
     from pelea_py.ros.shared_memory import DOMAIN_GAIN, PORT_BASE
 
@@ -126,7 +144,13 @@ def test_a_killed_launcher_leaves_no_node_no_file_and_no_shared_memory(run):
     while time.monotonic() < deadline and any(alive(pid) for pid in pids.values()):
         time.sleep(0.1)
     assert not any(alive(pid) for pid in pids.values()), {n: p for n, p in pids.items() if alive(p)}
-    while time.monotonic() < deadline and (session.runs / "current-run.json").exists():
+    domain = int(session.env["ROS_DOMAIN_ID"])
+
+    def tidied() -> bool:  # the reaper's last steps: the run's file, its tmp/, its shared memory
+        return not (session.runs / "current-run.json").exists() and not (run_dir / "tmp").exists() \
+            and _domain_ports(domain) == []
+
+    while time.monotonic() < deadline and not tidied():
         time.sleep(0.1)
     assert not (session.runs / "current-run.json").exists()
     assert not (run_dir / "tmp").exists()

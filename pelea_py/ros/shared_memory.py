@@ -80,12 +80,32 @@ PORT_BASE, DOMAIN_GAIN = 7400, 250
 _PORT = re.compile(r"^fastrtps_port(\d{1,5})$")
 
 
+def mapped_files(directory: Path = SHM) -> set[str]:
+    """The files of ``directory`` some process of this machine has mapped into memory (from
+    ``/proc/*/maps``; a process whose map this user cannot read counts nothing)."""
+    prefix = f"{directory}/"
+    found: set[str] = set()
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            with open(entry / "maps", encoding="utf-8", errors="replace") as maps:
+                for line in maps:
+                    if prefix in line:
+                        found.add(line.split(None, 5)[-1].strip())
+        except OSError:
+            continue
+    return found
+
+
 def readerless_ports(domain_id: int, directory: Path = SHM, min_age: float = MIN_AGE) -> list[Path]:
-    """The port files of a domain that no reader holds: ``fastrtps_portN`` (and its
-    ``sem.fastrtps_portN_mutex``) without any lock file beside it. Fast DDS locks a port's
-    ``_el``/``_sl`` file for as long as a participant reads from it; writers hold none, so a port
-    left without its lock is a dead one that the last writer did not remove (found after normal
-    runs too). Only the given domain's: another domain may be another user's live ROS."""
+    """The dead port files of a domain: ``fastrtps_portN`` (and its ``sem.fastrtps_portN_mutex``) that
+    no participant reads from — no ``_el``/``_sl`` lock file beside it (Fast DDS locks one for as long as
+    a participant reads from the port) — and that no process has mapped. A writer holds no lock but keeps
+    the port mapped: a port a live writer (the editor, ``pelea echo``, a bench) still writes to is kept,
+    since a reader that comes back on that port number opens the same file and hears it again. The
+    files of a port whose reader and writers are all gone were left after normal runs. Only the given
+    domain's: another domain may be another user's live ROS."""
     low = PORT_BASE + DOMAIN_GAIN * domain_id
     try:
         names = set(os.listdir(directory))
@@ -93,11 +113,15 @@ def readerless_ports(domain_id: int, directory: Path = SHM, min_age: float = MIN
         return []
     found: list[Path] = []
     now = time.time()
+    mapped: set[str] | None = None
     for name in sorted(names):
         match = _PORT.match(name)
         if match is None or not low <= int(match.group(1)) < low + DOMAIN_GAIN:
             continue
         if f"{name}_el" in names or f"{name}_sl" in names:
+            continue
+        mapped = mapped_files(directory) if mapped is None else mapped  # read once, and only when needed
+        if str(directory / name) in mapped or str(directory / f"sem.{name}_mutex") in mapped:
             continue
         path = directory / name
         try:
