@@ -140,7 +140,7 @@ def test_a_killed_launcher_leaves_no_node_no_file_and_no_shared_memory(run):
     os.kill(pids["execution"], signal.SIGSTOP)
     os.kill(session.process.pid, signal.SIGKILL)
     session.process.wait(timeout=10)
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + 60  # generous: a busy machine (make test-loaded)
     while time.monotonic() < deadline and any(alive(pid) for pid in pids.values()):
         time.sleep(0.1)
     assert not any(alive(pid) for pid in pids.values()), {n: p for n, p in pids.items() if alive(p)}

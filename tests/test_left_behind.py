@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import signal
 import time
+from pathlib import Path
 
 import pytest
 
@@ -68,12 +69,26 @@ def test_a_run_leaves_nothing_outside_its_folder(tmp_path, outside, how, args, c
         session.close()
 
 
+def _reaper_of(launcher: int) -> int:
+    """The run's reaper (a child of its launcher), which tidies after a killed launcher."""
+    for entry in Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and b"pelea_py.app.reaper" in (entry / "cmdline").read_bytes() \
+                    and int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1]) == launcher:
+                return int(entry.name)
+        except (OSError, ValueError, IndexError):
+            continue
+    raise AssertionError(f"launcher {launcher} has no reaper")
+
+
 def test_after_a_sigkill_of_the_launcher_the_next_run_removes_what_it_left(tmp_path, outside):
+    """Even when nothing of a run survived to tidy after it (its reaper killed with its launcher)."""
     home, tmp, before = outside
     killed = Session(tmp_path / "killed", ["rehabilitation", "--set", "sim_robot.delay_once=greet-patient=60"])
     try:
         killed.wait_for_dispatch("greet-patient")
         nodes = killed.node_pids()
+        os.kill(_reaper_of(killed.process.pid), signal.SIGKILL)
         os.kill(killed.process.pid, signal.SIGKILL)
         killed.process.wait(30)
         for name, pid in nodes.items():  # they get SIGTERM when their launcher dies (and their guard sees it)

@@ -85,7 +85,7 @@ def test_garbage_on_every_topic_is_dropped_and_the_session_reaches_its_goal(sess
     # a message over the size limit is one short line in a log and its size in the trace, never its payload
     assert {r["topic"] for r in records if r.get("oversized", 0) >= 5 * 1024 * 1024} == set(TOPICS)  # 5 MB on each
     for node, text in logs.items():
-        assert max(map(len, text.splitlines())) < 4000, node
+        assert max(map(len, text.splitlines()), default=0) < 4000, node
         assert text.count("rejected a message on /pelea/status") <= 5, node  # a flood is not a flood of lines
     assert max(map(len, session.trace_path().read_text().splitlines())) < 64 * 1024  # a 1 MB body was kept whole
 

@@ -23,9 +23,10 @@ def test_a_stale_or_corrupt_current_run_is_no_run(tmp_path):
     assert current_run(tmp_path) is None
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
-    record.write_text(json.dumps({"pid": dead.pid, "run_dir": str(tmp_path)}))
+    live = {"domain_id": 7, "session": tmp_path.name, "run_dir": str(tmp_path)}  # as a launcher writes it
+    record.write_text(json.dumps({**live, "pid": dead.pid}))
     assert current_run(tmp_path) is None
-    record.write_text(json.dumps({"pid": os.getpid(), "run_dir": str(tmp_path)}))
+    record.write_text(json.dumps({**live, "pid": os.getpid()}))
     assert current_run(tmp_path)["pid"] == os.getpid()
 
 

@@ -14,18 +14,22 @@ KEEP_RUNS = 50
 _RUN_FOLDER = re.compile(r"^\d{8}-\d{6}-.+-\d+$")
 
 
-#: What ``current-run.json`` must hold, and of which type, to name a live run.
-_SHAPE = {"pid": int, "domain_id": int, "session": str, "run_dir": str}
+#: The type of each field ``current-run.json`` holds; a run's launcher writes them all.
+_TYPES = {"pid": int, "domain_id": int, "session": str, "run_dir": str}
 
 
-def current_run(runs_root: Path) -> dict[str, Any] | None:
-    """The live session of a runs folder, or None: no file, a corrupt one (any field of the wrong
-    type), or a launcher that is gone."""
+def current_run(runs_root: Path, complete: bool = True) -> dict[str, Any] | None:
+    """The live session of a runs folder, or None: no file, a corrupt one (a field missing or of the
+    wrong type), or a launcher that is gone. ``complete=False`` asks only which run folder is live
+    (its pid and folder), for what must never remove it."""
     try:
         run = json.loads((runs_root / "current-run.json").read_text())
     except (OSError, ValueError, RecursionError):
         return None
-    if not isinstance(run, dict) or any(type(run.get(key)) is not kind for key, kind in _SHAPE.items()):
+    required = _TYPES if complete else ("pid", "run_dir")
+    if not isinstance(run, dict) or any(key not in run for key in required):
+        return None
+    if any(key in run and type(run[key]) is not kind for key, kind in _TYPES.items()):
         return None
     return run if launcher_alive(run["pid"]) else None
 
@@ -46,7 +50,7 @@ def prune_runs(runs_root: Path, keep: int | None = None, spare: Path | None = No
     if keep is None:
         given = os.environ.get("PELEA_KEEP_RUNS", "")
         keep = int(given) if given.isdigit() else KEEP_RUNS
-    live = current_run(runs_root)
+    live = current_run(runs_root, complete=False)
     protected = {Path(live["run_dir"]).name} if live and live.get("run_dir") else set()
     if spare is not None:
         protected.add(spare.name)
