@@ -10,6 +10,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -51,6 +52,18 @@ def _count(text: str) -> int:
     if not (text.isascii() and text.isdigit() and len(text) <= 9):
         raise argparse.ArgumentTypeError(f"'{text}' is not a whole number from 0")
     return int(text)
+
+
+_NAME_TOKEN = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
+def _namespace(text: str) -> str:
+    """A ROS namespace (``room1``, ``/care_home/room1``), as the absolute name the nodes get."""
+    parts = text.strip("/").split("/")
+    if not text.strip("/") or not all(_NAME_TOKEN.fullmatch(part) for part in parts):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a ROS namespace (letters, digits and _, "
+                                         "starting with a letter; / between levels)")
+    return "/" + "/".join(parts)
 
 
 def _port(text: str) -> int:
@@ -234,6 +247,7 @@ def _run(args: argparse.Namespace) -> int:
             print(checked.catalogues.describe())
     except (ModelError, LaunchError, PddlInputError, PreflightError, ValueError) as error:
         return _fail(str(error))
+    config.namespace = args.namespace or ""
     return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
 
 
@@ -241,7 +255,7 @@ def _current_run(args: argparse.Namespace) -> dict | None:
     """The live run (a stale or corrupt current-run.json is no run)."""
     from pelea_py.app.runs import current_run
 
-    return current_run(_runs_root(args))
+    return current_run(_runs_root(args), namespace=args.namespace or "")
 
 
 def _wire(run: dict, name: str):
@@ -285,7 +299,7 @@ def _inject(args: argparse.Namespace) -> int:
         return _fail(f"pelea inject: {error}; nothing published")
     rclpy = _ros_context(run)
     try:
-        node = rclpy.create_node("pelea_inject")
+        node = rclpy.create_node("pelea_inject", namespace=run.get("namespace") or None)
         publisher = node.create_publisher(String, topics.ros_name(topics.ROBOT_EVENTS), qos_for(topics.ROBOT_EVENTS))
         if not _wait_for_robot(rclpy, node, publisher, topics.ROBOT_EVENTS, timeout=10.0):
             return _fail("pelea inject: the simulated robot (or the run's trace) is not listening on /robot/events; "
@@ -311,7 +325,7 @@ def _wait_for_robot(rclpy, node, publisher, topic: str, timeout: float) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         rclpy.spin_once(node, timeout_sec=0.05)
-        listeners = node.get_subscriptions_info_by_topic(topic)
+        listeners = node.get_subscriptions_info_by_topic(publisher.topic_name)  # under the session's namespace
         names = {info.node_name for info in listeners}
         if {"sim_robot", "pelea_observer"} <= names and publisher.get_subscription_count() >= len(listeners):
             return True
@@ -340,7 +354,7 @@ def _listen(args: argparse.Namespace, topic: str, count: int, timeout: float, sh
 
     received: list[str] = []
     try:
-        node = rclpy.create_node("pelea_echo")
+        node = rclpy.create_node("pelea_echo", namespace=run.get("namespace") or None)
         node.create_subscription(String, ros_name(topic), lambda m: received.append(m.data), reader_qos(topic))
         deadline = time.monotonic() + timeout
         shown = 0
@@ -475,6 +489,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     for sub in (run,):
         sub.add_argument("--runs-dir", help="where run folders go (default ./runs or $PELEA_RUNS_DIR)")
+        sub.add_argument("--namespace", type=_namespace, metavar="NAME",
+                         help="every node and topic of the session under /NAME: sessions in different namespaces "
+                              "on one ROS domain never hear each other")
 
     inject = commands.add_parser("inject", help="publish an exogenous event to the running system")
     inject.add_argument("event")
@@ -513,6 +530,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     for sub in (inject, status, echo):
         sub.add_argument("--runs-dir", help="where the running session's folder is (default ./runs)")
+        sub.add_argument("--namespace", type=_namespace, metavar="NAME", help="the session run with this --namespace")
     return parser
 
 

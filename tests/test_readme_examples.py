@@ -231,7 +231,8 @@ def test_a_session(start, here, command):
     session = start(command)
     others = [c for c in COMMANDS if _kind(c) in SECOND_TERMINAL and _host_of(c) == command]
     if others:
-        current = here / "runs" / "current-run.json"
+        namespace = command[command.index("--namespace") + 1] if "--namespace" in command else ""
+        current = here / "runs" / (f"current-run.{namespace}.json" if namespace else "current-run.json")
 
         def live() -> bool:
             try:
@@ -247,7 +248,8 @@ def test_a_session(start, here, command):
                 process.interrupt()
             _finished(process, timeout=60)
             if _kind(process.command) == "inject":
-                assert process.stdout().startswith(f"published {' '.join(process.command[2:])}"), process.output()
+                event = [word for word in process.command[2:] if word != "--namespace" and word != namespace]
+                assert process.stdout().startswith(f"published {' '.join(event)}"), process.output()
             if _kind(process.command) == "status":
                 assert process.stdout().startswith("phase="), process.output()
     _finished(session, timeout=180)

@@ -28,7 +28,7 @@ from compiler.errors import did_you_mean
 from compiler.inputs import InputError, read_regular
 from compiler.output import write_outputs
 from pelea_py.app.preflight import Catalogues, CheckedModel, check_scenario, object_types
-from pelea_py.app.runs import prune_runs
+from pelea_py.app.runs import current_run_file, prune_runs
 from pelea_py.app.topology import STANDARD, Topology
 from pelea_py.core.catalogue import CatalogueError, check_catalogues
 from pelea_py.core.files import write_atomically
@@ -62,6 +62,7 @@ class RunConfig:
     objects: dict[str, list[str]] = field(default_factory=dict)  # each object's types, for pelea inject
     model: Path | None = None  # the use-case model it was compiled from, for pelea edit --attach
     topology: Topology = STANDARD  # the nodes to start
+    namespace: str = ""  # every node and topic of the session under it ("/room1"); "" for none
 
     @property
     def memory_dir(self) -> Path:
@@ -95,7 +96,7 @@ class RunConfig:
         monitoring.setdefault("start_file", str(self.run_dir / "trace-ready"))
         document = {"/**": {"ros__parameters": common}}
         for name, values in per_node.items():
-            document[f"/{name}"] = {"ros__parameters": values}
+            document[f"{self.namespace}/{name}"] = {"ros__parameters": values}  # the node's full name
         return document
 
 
@@ -246,7 +247,7 @@ class Launcher:
         log = open(self.config.run_dir / "logs" / "reaper.log", "ab")
         self.logs.append(log)
         command = [sys.executable, "-m", "pelea_py.app.reaper", str(self.config.run_dir),
-                   str(runs_root / "current-run.json"), str(self.domain_id)]
+                   str(current_run_file(runs_root, self.config.namespace)), str(self.domain_id)]
         self.reaper = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT,
                                        start_new_session=True, text=True)
 
@@ -263,6 +264,8 @@ class Launcher:
         log = open(self.config.run_dir / "logs" / f"{name}.log", "ab")
         self.logs.append(log)
         command = [sys.executable, "-m", self.config.topology.module(name), "--ros-args", "--params-file", str(self.params_file)]
+        if self.config.namespace:  # its topics are relative: the whole session moves under the namespace
+            command += ["-r", f"__ns:={self.config.namespace}"]
         self.processes[name] = subprocess.Popen(
             command, env=self.env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
             start_new_session=True, preexec_fn=die_with_parent,
@@ -332,7 +335,7 @@ class Launcher:
 
     def write_current_run(self, runs_root: Path, objects: dict[str, list[str]]) -> Path:
         """What ``pelea inject`` and ``pelea status`` need to find this run."""
-        self.current_run = runs_root / "current-run.json"
+        self.current_run = current_run_file(runs_root, self.config.namespace)
         self._current_info = {
             "pid": os.getpid(),
             "domain_id": self.domain_id,
@@ -341,6 +344,7 @@ class Launcher:
             "usecase": str(self.config.usecase) if self.config.usecase else None,
             "objects": objects,  # each object's type and the types above it, for pelea inject
             "model": str(self.config.model) if self.config.model else None,  # for pelea edit --attach
+            "namespace": self.config.namespace,
         }
         return self.update_current_run()
 

@@ -57,8 +57,8 @@ def folder_bytes(folder: Path, skip: Path | None = None) -> int:
 
 class Observer(Node):
     def __init__(self, trace_path: Path, session: str, secret: bytes, echo: Callable[[str], None] = print,
-                 injector: Injector | None = None) -> None:
-        super().__init__("pelea_observer")
+                 injector: Injector | None = None, namespace: str = "") -> None:
+        super().__init__("pelea_observer", namespace=namespace or None)
         self.session = session
         self.wire = SessionWire(session, secret, "pelea_observer")
         self.trace_path = trace_path
@@ -73,7 +73,8 @@ class Observer(Node):
         self.echo = echo
         self.started = time.monotonic()
         # The console counts from here: the report and the timelines count from the same moment.
-        self._write({"t": round(time.time(), 6), "topic": "launcher", "started": True, "session": session})
+        self._write({"t": round(time.time(), 6), "topic": "launcher", "started": True, "session": session,
+                     "namespace": namespace})
         self.outcome: dict | None = None
         self.outcome_line = ""
         self.refused: str = ""  # why the session must stop before its first action

@@ -18,12 +18,23 @@ _RUN_FOLDER = re.compile(r"^\d{8}-\d{6}-.+-\d+$")
 _TYPES = {"pid": int, "domain_id": int, "session": str, "run_dir": str}
 
 
-def current_run(runs_root: Path, complete: bool = True) -> dict[str, Any] | None:
-    """The live session of a runs folder, or None: no file, a corrupt one (a field missing or of the
-    wrong type), or a launcher that is gone. ``complete=False`` asks only which run folder is live
-    (its pid and folder), for what must never remove it."""
+def current_run_file(runs_root: Path, namespace: str = "") -> Path:
+    """Where the live run of a namespace is said: ``current-run.json``, or ``current-run.room1.json``
+    for the session under ``/room1`` (several sessions run from one runs folder, one per namespace)."""
+    slug = namespace.strip("/").replace("/", ".")
+    return runs_root / (f"current-run.{slug}.json" if slug else "current-run.json")
+
+
+def current_run(runs_root: Path, complete: bool = True, namespace: str = "") -> dict[str, Any] | None:
+    """The live session of a runs folder (of one namespace), or None: no file, a corrupt one (a field
+    missing or of the wrong type), or a launcher that is gone. ``complete=False`` asks only which run
+    folder is live (its pid and folder), for what must never remove it."""
+    return _live(current_run_file(runs_root, namespace), complete)
+
+
+def _live(path: Path, complete: bool) -> dict[str, Any] | None:
     try:
-        run = json.loads((runs_root / "current-run.json").read_text())
+        run = json.loads(path.read_text())
     except (OSError, ValueError, RecursionError):
         return None
     required = _TYPES if complete else ("pid", "run_dir")
@@ -50,8 +61,8 @@ def prune_runs(runs_root: Path, keep: int | None = None, spare: Path | None = No
     if keep is None:
         given = os.environ.get("PELEA_KEEP_RUNS", "")
         keep = int(given) if given.isdigit() else KEEP_RUNS
-    live = current_run(runs_root, complete=False)
-    protected = {Path(live["run_dir"]).name} if live and live.get("run_dir") else set()
+    lives = [_live(path, complete=False) for path in runs_root.glob("current-run*.json")]
+    protected = {Path(live["run_dir"]).name for live in lives if live}
     if spare is not None:
         protected.add(spare.name)
     folders = sorted(p for p in runs_root.iterdir() if p.is_dir() and _RUN_FOLDER.match(p.name))

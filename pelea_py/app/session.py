@@ -50,7 +50,8 @@ def run_session(
     launcher = Launcher(config, domain_id, max_restarts)
     current = None
     observer: Observer | None = None
-    echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}, localhost only)")
+    where = f", namespace {config.namespace}" if config.namespace else ""
+    echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}{where}, localhost only)")
     try:
         # The nodes first: each takes a second or more to start, the trace a tenth of one, and
         # monitoring starts the session only once the trace has matched every topic.
@@ -63,7 +64,7 @@ def run_session(
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         info = UseCaseInfo.load(config.usecase) if config.usecase else None
         observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
-                            Injector(list(injections), info))
+                            Injector(list(injections), info), namespace=config.namespace)
         executor = EventsExecutor()  # the C++ one: the trace hears every message for less CPU, beside the nodes
         executor.add_node(observer)
         try:

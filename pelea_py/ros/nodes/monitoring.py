@@ -88,7 +88,8 @@ class MonitoringNode(PeleaNode):
         started before the run's trace matched every node would leave them out of it.
         """
         if self.wiring_done is None:
-            missing = self.wait_for_nodes - set(self.get_node_names())
+            mine = self.get_namespace()  # another session's nodes have the same names, elsewhere
+            missing = self.wait_for_nodes - {n for n, ns in self.get_node_names_and_namespaces() if ns == mine}
             waiting_for_trace = self.start_file and not Path(self.start_file).exists()
             if (missing or waiting_for_trace) and now - self.started < self.startup_wait:
                 return False
