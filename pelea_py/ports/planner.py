@@ -15,7 +15,6 @@ planner's imports can cost a node's start-up a second or more).
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +22,7 @@ from typing import TYPE_CHECKING, Protocol
 
 from pelea_py.core.payloads import Step
 from pelea_py.core.state import WorldState
+from pelea_py.ports.registry import load
 
 if TYPE_CHECKING:
     from pelea_py.core.task import Task
@@ -85,17 +85,8 @@ class PlannerRegistry:
         return sorted(self._named)
 
     def create(self, name: str, task: PlanningTask) -> Planner | None:
-        factory: PlannerFactory = _load(self._named.get(name, self._others))
+        factory: PlannerFactory = load(self._named.get(name, self._others))
         return factory(name, task)
-
-
-def _load(where: str) -> PlannerFactory:
-    module, _, attribute = where.partition(":")
-    found: object = importlib.import_module(module)
-    for part in attribute.split("."):
-        found = getattr(found, part)
-    factory: PlannerFactory = found  # type: ignore[assignment]
-    return factory
 
 
 #: The planners a session can ask for by name: Kairos in-process; every other name is one of

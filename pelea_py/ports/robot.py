@@ -13,11 +13,11 @@ them, and reports what its sensors read. ``sim`` is the simulated robot
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from typing import Any, Protocol
 
 from pelea_py.core.payloads import Outcome, Reading, RobotCommand, RobotEvent
+from pelea_py.ports.registry import load
 
 
 class RobotDriver(Protocol):
@@ -69,11 +69,7 @@ class DriverRegistry:
     def create(self, name: str, setting: Callable[[str], Any]) -> RobotDriver:
         if name not in self._named:
             raise ValueError(f"unknown robot driver '{name}' (drivers: {', '.join(self.names())})")
-        module, _, attribute = self._named[name].partition(":")
-        found: Any = importlib.import_module(module)
-        for part in attribute.split("."):
-            found = getattr(found, part)
-        driver: RobotDriver = found(setting)
+        driver: RobotDriver = load(self._named[name])(setting)
         return driver
 
 
