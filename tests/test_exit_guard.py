@@ -29,6 +29,19 @@ while True:
     time.sleep(3600)  # stuck here
 """
 
+#: A node that, once its launcher is gone, is stuck in a call into C that keeps the interpreter lock:
+#: the guard's thread cannot run at all (as when rclpy's shutdown deadlocks holding it).
+LOCKED_NODE = """
+import ctypes, os, sys, time
+from pelea_py.ros.processes import ExitGuard, launcher_pid
+ExitGuard(launcher_pid(), stopping=lambda: False, request_stop=lambda: None, grace=0.5, period=0.05,
+          stall_limit=3.0).start()
+print(os.getpid(), flush=True)
+while os.getppid() == launcher_pid():
+    time.sleep(0.01)
+ctypes.PyDLL("libc.so.6").sleep(3600)  # stuck here
+"""
+
 #: A launcher that starts the node (without the parent-death signal) and then waits to be killed.
 LAUNCHER = """
 import os, subprocess, sys, time
@@ -40,11 +53,13 @@ time.sleep(3600)
 """
 
 
-def test_a_node_whose_stop_hangs_ends_after_its_launcher_is_killed(tmp_path):
+def _kill_launcher_and_wait_for(node_source: str, tmp_path: Path) -> tuple[int, str]:
+    """Start ``node_source`` under a launcher, SIGKILL the launcher; the launcher's pid and the node's log
+    once the node has ended (asserted, with a generous limit: only "it ends" is asserted, not how fast)."""
     log = tmp_path / "node.log"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     launcher = subprocess.Popen(
-        [sys.executable, "-c", LAUNCHER.format(variable=LAUNCHER_PID_VARIABLE), str(log), HUNG_NODE],
+        [sys.executable, "-c", LAUNCHER.format(variable=LAUNCHER_PID_VARIABLE), str(log), node_source],
         stdout=subprocess.PIPE, env=env, cwd=ROOT,
     )
     try:
@@ -52,7 +67,7 @@ def test_a_node_whose_stop_hangs_ends_after_its_launcher_is_killed(tmp_path):
         assert alive(node)
         launcher.kill()
         launcher.wait(30)
-        deadline = time.monotonic() + 60  # generous: only "it ends" is asserted, not how fast
+        deadline = time.monotonic() + 60
         while alive(node) and time.monotonic() < deadline:
             time.sleep(0.05)
         assert not alive(node), f"node {node} outlived its killed launcher:\n{log.read_text()}"
@@ -60,11 +75,23 @@ def test_a_node_whose_stop_hangs_ends_after_its_launcher_is_killed(tmp_path):
         if launcher.poll() is None:
             launcher.kill()
             launcher.wait(30)
-    said = log.read_text()
-    assert f"the launcher (pid {launcher.pid}) is gone: stopping" in said
-    stuck_line = HUNG_NODE.splitlines().index("    time.sleep(3600)  # stuck here") + 1
+    return launcher.pid, log.read_text()
+
+
+def _stuck_line(source: str) -> int:
+    return next(n for n, line in enumerate(source.splitlines(), 1) if line.endswith("# stuck here"))
+
+
+def test_a_node_whose_stop_hangs_ends_after_its_launcher_is_killed(tmp_path):
+    launcher, said = _kill_launcher_and_wait_for(HUNG_NODE, tmp_path)
+    assert f"the launcher (pid {launcher}) is gone: stopping" in said
     assert "ending now; where each thread was" in said, said
-    assert f'File "<string>", line {stuck_line} in <module>' in said, said  # where the main thread hung
+    assert f'File "<string>", line {_stuck_line(HUNG_NODE)} in <module>' in said, said  # where it hung
+
+
+def test_a_node_stuck_holding_the_interpreter_lock_ends_too(tmp_path):
+    _, said = _kill_launcher_and_wait_for(LOCKED_NODE, tmp_path)
+    assert f'File "<string>", line {_stuck_line(LOCKED_NODE)} in <module>' in said, said
 
 
 def test_the_guard_asks_for_the_normal_stop_first_and_waits_its_grace():

@@ -84,6 +84,10 @@ def become_subreaper() -> None:
 LAUNCHER_PID_VARIABLE = "PELEA_LAUNCHER_PID"
 #: Exit code of a node the exit guard had to end (128 + SIGTERM, as if the signal had ended it).
 GUARD_EXIT = 143
+#: Seconds the exit guard may go without looking before the watchdog ends the process (a stall).
+STALL_LIMIT = 20.0
+#: Seconds the watchdog leaves the guard, after its grace, to end a stopping process the gentle way.
+LAST_MARGIN = 2.0
 
 
 class ExitGuard:
@@ -95,16 +99,25 @@ class ExitGuard:
     there ``grace`` seconds after a stop began — a planner call or a DDS teardown that
     does not return — it writes every thread's stack to the node's log (to know where),
     stops its own children and exits at once.
+
+    That thread needs the interpreter lock, and a call into C that keeps it (or a
+    ``stopping`` check stuck on a lock) would silence it. So each look also re-arms
+    :mod:`faulthandler`'s watchdog, a C thread that needs no lock: if the guard has
+    not looked again within ``stall_limit`` seconds — or a begun stop is still going
+    ``grace`` + ``LAST_MARGIN`` seconds later — it writes the stacks and ends the
+    process (exit code 1), without stopping its children.
     """
 
     def __init__(self, parent: int | None, stopping: Callable[[], bool], request_stop: Callable[[], None],
-                 grace: float = 5.0, period: float = 0.25) -> None:
+                 grace: float = 5.0, period: float = 0.25, stall_limit: float = STALL_LIMIT) -> None:
         self.parent = parent
         self.stopping = stopping
         self.request_stop = request_stop
         self.grace = grace
         self.period = period
+        self.stall_limit = stall_limit
         self.stop_seen: float | None = None
+        self.last_armed = False
 
     def start(self) -> threading.Thread:
         thread = threading.Thread(target=self._watch, name="pelea-exit-guard", daemon=True)
@@ -115,14 +128,24 @@ class ExitGuard:
         while True:
             with contextlib.suppress(Exception):  # the guard itself must never stop watching
                 self.check(time.monotonic())
+                self.arm_watchdog()
             time.sleep(self.period)
+
+    def arm_watchdog(self) -> None:
+        """Push the lock-free watchdog's deadline on while all is well; once a stop began, set it last."""
+        if self.stop_seen is None:
+            faulthandler.dump_traceback_later(self.stall_limit, exit=True, file=sys.stderr)
+        elif not self.last_armed:
+            faulthandler.dump_traceback_later(self.grace + LAST_MARGIN, exit=True, file=sys.stderr)
+            self.last_armed = True
 
     def check(self, now: float) -> None:
         """One look: ask for the stop if the launcher is gone; end the process if the stop overran."""
         if self.stop_seen is None:
             if self.parent is not None and os.getppid() != self.parent:
-                print(f"the launcher (pid {self.parent}) is gone: stopping", file=sys.stderr, flush=True)
-                self.stop_seen = now
+                self.stop_seen = now  # first: saying so may fail (a full disk), the stop must not
+                with contextlib.suppress(OSError):
+                    print(f"the launcher (pid {self.parent}) is gone: stopping", file=sys.stderr, flush=True)
                 self.request_stop()
             elif self.stopping():
                 self.stop_seen = now
