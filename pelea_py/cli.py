@@ -19,6 +19,7 @@ from typing import NoReturn
 from compiler import ModelError
 from compiler.output import write_outputs
 from compiler.pipeline import TARGETS
+from pelea_py.app.sides import SIDES, Split
 from pelea_py.core import topics
 from pelea_py.errors import PeleaError
 
@@ -219,7 +220,22 @@ def _run(args: argparse.Namespace) -> int:
     from pelea_py.app.session import run_session
     from pelea_py.core.pddl_input import PddlInputError, domain_mismatch
     from pelea_py.core.usecase import UseCaseInfo
+    from pelea_py.ros.seal import read_secret
 
+    split_options = {"--peer": args.peer, "--key": args.key, "--session": args.session}
+    if args.side and not all(split_options.values()):
+        missing = ", ".join(name for name, value in split_options.items() if not value)
+        return _fail(f"pelea run: --side {args.side} needs {missing} (the same session and key on both hosts)")
+    if not args.side and any(split_options.values()):
+        return _fail(f"pelea run: {', '.join(n for n, v in split_options.items() if v)} only with --side server|robot")
+    split, key = None, b""
+    if args.side:  # before anything is made: a bad key or session leaves no run folder behind
+        try:
+            split = Split(args.side, args.peer, Path(args.key), args.session)
+            key = read_secret(split.key)
+            split.refuse_used(_runs_root(args))
+        except PeleaError as error:
+            return _fail(str(error))
     if args.domain:
         if args.scenario or not args.problem:
             return _fail("pelea run: --domain takes --problem (a PDDL file) and no scenario")
@@ -248,7 +264,24 @@ def _run(args: argparse.Namespace) -> int:
     except (ModelError, LaunchError, PddlInputError, PreflightError, ValueError) as error:
         return _fail(str(error))
     config.namespace = args.namespace or ""
+    if split is not None:
+        try:
+            config.use_split(split, key, root)
+        except PeleaError as error:
+            return _fail(str(error))
     return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
+
+
+def _pair(args: argparse.Namespace) -> int:
+    from pelea_py.ros.seal import make_key
+
+    try:
+        path = make_key(Path(args.key))
+    except PeleaError as error:
+        return _fail(str(error))
+    print(f"{path}: a new key (owner-only). Copy it to the other host (scp keeps it yours); give both sides "
+          f"--key {path.name} and the same --session")
+    return 0
 
 
 def _current_run(args: argparse.Namespace) -> dict | None:
@@ -485,7 +518,16 @@ def build_parser() -> argparse.ArgumentParser:
                      help='inject EVENT (e.g. "patient-left p1") right after ACTION is dispatched; ACTION may give '
                           'the arguments and the occurrence: "correct-pose nao e1 p1#2" (README)')
     run.add_argument("--set", action="append", metavar="NODE.PARAM=VALUE", help="override a node parameter")
+    run.add_argument("--side", choices=SIDES, help="start one side only, the robot on its own host: 'robot' on the "
+                     "robot's computer, 'server' on the server (with --peer, --key, --session; README)")
+    run.add_argument("--peer", metavar="ADDRESS", help="with --side: the other host's IP address")
+    run.add_argument("--key", metavar="FILE", help="with --side: the pair's key file (pelea pair), copied to both hosts")
+    run.add_argument("--session", metavar="ID", help="with --side: the session id, the same on both hosts, new each time")
     run.set_defaults(handler=_run)
+
+    pair = commands.add_parser("pair", help="make the key file the two hosts of a split run share (pelea run --side)")
+    pair.add_argument("key", help="the key file to create (owner-only); copy it to the other host")
+    pair.set_defaults(handler=_pair)
 
     for sub in (run,):
         sub.add_argument("--runs-dir", help="where run folders go (default ./runs or $PELEA_RUNS_DIR)")

@@ -44,15 +44,18 @@ def session_env(runs: Path, domain_id: int) -> dict[str, str]:
 class Session:
     """One ``pelea run`` process and its trace."""
 
-    def __init__(self, tmp_path: Path, args: list[str]) -> None:
+    def __init__(self, tmp_path: Path, args: list[str], prefix: tuple[str, ...] = (),
+                 domain_id: int | None = None) -> None:
+        """``prefix``: what runs ``pelea`` (``ip netns exec NS``: on another "host"); ``domain_id``: a
+        domain of the caller's (two sessions that must share one), else a private one."""
         self.runs = tmp_path / "runs"
-        self.env = session_env(self.runs, private_domain_id())
+        self.env = session_env(self.runs, domain_id if domain_id is not None else private_domain_id())
         tmp_path.mkdir(parents=True, exist_ok=True)
         self.output_path = tmp_path / "pelea-run.out"
         self._output = open(self.output_path, "wb")
         self._nodes: dict[str, int] = {}
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "pelea_py.cli", "run", *args],
+            [*prefix, sys.executable, "-m", "pelea_py.cli", "run", *args],
             env=self.env,
             stdout=self._output,
             stderr=subprocess.STDOUT,
@@ -77,9 +80,9 @@ class Session:
     def bodies(self, topic: str) -> list[dict]:
         """The payloads this run's nodes exchanged on ``topic``, each once (refused, malformed and repeated
         messages left out)."""
-        path = self.trace_path()
-        session = path.parent.name if path else None
-        return [r["message"]["body"] for r in told_once(self.records(), session or "")
+        records = self.records()
+        started = next((r for r in records if r.get("topic") == "launcher" and r.get("started")), {})
+        return [r["message"]["body"] for r in told_once(records, started.get("session", ""))
                 if r["topic"] == topic and _well_formed(topic, r["message"])]
 
     def rejected(self, topic: str | None = None) -> list[dict]:
@@ -113,7 +116,8 @@ class Session:
             raise AssertionError(f"pelea run did not finish within {timeout} s:\n{self.output()}") from None
 
     def output(self) -> str:
-        self._output.flush()
+        if not self._output.closed:
+            self._output.flush()
         return self.output_path.read_text(errors="replace")
 
     def cli(self, *args: str, timeout: float = 30.0) -> subprocess.CompletedProcess:

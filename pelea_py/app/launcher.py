@@ -29,6 +29,7 @@ from compiler.inputs import InputError, read_regular
 from compiler.output import write_outputs
 from pelea_py.app.preflight import Catalogues, CheckedModel, check_scenario, object_types
 from pelea_py.app.runs import current_run_file, prune_runs
+from pelea_py.app.sides import Split
 from pelea_py.app.topology import STANDARD, Topology
 from pelea_py.core.catalogue import CatalogueError, check_catalogues
 from pelea_py.core.files import write_atomically
@@ -63,6 +64,18 @@ class RunConfig:
     model: Path | None = None  # the use-case model it was compiled from, for pelea edit --attach
     topology: Topology = STANDARD  # the nodes to start
     namespace: str = ""  # every node and topic of the session under it ("/room1"); "" for none
+    split: Split | None = None  # this host runs one side only (the robot on its own host); None for both
+
+    def nodes_here(self) -> list[str]:
+        """The nodes this host starts: the whole topology, or one side of a split run."""
+        return (self.topology.side(self.split.side) if self.split else self.topology).names()
+
+    def use_split(self, split: Split, key: bytes, runs_root: Path) -> None:
+        """Make this a split run's side: its session id, the pair's key as the run's secret."""
+        split.claim_session(runs_root)
+        self.secret_file.unlink(missing_ok=True)
+        make_secret(self.run_dir, key)
+        self.split = split
 
     @property
     def memory_dir(self) -> Path:
@@ -77,13 +90,15 @@ class RunConfig:
     @property
     def session(self) -> str:
         """The run's session id: every node takes only messages that carry it."""
-        return self.run_dir.name
+        return self.split.session if self.split else self.run_dir.name
 
     def parameters(self) -> dict:
         common = {"domain": str(self.domain), "problem": str(self.problem), "session": self.session,
                   "secret_file": str(self.secret_file), "memory_dir": str(self.memory_dir)}
         if self.usecase:
             common["usecase"] = str(self.usecase)
+        if self.split:  # the nodes' clocks stop while the other host is silent
+            common["link_other_side"] = "robot" if self.split.side == "server" else "server"
         per_node = {name: dict(values) for name, values in self.settings.items()}
         if self.high_to_low:
             per_node.setdefault("high_to_low", {})["catalogue"] = str(self.high_to_low)
@@ -200,10 +215,13 @@ def pddl_config(domain: Path, problem: Path, runs_root: Path, catalogues: Catalo
                      objects=task.object_types(), settings=settings or {})
 
 
-def choose_domain_id() -> int:
-    """The caller's ROS_DOMAIN_ID if it set one, else a private one for this run."""
+def choose_domain_id(agreed: int | None = None) -> int:
+    """The caller's ROS_DOMAIN_ID if it set one, else ``agreed`` (a split run's, the same on both
+    hosts), else a private one for this run."""
     given = os.environ.get("ROS_DOMAIN_ID")
-    return int(given) if given and given.isdigit() else 1 + os.getpid() % 100
+    if given and given.isdigit():
+        return int(given)
+    return agreed if agreed is not None else 1 + os.getpid() % 100
 
 
 #: Exit code of a node that could not start (bad parameters, unreadable files): restarting
@@ -219,7 +237,8 @@ class Launcher:
         self.max_restarts = max_restarts
         self.restarts: dict[str, int] = {}
         self.domain_id = domain_id
-        self.env = ros_environment(domain_id, log_dir=config.run_dir / "ros-log")
+        self.env = ros_environment(domain_id, log_dir=config.run_dir / "ros-log",
+                                   peer=config.split.peer if config.split else "")
         # A planner killed mid-call leaves its temporary folder behind: keep them in the run folder.
         self.tmp = config.run_dir / "tmp"
         self.env["TMPDIR"] = str(self.tmp)
@@ -238,7 +257,7 @@ class Launcher:
         become_subreaper()
         self.params_file.write_text(yaml.safe_dump(self.config.parameters(), sort_keys=False))
         self.start_reaper(runs_root or self.config.run_dir.parent)
-        for name in self.config.topology.names():
+        for name in self.config.nodes_here():
             self.start_node(name)
         self.tell_reaper()
 

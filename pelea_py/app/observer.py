@@ -25,8 +25,10 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from pelea_py.app.injection import Injector
+from pelea_py.app.sides import Split
 from pelea_py.core import topics
-from pelea_py.core.payloads import RobotEvent
+from pelea_py.core.link import BEAT_EVERY, LinkWatch
+from pelea_py.core.payloads import Heartbeat, RobotEvent
 from pelea_py.core.topics import TOPICS, ros_name
 from pelea_py.core.trace import exit_cause, is_real, trace_record
 from pelea_py.ros.envelope import SessionWire
@@ -57,10 +59,11 @@ def folder_bytes(folder: Path, skip: Path | None = None) -> int:
 
 class Observer(Node):
     def __init__(self, trace_path: Path, session: str, secret: bytes, echo: Callable[[str], None] = print,
-                 injector: Injector | None = None, namespace: str = "") -> None:
-        super().__init__("pelea_observer", namespace=namespace or None)
+                 injector: Injector | None = None, namespace: str = "", split: Split | None = None) -> None:
+        name = "pelea_observer_robot" if split and split.side == "robot" else "pelea_observer"
+        super().__init__(name, namespace=namespace or None)
         self.session = session
-        self.wire = SessionWire(session, secret, "pelea_observer")
+        self.wire = SessionWire(session, secret, name)
         self.trace_path = trace_path
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
         self.trace_bytes, self.trace_full = 0, False
@@ -91,6 +94,37 @@ class Observer(Node):
         self.subscriptions_by_topic = {
             topic: self.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic)) for topic in TOPICS
         }
+
+        self.link_gone = ""  # why a split run's other side is given up (a link lost for too long)
+        self.side = split.side if split else ""
+        if split is not None:
+            self._watch_link(split)
+
+    def _watch_link(self, split: Split) -> None:
+        """A split run: say this side is alive, and follow the other side's heartbeats."""
+        self.side, self.link = split.side, LinkWatch(split.other)
+        beats = self.create_publisher(String, ros_name(topics.HEARTBEAT), qos_for(topics.HEARTBEAT))
+        self.create_timer(BEAT_EVERY, lambda: beats.publish(String(data=self.wire.encode(
+            topics.HEARTBEAT, Heartbeat(self.side)))))
+        self.create_timer(BEAT_EVERY / 2, self._check_link)
+        self.create_subscription(String, ros_name(topics.HEARTBEAT), self._heartbeat, reader_qos(topics.HEARTBEAT))
+
+    def _heartbeat(self, message: String) -> None:
+        try:
+            beat = self.wire.decode(topics.HEARTBEAT, message.data, Heartbeat).body
+        except ValueError:  # MessageError, AuthError
+            return  # not this session's: the other side's heartbeat is all that counts
+        if isinstance(beat, Heartbeat) and beat.side != self.side:
+            said = self.link.heard(time.monotonic())
+            if said:
+                self.say(said)
+
+    def _check_link(self) -> None:
+        now = time.monotonic()
+        said = self.link.check(now)
+        if said:
+            self.say(said)
+        self.link_gone = self.link.given_up(now) or ""
 
     def matched_everything(self) -> bool:
         """Whether every topic a node publishes on is matched, so the trace will miss nothing."""

@@ -24,6 +24,8 @@ EXIT_USAGE = 2
 EXIT_GOAL, EXIT_FAILED, EXIT_TIMEOUT, EXIT_NODE_DIED, EXIT_REJECTED, EXIT_INTERRUPTED = 0, 1, 3, 4, 5, 130
 #: The run folder's disk is full: the trace cannot be kept, so the session is stopped.
 EXIT_DISK_FULL = 6
+#: A split run's other side has been silent for too long (the link to the robot's host is lost).
+EXIT_LINK_LOST = 7
 #: How each outcome monitoring announces ends ``pelea run`` (2 is a model, catalogue or usage
 #: error found before any node started).
 EXIT_BY_OUTCOME = {"goal-reached": EXIT_GOAL, "rejected": EXIT_REJECTED}
@@ -37,8 +39,10 @@ def run_session(
     max_restarts: int = 3,
     echo: Callable[[str], None] = print,
 ) -> int:
-    domain_id = choose_domain_id()
-    os.environ.update(ros_environment(domain_id, log_dir=config.run_dir / "ros-log"))  # before rclpy reads it
+    split = config.split
+    domain_id = choose_domain_id(split.domain_id() if split else None)
+    peer = split.peer if split else ""
+    os.environ.update(ros_environment(domain_id, log_dir=config.run_dir / "ros-log", peer=peer))  # before rclpy
     import rclpy
     from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
@@ -51,7 +55,8 @@ def run_session(
     current = None
     observer: Observer | None = None
     where = f", namespace {config.namespace}" if config.namespace else ""
-    echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}{where}, localhost only)")
+    reach = f"{split.side} side, this host and {split.peer} only" if split else "localhost only"
+    echo(f"run {config.name}: folder {config.run_dir} (ROS_DOMAIN_ID={domain_id}{where}, {reach})")
     try:
         # The nodes first: each takes a second or more to start, the trace a tenth of one, and
         # monitoring starts the session only once the trace has matched every topic.
@@ -64,7 +69,7 @@ def run_session(
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         info = UseCaseInfo.load(config.usecase) if config.usecase else None
         observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
-                            Injector(list(injections), info), namespace=config.namespace)
+                            Injector(list(injections), info), namespace=config.namespace, split=split)
         executor = EventsExecutor()  # the C++ one: the trace hears every message for less CPU, beside the nodes
         executor.add_node(observer)
         try:
@@ -107,6 +112,10 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
                      f"{injection.event.name} was not injected")
                 code = code or EXIT_FAILED
             return code
+        if observer.link_gone:
+            stopped = "the session is stopped" if observer.side == "server" else "the robot is stopped"
+            echo(f"FAILED: {observer.link_gone}: {stopped}")
+            return EXIT_LINK_LOST
         if interrupted:
             echo("interrupted: stopping every node")
             return EXIT_INTERRUPTED

@@ -163,6 +163,13 @@ class Outcome:
 
 
 @dataclass(frozen=True)
+class Heartbeat:
+    """One side of a split run is alive: ``server`` or ``robot`` (see :mod:`pelea_py.core.link`)."""
+
+    side: str
+
+
+@dataclass(frozen=True)
 class RobotEvent:
     """An exogenous event for the simulated robot: ``patient-left p1``."""
 

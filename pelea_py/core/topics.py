@@ -60,6 +60,9 @@ ROBOT_COMMAND = "/robot/command"
 ROBOT_SENSORS = "/robot/sensors"
 ROBOT_FEEDBACK = "/robot/feedback"
 ROBOT_EVENTS = "/robot/events"
+#: Between the two sides of a split run (robot on its own host): each side's launcher says it is alive.
+#: Not a session topic: no node reads it and the trace does not keep it (:mod:`pelea_py.core.link`).
+HEARTBEAT = "/pelea/heartbeat"
 
 #: The session's topics (monitoring reads results and states, asks for plans, announces the status;
 #: execution dispatches; highToLow commands the robot; lowToHigh reports what it senses and did).

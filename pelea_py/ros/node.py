@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import time
 import traceback
 from collections.abc import Callable, Iterable
 from importlib import resources
@@ -24,8 +25,11 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from std_msgs.msg import String
 
+from pelea_py.core import topics
 from pelea_py.core.codec import MessageError
+from pelea_py.core.link import BEAT_EVERY, LinkWatch
 from pelea_py.core.outgoing import Outgoing
+from pelea_py.core.payloads import Heartbeat
 from pelea_py.core.topics import KEPT_TOPICS, TOPICS, ros_name
 from pelea_py.ros import parameters
 from pelea_py.ros.envelope import SessionWire
@@ -64,15 +68,22 @@ class Rejections:
             self.log(f"rejected {number} messages on {topic} so far (last: {reason[:200]})")
 
 
-def ros_environment(domain_id: int, base: dict[str, str] | None = None, log_dir: Path | None = None) -> dict[str, str]:
-    """The environment every pelea process runs in: localhost discovery, a private domain, and ROS's
-    own log files in the run folder (``log_dir``), never in ``~/.ros/log``."""
+def ros_environment(domain_id: int, base: dict[str, str] | None = None, log_dir: Path | None = None,
+                    peer: str = "") -> dict[str, str]:
+    """The environment every pelea process runs in: localhost discovery (and the other host of a split
+    run, ``peer``, only), a private domain, and ROS's own log files in the run folder (``log_dir``),
+    never in ``~/.ros/log``."""
     env = dict(os.environ if base is None else base)  # keeps LD_LIBRARY_PATH, or rclpy fails to import
     if log_dir is not None:
         env["ROS_LOG_DIR"] = str(log_dir)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    if peer:
+        env["ROS_STATIC_PEERS"] = peer
+    else:
+        env.pop("ROS_STATIC_PEERS", None)
     env["ROS_DOMAIN_ID"] = str(domain_id)
-    env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(resources.files("pelea_py.ros") / "fastdds_profile.xml"))
+    profile = "fastdds_split_profile.xml" if peer else "fastdds_profile.xml"
+    env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(resources.files("pelea_py.ros") / profile))
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
     env["PYTHONUNBUFFERED"] = "1"
     return env
@@ -109,6 +120,34 @@ class PeleaNode(Node):
         self.rejections = Rejections(self.log.warning)
         self.keeps_senders = False  # see remember_senders
         self.memory = NodeMemory("", name)  # nothing kept until node_memory()
+        self.link: LinkWatch | None = None
+        other_side = self.param("link_other_side")
+        if other_side:
+            self._follow_link(other_side)
+
+    def _follow_link(self, other_side: str) -> None:
+        """A split run: hear the other side's heartbeats, so that :meth:`session_time` stops while it is silent."""
+        self.link = LinkWatch(f"the {other_side} side")
+        self.create_timer(BEAT_EVERY / 2, lambda: self._say(self.link.check(time.monotonic()) if self.link else None))
+        self.create_subscription(String, ros_name(topics.HEARTBEAT), self._heartbeat, reader_qos(topics.HEARTBEAT))
+        self.other_side = other_side
+
+    def _heartbeat(self, message: String) -> None:
+        try:
+            beat = self.wire.decode(topics.HEARTBEAT, message.data, Heartbeat).body
+        except ValueError:  # not this session's (MessageError, AuthError): only the other side's counts
+            return
+        if self.link is not None and isinstance(beat, Heartbeat) and beat.side == self.other_side:
+            self._say(self.link.heard(time.monotonic()))
+
+    def _say(self, line: str | None) -> None:
+        if line:
+            self.log.warning(line)
+
+    def session_time(self) -> float:
+        """The clock of the node's decisions: monotonic, but stopped while a split run's link is lost."""
+        now = time.monotonic()
+        return now - self.link.paused(now) if self.link is not None else now
 
     @property
     def dropped(self) -> int:

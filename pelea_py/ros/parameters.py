@@ -15,7 +15,8 @@ from typing import Any
 from pelea_py.errors import PeleaError
 
 #: Parameters the launcher gives every node (not for ``--set``).
-COMMON: dict[str, Any] = {"domain": "", "problem": "", "usecase": "", "memory_dir": "", "session": "", "secret_file": ""}
+COMMON: dict[str, Any] = {"domain": "", "problem": "", "usecase": "", "memory_dir": "", "session": "", "secret_file": "",
+                          "link_other_side": ""}  # a split run: the side whose heartbeats hold the node's clock
 
 NODE_PARAMETERS: dict[str, dict[str, Any]] = {
     "sim_robot": {

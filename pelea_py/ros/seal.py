@@ -40,13 +40,28 @@ class SecretError(PeleaError, RuntimeError):
     """The run's secret is missing, unreadable, or readable by others."""
 
 
-def make_secret(run_dir: Path) -> Path:
-    """A new secret in ``run_dir``, created owner-only from its first byte (never widened)."""
-    path = run_dir / SECRET_NAME
+def make_secret(run_dir: Path, secret: bytes | None = None) -> Path:
+    """A secret in ``run_dir`` (a new random one, or a split run's key), created owner-only from its
+    first byte (never widened)."""
+    return write_secret(run_dir / SECRET_NAME, secret if secret is not None else secrets.token_bytes(32))
+
+
+def write_secret(path: Path, secret: bytes) -> Path:
+    """``secret`` in a new owner-only file at ``path`` (an existing file is never overwritten)."""
     descriptor = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
     with os.fdopen(descriptor, "w", encoding="ascii") as out:
-        out.write(secrets.token_hex(32))
+        out.write(secret.hex())
     return path
+
+
+def make_key(path: Path) -> Path:
+    """A new key for the two hosts of a split run (``pelea pair``): a secret the user copies to both."""
+    try:
+        return write_secret(path, secrets.token_bytes(32))
+    except FileExistsError:
+        raise SecretError(f"{path}: already exists (a key is never overwritten: remove it, or choose another name)") from None
+    except OSError as error:
+        raise SecretError(f"{path}: cannot write the key ({error.strerror})") from None
 
 
 def read_secret(path: Path | str) -> bytes:

@@ -8,8 +8,6 @@ which the robot performs at most once.
 
 from __future__ import annotations
 
-import time
-
 from pelea_py.core import topics
 from pelea_py.core.execution import ExecutionDecisions
 from pelea_py.ros.node import PeleaNode, run_node
@@ -20,13 +18,13 @@ class ExecutionNode(PeleaNode):
         super().__init__("execution")
         self.remember_senders()  # no other memory: only which messages it took
         self.decisions = ExecutionDecisions(float(self.param("action_timeout")), log=self.log.warning)
-        self.listen(topics.PLAN, lambda plan: self.emit(self.decisions.on_plan(plan, time.monotonic())))
+        self.listen(topics.PLAN, lambda plan: self.emit(self.decisions.on_plan(plan, self.session_time())))
         self.publisher(topics.ACTION_DISPATCH)
         self.publisher(topics.ACTION_RESULT)
-        self.listen(topics.STATUS, lambda status: self.emit(self.decisions.on_status(status, time.monotonic())))
-        self.listen(topics.ACTION_RESULT, lambda result: self.emit(self.decisions.on_result(result, time.monotonic())))
+        self.listen(topics.STATUS, lambda status: self.emit(self.decisions.on_status(status, self.session_time())))
+        self.listen(topics.ACTION_RESULT, lambda result: self.emit(self.decisions.on_result(result, self.session_time())))
         # Time-outs are seconds; each wake-up costs the node CPU.
-        self.create_timer(0.1, lambda: self.emit(self.decisions.on_timer(time.monotonic())))
+        self.create_timer(0.1, lambda: self.emit(self.decisions.on_timer(self.session_time())))
 
 
 def main() -> None:

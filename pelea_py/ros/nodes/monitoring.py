@@ -41,10 +41,10 @@ class MonitoringNode(PeleaNode):
         # No callback runs before this constructor has returned.
         for topic in (topics.REPLAN_REQUEST, topics.STATUS, topics.EXPECTED_STATE):
             self.publisher(topic)
-        self.listen(topics.PLAN, lambda plan: self.tell(self.decisions.on_plan(plan, time.monotonic())))
+        self.listen(topics.PLAN, lambda plan: self.tell(self.decisions.on_plan(plan, self.session_time())))
         self.listen(topics.ACTION_RESULT,
-                    lambda result: self.tell(self.decisions.on_result(result, time.monotonic()), keep=True))
-        self.listen(topics.STATE, lambda state: self.tell(self.decisions.on_state(state, time.monotonic())))
+                    lambda result: self.tell(self.decisions.on_result(result, self.session_time()), keep=True))
+        self.listen(topics.STATE, lambda state: self.tell(self.decisions.on_state(state, self.session_time())))
         self.create_timer(0.05, self.tick)
         from pelea_py.core.pddl_input import load_task  # unified-planning
 
@@ -58,7 +58,7 @@ class MonitoringNode(PeleaNode):
         self.node_memory()
         memory = self.recall_memory()
         if memory is not None:
-            self.tell(self.decisions.resume(memory, time.monotonic()))
+            self.tell(self.decisions.resume(memory, self.session_time()))
 
     def tell(self, messages: list[Outgoing], keep: bool = False) -> None:
         """Publish the decisions' messages in order; the session is kept first if one announces it
@@ -77,9 +77,9 @@ class MonitoringNode(PeleaNode):
         now = time.monotonic()
         if self.decisions.phase is Phase.STARTING:
             if self.peers_ready(now):
-                self.tell(self.decisions.start(now))
+                self.tell(self.decisions.start(self.session_time()))
             return
-        self.tell(self.decisions.on_timer(now))
+        self.tell(self.decisions.on_timer(self.session_time()))
 
     def peers_ready(self, now: float) -> bool:
         """Every node of the run discovered (and a moment for their endpoints to match), the robot sensed once.

@@ -1,0 +1,146 @@
+"""The robot on its own host: the robot side in one network namespace, the server side in another.
+
+The test makes the two "hosts" itself (as root): two network namespaces joined by a
+veth pair with private addresses (10.231.x.1/.2 inside the sandbox, nothing leaves the
+machine), removed after. Discovery between them is ``ROS_STATIC_PEERS`` only; each
+side has its own runs folder (no shared file system but the model and the key file
+a user copies). The link is taken down by setting one end of the pair down.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from pelea_py.ros.seal import make_key
+from tests.system import Session, alive, private_domain_id
+
+pytestmark = pytest.mark.skipif(shutil.which("ip") is None or os.geteuid() != 0,
+                                reason="needs root and iproute2 to make network namespaces")
+
+SERVER_NODES = {"monitoring", "decision_support", "execution"}
+ROBOT_NODES = {"sim_robot", "high_to_low", "low_to_high"}
+
+
+@dataclass
+class Hosts:
+    server: str  # network namespace names
+    robot: str
+    server_address: str
+    robot_address: str
+    server_link: str  # the server's end of the veth pair
+
+    def link(self, up: bool) -> None:
+        _ip("-n", self.server, "link", "set", self.server_link, "up" if up else "down")
+
+
+def _ip(*args: str) -> None:
+    subprocess.run(["ip", *args], check=True, capture_output=True, timeout=30)
+
+
+@pytest.fixture()
+def hosts() -> Iterator[Hosts]:
+    tag = f"{os.getpid() % 100000}"
+    server, robot = f"pelea-srv{tag}", f"pelea-rob{tag}"
+    subnet = 10 + os.getpid() % 200
+    made: list[str] = []
+    try:
+        for name in (server, robot):
+            _ip("netns", "add", name)
+            made.append(name)
+        _ip("link", "add", f"pv{tag}s", "type", "veth", "peer", "name", f"pv{tag}r")
+        for name, end, host in ((server, f"pv{tag}s", 1), (robot, f"pv{tag}r", 2)):
+            _ip("link", "set", end, "netns", name)
+            _ip("-n", name, "addr", "add", f"10.231.{subnet}.{host}/24", "dev", end)
+            _ip("-n", name, "link", "set", end, "up")
+            _ip("-n", name, "link", "set", "lo", "up")
+    except (subprocess.CalledProcessError, OSError) as error:
+        for name in made:
+            subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
+        pytest.skip(f"network namespaces cannot be made here: {getattr(error, 'stderr', b'') or error}")
+    try:
+        yield Hosts(server, robot, f"10.231.{subnet}.1", f"10.231.{subnet}.2", f"pv{tag}s")
+    finally:
+        for name in made:  # the veth pair goes with its namespaces
+            subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
+
+
+def _sides(tmp_path: Path, hosts: Hosts, session: str, extra: list[str]) -> tuple[Session, Session]:
+    """The same command on both hosts, each with its own runs folder and a copy of the key."""
+    key = make_key(tmp_path / "pair.key")
+    shared = ["rehabilitation", "--session", session, "--set", "sim_robot.command_duration=0.5", *extra]
+    robot_key = tmp_path / "robot-host" / "pair.key"
+    robot_key.parent.mkdir()
+    shutil.copy2(key, robot_key)  # what the user does with scp
+    domain = private_domain_id()  # both sides compute the same one anyway; this keeps it private to the test
+    robot = Session(tmp_path / "robot-host", [*shared, "--side", "robot", "--peer", hosts.server_address,
+                                              "--key", str(robot_key)], prefix=("ip", "netns", "exec", hosts.robot),
+                    domain_id=domain)
+    server = Session(tmp_path / "server-host", [*shared, "--side", "server", "--peer", hosts.robot_address,
+                                                "--key", str(key), "--inject-after", "correct-pose",
+                                                "patient-left p1"],
+                     prefix=("ip", "netns", "exec", hosts.server), domain_id=domain)
+    return server, robot
+
+
+def _logs(session: Session) -> set[str]:
+    return {p.stem for p in session.runs.glob("*/logs/*.log")} - {"reaper"}
+
+
+def test_a_session_split_over_two_hosts_recovers_and_survives_a_short_link_loss(tmp_path, hosts):
+    server, robot = _sides(tmp_path, hosts, "split-short", ["--set", "execution.action_timeout=2"])
+    try:
+        server.wait_for_dispatch("start-training", timeout=120)
+        hosts.link(up=False)
+        time.sleep(3.0)  # longer than the action's time-out: the session waits, it does not replan for it
+        hosts.link(up=True)
+        assert server.wait(180) == 0, server.output()
+        assert robot.wait(60) == 0, robot.output()
+    finally:
+        hosts.link(up=True)
+        server.close()
+        robot.close()
+    assert _logs(server) == SERVER_NODES and _logs(robot) == ROBOT_NODES  # each host ran its side only
+    for side, other in ((server, "the robot side"), (robot, "the server side")):
+        said = side.output()
+        assert re.search(rf"link to {other} lost: nothing heard for [\d.]+ s", said), said
+        assert f"link to {other} back after" in said, said
+        assert "GOAL REACHED" in said, said
+    results = server.bodies("/pelea/action_result")
+    assert not [r for r in results if "time" in r.get("message", "") and "out" in r.get("message", "")], results
+    replans = [p["reason"] for p in server.bodies("/pelea/replan_request")]
+    assert any("patient-left" in reason for reason in replans), replans  # the event, sensed on the robot's host
+    assert not any("timeout" in reason or "no action result" in reason for reason in replans), replans
+    assert robot.dispatched() == server.dispatched()  # the robot's host heard every step, the recovery's too
+
+
+def test_a_link_lost_for_long_ends_both_sides_cleanly(tmp_path, hosts):
+    server, robot = _sides(tmp_path, hosts, "split-long", ["--set", "sim_robot.command_duration=1.0"])
+    try:
+        server.wait_for_dispatch("greet-patient", timeout=120)
+        hosts.link(up=False)  # and not back before both have given up
+        assert server.wait(120) == 7, server.output()
+        assert robot.wait(120) == 7, robot.output()
+    finally:
+        hosts.link(up=True)
+        server.close()
+        robot.close()
+    for side, last in ((server, "the robot side has not been heard for"), (robot, "the server side has not been heard for")):
+        failed = [line for line in side.output().splitlines() if line.startswith("FAILED")]
+        assert len(failed) == 1 and last in failed[0], side.output()
+    robot_stopped = "the robot is stopped" in robot.output()
+    assert robot_stopped, robot.output()
+    for side in (server, robot):
+        for name, pid in side.node_pids().items():
+            deadline = time.monotonic() + 30
+            while alive(pid) and time.monotonic() < deadline:
+                time.sleep(0.1)
+            assert not alive(pid), f"{name} outlived its side's end"
