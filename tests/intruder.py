@@ -136,6 +136,9 @@ class Intruder:
     def next_step_command(self) -> RobotCommand:
         """A command for the step after the one in flight, with another step: the robot gets it early."""
         self.listen(0.5)
+        deadline = time.monotonic() + 30  # the latched status comes once this new reader is matched
+        while not any(topic == "/pelea/status" for topic, _ in self.heard) and time.monotonic() < deadline:
+            self.spin(0.1)
         status = [json.loads(text)["body"] for topic, text in self.heard if topic == "/pelea/status"][-1]
         ident = f"{status['plan_id']}:{status['next_index'] + 1}"
         return RobotCommand(ident, LEAVE, [Command("say", ["please leave the room"])])

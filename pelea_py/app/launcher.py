@@ -290,6 +290,11 @@ class Launcher:
             start_new_session=True, preexec_fn=die_with_parent,
         )
 
+    def stop_node(self, name: str) -> None:
+        """SIGTERM (and SIGCONT, should it be stopped) to one node: it ends, and is restarted as a dead one."""
+        for sig in (signal.SIGTERM, signal.SIGCONT):
+            _signal_group(self.processes[name], sig)
+
     def dead_nodes(self) -> dict[str, int]:
         return {n: p.returncode for n, p in self.processes.items() if p.poll() is not None}
 

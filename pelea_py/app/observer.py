@@ -29,6 +29,7 @@ from pelea_py.app.sides import Split
 from pelea_py.core import topics
 from pelea_py.core.link import BEAT_EVERY, LinkWatch
 from pelea_py.core.payloads import Heartbeat, RobotEvent
+from pelea_py.core.stall import Stall, StallWatch
 from pelea_py.core.topics import TOPICS, ros_name
 from pelea_py.core.trace import exit_cause, is_real, trace_record
 from pelea_py.ros.envelope import SessionWire
@@ -97,8 +98,21 @@ class Observer(Node):
 
         self.link_gone = ""  # why a split run's other side is given up (a link lost for too long)
         self.side = split.side if split else ""
+        self.link: LinkWatch | None = None
         if split is not None:
             self._watch_link(split)
+        self.stalls = StallWatch()  # a node that has stopped hearing (see pelea_py.core.stall)
+        self.stalled: tuple[Stall, float] | None = None
+        self.create_timer(0.5, self._check_stalls)
+
+    def session_time(self) -> float:
+        """Monotonic, but stopped while a split run's link is lost (nothing can be answered then)."""
+        now = time.monotonic()
+        return now - self.link.paused(now) if self.link is not None else now
+
+    def _check_stalls(self) -> None:
+        if self.outcome is None and self.stalled is None:
+            self.stalled = self.stalls.check(self.session_time())
 
     def _watch_link(self, split: Split) -> None:
         """A split run: say this side is alive, and follow the other side's heartbeats."""
@@ -114,12 +128,14 @@ class Observer(Node):
             beat = self.wire.decode(topics.HEARTBEAT, message.data, Heartbeat).body
         except ValueError:  # MessageError, AuthError
             return  # not this session's: the other side's heartbeat is all that counts
-        if isinstance(beat, Heartbeat) and beat.side != self.side:
+        if self.link is not None and isinstance(beat, Heartbeat) and beat.side != self.side:
             said = self.link.heard(time.monotonic())
             if said:
                 self.say(said)
 
     def _check_link(self) -> None:
+        if self.link is None:
+            return
         now = time.monotonic()
         said = self.link.check(now)
         if said:
@@ -141,6 +157,7 @@ class Observer(Node):
                 self.note_other_run(record["other_run"])
             elif is_real(record, self.session):
                 try:
+                    self.stalls.heard(topic, record["message"]["body"], self.session_time(), record["message"]["sender"])
                     self.show(topic, record["message"]["body"])
                 except (KeyError, TypeError, ValueError, AttributeError):
                     pass  # not ours to judge: the nodes reject it and the trace keeps it
@@ -153,8 +170,15 @@ class Observer(Node):
             self.other_runs.add(session)
             self.say(f"another run is on this ROS domain (session {session}): its messages are ignored")
 
+    def note_stall(self, stall: Stall, waited: float, action: str) -> None:
+        """A node that has stopped hearing: in the trace and on the timeline, with what is done about it."""
+        record = {"node": stall.node, "topic": stall.topic, "what": stall.what, "waited": round(waited, 3), "action": action}
+        self._write({"t": round(time.time(), 6), "topic": "launcher", "stall": record})
+        self.say(f"STALL: {stall.line(waited)}: {action}")
+
     def note_restart(self, node: str, code: int, count: int, pid: int) -> None:
         """The launcher restarted a dead node: in the trace and on the timeline."""
+        self.stalls.restarted(node, self.session_time())
         cause = exit_cause(code)
         restart = {"node": node, "code": code, "count": count, "pid": pid}
         self._write({"t": round(time.time(), 6), "topic": "launcher", "restart": restart})

@@ -112,6 +112,8 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
                      f"{injection.event.name} was not injected")
                 code = code or EXIT_FAILED
             return code
+        if observer.stalled is not None:
+            _unstall(observer, launcher)
         if observer.link_gone:
             stopped = "the session is stopped" if observer.side == "server" else "the robot is stopped"
             echo(f"FAILED: {observer.link_gone}: {stopped}")
@@ -133,6 +135,18 @@ def _follow(executor, observer, launcher: Launcher, timeout: float, interrupted:
         if time.monotonic() > deadline:
             echo(f"FAILED: no outcome within {timeout:g} s")
             return EXIT_TIMEOUT
+
+
+def _unstall(observer, launcher: Launcher) -> None:
+    """A node of this host that has stopped hearing is stopped, and so restarted (its memory resumes it);
+    one of the other host's is named, for that host to act on."""
+    stall, waited = observer.stalled
+    observer.stalled = None
+    if stall.node in launcher.processes and launcher.processes[stall.node].poll() is None:
+        observer.note_stall(stall, waited, f"restarting {stall.node}")
+        launcher.stop_node(stall.node)
+    else:
+        observer.note_stall(stall, waited, "it runs on the other host")
 
 
 def _drain(executor, observer, quiet: float = 0.3, limit: float = 15.0) -> None:
