@@ -12,6 +12,9 @@ a run folder an earlier command of this module made.
 robot commands, ``make test`` is this whole suite (11 minutes), ``make bench`` and ``make soak``
 are benchmarks and long runs (many minutes each).
 
+Lines with a host's prompt (``robot$``, ``server$``: the two hosts of a split run) are not run here:
+``tests/test_two_hosts.py`` runs those commands on two network namespaces of its own.
+
 ``pelea edit`` serves until Ctrl-C: it is checked to print its URL and serve the page, then
 stopped with SIGINT (the browser it opens is ``BROWSER=true``: none). The commands "from a
 second terminal, while a session runs" run beside the first ``pelea run`` of their block.
@@ -210,18 +213,20 @@ def _runs(here: Path) -> list[Path]:
 def test_the_readme_commands_are_all_known_here():
     """A new kind of example in the README must be taught to this test, not silently skipped."""
     kinds = {_kind(c) for c in COMMANDS}
-    assert kinds <= {"edit", "draw", "report", "check", "compile", "run"} | SECOND_TERMINAL, kinds
+    assert kinds <= {"edit", "draw", "report", "check", "compile", "run", "pair"} | SECOND_TERMINAL, kinds
     assert {_kind(c) for c in COMMANDS} >= {"run", "check", "compile", "report", "edit", "inject"}
     assert all(_host_of(c) is not None for c in COMMANDS if _kind(c) in SECOND_TERMINAL)
     assert set(readme_make_lines()) == {"make demo", "make test", "make bench", "make soak"}  # see the docstring
     assert sum(RUN_PLACEHOLDER in c for command in COMMANDS for c in command) >= 1
 
 
-@pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) in ("check", "compile", "draw")], ids=_id)
+@pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) in ("check", "compile", "draw", "pair")], ids=_id)
 def test_a_one_shot_command(start, here, command):
     _finished(start(command), timeout=120)
     if "-o" in command:
         assert (here / command[command.index("-o") + 1]).exists()
+    if _kind(command) == "pair":  # the key, owner-only
+        assert (here / command[-1]).stat().st_mode & 0o777 == 0o600
 
 
 @pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) == "run"], ids=_id)
