@@ -272,6 +272,16 @@ def _run(args: argparse.Namespace) -> int:
     return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
 
 
+def _serve(args: argparse.Namespace) -> int:
+    from pelea_py.app.serve import DayError, read_day, serve
+
+    try:
+        day = read_day(Path(args.day))
+    except DayError as error:
+        return _fail(str(error))
+    return serve(day, _runs_root(args), args.timeout)
+
+
 def _pair(args: argparse.Namespace) -> int:
     from pelea_py.ros.seal import make_key
 
@@ -483,6 +493,21 @@ def _report(args: argparse.Namespace) -> int:
     return 0
 
 
+SERVE_HELP = """Each session of the day file runs as its own pelea run, all at once, each in the namespace
+named by its name, on one ROS domain; one that fails leaves the others running. Exit 0 when every
+session reached its goal. The day file:
+
+  sessions:
+    - name: room1
+      model: rehabilitation                        # a shipped scenario, or a model .xml
+      inject_after: [[correct-pose, patient-left p1]]
+    - name: room2
+      model: my-use-case/model.xml                 # relative to the day file
+      problem: morning
+      set: [sim_robot.command_duration=0.3]
+"""
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="pelea", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -524,6 +549,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--key", metavar="FILE", help="with --side: the pair's key file (pelea pair), copied to both hosts")
     run.add_argument("--session", metavar="ID", help="with --side: the session id, the same on both hosts, new each time")
     run.set_defaults(handler=_run)
+
+    serve = commands.add_parser("serve", help="run a day of sessions at once, each in its own namespace (a room each)",
+                                description=SERVE_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    serve.add_argument("day", help="the day file (.yaml): sessions, each with name and model")
+    serve.add_argument("--timeout", type=_seconds, default=600.0, help="each session gives up after this many seconds")
+    serve.add_argument("--runs-dir", help="where run folders go (default ./runs or $PELEA_RUNS_DIR)")
+    serve.set_defaults(handler=_serve)
 
     pair = commands.add_parser("pair", help="make the key file the two hosts of a split run share (pelea run --side)")
     pair.add_argument("key", help="the key file to create (owner-only); copy it to the other host")

@@ -213,16 +213,17 @@ def _runs(here: Path) -> list[Path]:
 def test_the_readme_commands_are_all_known_here():
     """A new kind of example in the README must be taught to this test, not silently skipped."""
     kinds = {_kind(c) for c in COMMANDS}
-    assert kinds <= {"edit", "draw", "report", "check", "compile", "run", "pair"} | SECOND_TERMINAL, kinds
+    assert kinds <= {"edit", "draw", "report", "check", "compile", "run", "pair", "serve"} | SECOND_TERMINAL, kinds
     assert {_kind(c) for c in COMMANDS} >= {"run", "check", "compile", "report", "edit", "inject"}
     assert all(_host_of(c) is not None for c in COMMANDS if _kind(c) in SECOND_TERMINAL)
     assert set(readme_make_lines()) == {"make demo", "make test", "make bench", "make soak"}  # see the docstring
     assert sum(RUN_PLACEHOLDER in c for command in COMMANDS for c in command) >= 1
 
 
-@pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) in ("check", "compile", "draw", "pair")], ids=_id)
+@pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) in ("check", "compile", "draw", "pair", "serve")],
+                         ids=_id)
 def test_a_one_shot_command(start, here, command):
-    _finished(start(command), timeout=120)
+    _finished(start(command), timeout=300)  # pelea serve: a day of sessions, to the last one's goal
     if "-o" in command:
         assert (here / command[command.index("-o") + 1]).exists()
     if _kind(command) == "pair":  # the key, owner-only

@@ -18,10 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from compiler import yaml_text
 from compiler.errors import did_you_mean
+from pelea_py.core.located_yaml import LocatedYaml
 from pelea_py.core.payloads import Command, Reading, Step
 from pelea_py.core.state import GroundAtom
 from pelea_py.core.usecase import UseCaseInfo
@@ -37,54 +35,11 @@ LOW_KEYS = ("format", "domain", "default", "predicates")
 DEFAULTS = ("identity", "none")
 
 
-class _Located:
+class _Located(LocatedYaml):
     """A catalogue's data and the line of each of its keys and items, for FILE:LINE messages."""
 
     def __init__(self, path: str | Path) -> None:
-        self.path = str(path)
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise CatalogueError(f"{path}:1: cannot read the catalogue: {getattr(exc, 'strerror', None) or exc}") from None
-        try:
-            node = yaml_text.compose(text)
-            self.data = yaml_text.load(text)
-        except yaml.MarkedYAMLError as exc:
-            if exc.context and "flow" in exc.context and exc.context_mark:  # where the [ or { was opened
-                raise CatalogueError(f"{path}:{exc.context_mark.line + 1}: malformed YAML: a [ or {{ opened here is "
-                                     f"not closed ({exc.problem}); close it, or quote the text") from None
-            mark = exc.problem_mark or exc.context_mark
-            line = mark.line + 1 if mark else 1
-            raise CatalogueError(f"{path}:{line}: malformed YAML: {exc.problem or exc.context}; fix the indentation "
-                                 "or quote the text") from None
-        except yaml.YAMLError as exc:
-            raise CatalogueError(f"{path}:1: malformed YAML: {exc}") from None
-        self.lines: dict[tuple, int] = {}
-        if node is not None:
-            self._index(node, ())
-
-    def _index(self, node: yaml.Node, path: tuple) -> None:
-        self.lines.setdefault(path, node.start_mark.line + 1)
-        if isinstance(node, yaml.MappingNode):
-            for key, value in node.value:
-                here = (*path, key.value)
-                self.lines[here] = key.start_mark.line + 1
-                self._index(value, here)
-        elif isinstance(node, yaml.SequenceNode):
-            for number, item in enumerate(node.value):
-                self._index(item, (*path, number))
-
-    def line(self, path: tuple) -> int:
-        """The line of ``path``, or of the nearest enclosing key that has one."""
-        while path not in self.lines and path:
-            path = path[:-1]
-        return self.lines.get(path, 1)
-
-    def error(self, path: tuple, message: str) -> CatalogueError:
-        return CatalogueError(f"{self.path}:{self.line(path)}: {message}")
-
-    def warning(self, path: tuple, message: str) -> str:
-        return f"{self.path}:{self.line(path)}: warning: {message}"
+        super().__init__(path, CatalogueError, "the catalogue")
 
 
 def _header(doc: _Located, keys: tuple[str, ...], section: str, info: UseCaseInfo | None) -> dict:
