@@ -443,7 +443,10 @@ def _edit(args: argparse.Namespace) -> int:
     try:
         model = model_path(args.model) if args.model else None
         runs_root = Path(args.runs_dir) if args.runs_dir else None
-        return serve(model, args.port, open_browser=not args.no_browser, attach=args.attach, runs_root=runs_root)
+        if args.namespace and not args.attach:
+            return _fail("pelea edit: --namespace goes with --attach (the session to follow)")
+        return serve(model, args.port, open_browser=not args.no_browser, attach=args.attach, runs_root=runs_root,
+                     namespace=args.namespace or "")
     except KeyboardInterrupt:  # Ctrl-C is how the editor stops (uvicorn re-raises it once it has shut down)
         return 0
     except (EditError, PreflightError, ModelError, LiveError) as error:
@@ -589,6 +592,7 @@ def build_parser() -> argparse.ArgumentParser:
     edit.add_argument("--attach", action="store_true",
                       help="follow the session running in the runs folder (and edit its model if none is given)")
     edit.add_argument("--runs-dir", help="where sessions run from the editor go (default ./runs or $PELEA_RUNS_DIR)")
+    edit.add_argument("--namespace", type=_namespace, metavar="NAME", help="with --attach: the session run with this --namespace")
     edit.set_defaults(handler=_edit)
 
     draw = commands.add_parser("draw", help="draw a model's diagram into an .svg or .png file")

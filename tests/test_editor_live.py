@@ -144,6 +144,33 @@ def test_the_page_attaches_to_a_session_started_by_pelea_run(editor, tmp_path):
         _stop(run)
 
 
+def test_the_page_attaches_to_the_chosen_one_of_two_namespaced_sessions(editor, tmp_path):
+    """Two rooms run from one runs folder on one domain; the editor follows room2 only."""
+    runs = tmp_path / "runs"
+    started = [subprocess.Popen([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set", SLOW,
+                                 "--runs-dir", str(runs), "--namespace", room, *extra],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+               for room, extra in (("room1", ()), ("room2", ("--inject-after", "greet-patient", "patient-left p1")))]
+    try:
+        deadline = time.monotonic() + WAIT
+        while not all((runs / f"current-run.{r}.json").exists() for r in ("room1", "room2")) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        sessions = {r: json.loads((runs / f"current-run.{r}.json").read_text())["session"] for r in ("room1", "room2")}
+        page = editor(model=None, scenario=None, extra=("--attach", "--namespace", "room2", "--runs-dir", str(runs)))
+        page.wait_for(lambda d: page.js("return S.live.session") == sessions["room2"])
+        page.wait_for(lambda d: page.js("return S.live.view && S.live.view.outcome"))
+        assert page.js("return S.live.view.outcome") == "goal-reached"
+        heard = page.js("return S.live.records.filter(r => r.message).map(r => r.message.session)")
+        assert heard and set(heard) == {sessions["room2"]}, set(heard)  # room1's messages never reached it
+        events = page.js("return S.live.records.filter(r => r.topic === '/robot/events').length")
+        assert events == 1  # room2's own event
+        page.shot("attached-namespaced-session")
+        assert all(p.wait(timeout=WAIT) == 0 for p in started)
+    finally:
+        for process in started:
+            _stop(process)
+
+
 def test_a_finished_run_replayed_to_its_middle_shows_that_moment(editor, tmp_path):
     runs = tmp_path / "runs"
     done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set",

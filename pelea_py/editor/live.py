@@ -77,8 +77,9 @@ class SessionLink:
 
         self.context = Context()  # the server's Ctrl-C stays the server's: rclpy installs no handler
         rclpy.init(context=self.context, domain_id=int(run["domain_id"]), signal_handler_options=SignalHandlerOptions.NO)
+        # In the session's namespace, if it has one: its topics are relative, as the nodes' are.
         self.node = rclpy.create_node("pelea_editor", context=self.context, start_parameter_services=False,
-                                      enable_rosout=False)
+                                      enable_rosout=False, namespace=run.get("namespace") or None)
         self._subscriptions = [self.node.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic))
                                for topic in TOPICS]
         self.events = self.node.create_publisher(String, ros_name(topics.ROBOT_EVENTS), qos_for(topics.ROBOT_EVENTS))
@@ -186,10 +187,12 @@ class RunControl:
             time.sleep(0.1)
         raise LiveError("the session was not announced within 60 s")
 
-    def attach(self, run: dict | None = None) -> dict:
-        run = run or current_run(self.runs_root)
+    def attach(self, run: dict | None = None, namespace: str = "") -> dict:
+        """Follow a running session of the runs folder: the one without a namespace, or ``namespace``'s."""
+        run = run or current_run(self.runs_root, namespace=namespace)
         if run is None:
-            raise LiveError(f"no running session in {self.runs_root} (start one, or pelea run in this folder)")
+            where = f" in namespace {namespace}" if namespace else ""
+            raise LiveError(f"no running session{where} in {self.runs_root} (start one, or pelea run in this folder)")
         self.detach()
         self.link = SessionLink(run)
         return run

@@ -14,15 +14,18 @@ from pelea_py.editor.live import LiveError, RunControl
 from pelea_py.editor.server import EditorState, create_app
 
 
-def serve(model: Path | None, port: int, open_browser: bool, attach: bool = False, runs_root: Path | None = None) -> int:
+def serve(model: Path | None, port: int, open_browser: bool, attach: bool = False, runs_root: Path | None = None,
+          namespace: str = "") -> int:
     """Serve until Ctrl-C. The socket is bound before the URL is printed, so the URL works at once.
 
-    ``attach``: follow the session running in the runs folder, editing the model it runs when none is given.
+    ``attach``: follow the session running in the runs folder (the one in ``namespace``, if given), editing
+    the model it runs when none is given.
     """
     runs_root = (runs_root or Path(os.environ.get("PELEA_RUNS_DIR", "runs"))).resolve()
-    run = current_run(runs_root) if attach else None
+    run = current_run(runs_root, namespace=namespace) if attach else None
     if attach and run is None:
-        raise LiveError(f"pelea edit --attach: no running session in {runs_root} (start one with pelea run)")
+        where = f" in namespace {namespace}" if namespace else ""
+        raise LiveError(f"pelea edit --attach: no running session{where} in {runs_root} (start one with pelea run)")
     if model is None and run is not None and run.get("model"):
         model = Path(run["model"])
     state = EditorState.open(model) if model is not None else EditorState(Path.cwd(), None)

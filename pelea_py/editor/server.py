@@ -290,8 +290,10 @@ def create_app(state: EditorState) -> Starlette:
         running = current_run(state.runs_root)
         link = state.control.link
         folders = sorted((p for p in state.runs_root.glob("*/trace.jsonl")), key=lambda p: p.parent.name, reverse=True)
+        namespaced = [run.get("namespace") for path in sorted(state.runs_root.glob("current-run.*.json"))
+                      if (run := current_run(state.runs_root, namespace="/" + path.name[len("current-run."):-5]))]
         return JSONResponse({"runs_root": str(state.runs_root), "running": running and running.get("session"),
-                             "attached": link.session if link else None,
+                             "namespaces": namespaced, "attached": link.session if link else None,
                              "runs": [p.parent.name for p in folders][:50]})
 
     async def run_start(request: Request) -> Response:
@@ -310,7 +312,11 @@ def create_app(state: EditorState) -> Starlette:
         return JSONResponse({"session": run["session"], "run_dir": run["run_dir"]})
 
     async def run_attach(request: Request) -> Response:
-        run = await run_in_threadpool(state.control.attach)
+        body = await _body(request) if await request.body() else {}
+        namespace = body.get("namespace") or ""
+        if not isinstance(namespace, str) or not re.fullmatch(r"(/[A-Za-z_][A-Za-z0-9_]*)*", namespace):
+            raise BadRequest("namespace must be a ROS namespace such as /room1")
+        run = await run_in_threadpool(state.control.attach, None, namespace)
         return JSONResponse({"session": run["session"], "run_dir": run["run_dir"], "model": run.get("model")})
 
     async def run_stop(request: Request) -> Response:
