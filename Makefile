@@ -45,6 +45,7 @@ test-loaded: $(STAMP) browser lint
 	$(PY) scripts/with_load.py $(PY) -m pytest
 
 bench: $(STAMP)
+	$(PY) -m bench.many_sessions
 	$(PY) -m bench
 
 soak: $(STAMP)

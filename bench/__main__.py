@@ -171,6 +171,7 @@ def report(results: dict) -> str:
               "| states | compile (s) | µs per state |", "|---|---|---|"]
     for c in results["compile"]:
         lines.append(f"| {c['states']} | {c['median_s']:.4f} | {c['us_per_state']} |")
+    lines += many_sessions_section(ROOT / "bench" / "results")
     lines += ["", "## Targets, judged on this run", "", "| target | measured | met |", "|---|---|---|"]
     for label, measured, met in targets(results):
         lines.append(f"| {label} | {measured} | {'yes' if met else '**no**'} |")
@@ -179,6 +180,33 @@ def report(results: dict) -> str:
               "docstrings say what each choice does and why, and point here for the figures.", "",
               *(f"- {fact}" for fact in DESIGN_FACTS)]
     return "\n".join(lines) + "\n"
+
+
+def many_sessions_section(results_dir: Path) -> list[str]:
+    """The newest ``python -m bench.many_sessions`` run (a run of its own: it takes minutes), if any."""
+    found = sorted(results_dir.glob("many-sessions-*.json"))
+    if not found:
+        return []
+    many = json.loads(found[-1].read_text())
+    lines = ["", "## Many sessions on one machine", "",
+             f"Measured by `python -m bench.many_sessions` on {many['date']} (a run of its own): N rehabilitation "
+             "sessions at once through `pelea serve`, each in its namespace on one ROS domain, `patient-left p1` "
+             "at a different step in each, robot commands of 0.3 s. Memory: the peak resident memory of every "
+             "pelea process while they ran, divided by N.", "",
+             "| sessions | reached goal | wall (s) | replan as seen p50 / worst (ms) | event → command p50 / worst (ms) "
+             "| memory per session (MB) |", "|---|---|---|---|---|---|"]
+    for row in many["concurrent"]:
+        seen = row["replan_as_seen"]
+        lines.append(f"| {row['sessions']} | {row['reached_goal']} | {row['wall_s']} | {seen.get('median_ms')} / "
+                     f"{seen.get('max_ms')} | {row['event_to_command_ms']} / {row['event_to_command_worst_ms']} | "
+                     f"{row['memory_per_session_mb']} |")
+    hosts = many.get("two_hosts")
+    if hosts:
+        lines += ["", f"The robot on its own host (two network namespaces joined by a veth pair, {hosts['n']} sessions "
+                  "each, alternated in the same run): event → corrective command p50 "
+                  f"{hosts['two_hosts_ms'].get('median')} ms (worst {hosts['two_hosts_ms'].get('worst')}) split over two "
+                  f"hosts, {hosts['one_host_ms'].get('median')} ms (worst {hosts['one_host_ms'].get('worst')}) on one."]
+    return lines
 
 
 def targets(results: dict) -> list[tuple[str, str, bool]]:

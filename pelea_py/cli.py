@@ -312,7 +312,9 @@ def _wire(run: dict, name: str):
 def _ros_context(run: dict):
     from pelea_py.ros.node import ros_environment
 
-    os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log"))
+    # A split run's other host too: an event for its robot must reach the robot's computer.
+    os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log",
+                                      peer=str(run.get("peer") or "")))
     import rclpy
 
     rclpy.init()

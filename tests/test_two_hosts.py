@@ -13,6 +13,7 @@ import os
 import re
 import shutil
 import subprocess
+import sys
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -73,7 +74,7 @@ def hosts() -> Iterator[Hosts]:
             subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
 
 
-def _sides(tmp_path: Path, hosts: Hosts, session: str, extra: list[str]) -> tuple[Session, Session]:
+def _sides(tmp_path: Path, hosts: Hosts, session: str, extra: list[str], inject: bool = True) -> tuple[Session, Session]:
     """The same command on both hosts, each with its own runs folder and a copy of the key."""
     key = make_key(tmp_path / "pair.key")
     shared = ["rehabilitation", "--session", session, "--set", "sim_robot.command_duration=0.5", *extra]
@@ -85,8 +86,8 @@ def _sides(tmp_path: Path, hosts: Hosts, session: str, extra: list[str]) -> tupl
                                               "--key", str(robot_key)], prefix=("ip", "netns", "exec", hosts.robot),
                     domain_id=domain)
     server = Session(tmp_path / "server-host", [*shared, "--side", "server", "--peer", hosts.robot_address,
-                                                "--key", str(key), "--inject-after", "correct-pose",
-                                                "patient-left p1"],
+                                                "--key", str(key),
+                                                *(["--inject-after", "correct-pose", "patient-left p1"] if inject else [])],
                      prefix=("ip", "netns", "exec", hosts.server), domain_id=domain)
     return server, robot
 
@@ -96,11 +97,11 @@ def _logs(session: Session) -> set[str]:
 
 
 def test_a_session_split_over_two_hosts_recovers_and_survives_a_short_link_loss(tmp_path, hosts):
-    server, robot = _sides(tmp_path, hosts, "split-short", ["--set", "execution.action_timeout=2"])
+    server, robot = _sides(tmp_path, hosts, "split-short", ["--set", "execution.action_timeout=5"])
     try:
         server.wait_for_dispatch("start-training", timeout=120)
         hosts.link(up=False)
-        time.sleep(3.0)  # longer than the action's time-out: the session waits, it does not replan for it
+        time.sleep(7.0)  # longer than the action's time-out: the session waits, it does not replan for it
         hosts.link(up=True)
         assert server.wait(180) == 0, server.output()
         assert robot.wait(60) == 0, robot.output()
@@ -123,9 +124,16 @@ def test_a_session_split_over_two_hosts_recovers_and_survives_a_short_link_loss(
 
 
 def test_a_link_lost_for_long_ends_both_sides_cleanly(tmp_path, hosts):
-    server, robot = _sides(tmp_path, hosts, "split-long", ["--set", "sim_robot.command_duration=1.0"])
+    server, robot = _sides(tmp_path, hosts, "split-long", ["--set", "sim_robot.command_duration=1.0"], inject=False)
     try:
         server.wait_for_dispatch("greet-patient", timeout=120)
+        # pelea inject from a second terminal on the server reaches the robot on its own host
+        injected = subprocess.run(["ip", "netns", "exec", hosts.server, sys.executable, "-m", "pelea_py.cli",
+                                   "inject", "patient-left", "p1"], env=server.env, capture_output=True, text=True,
+                                  timeout=60)
+        assert injected.returncode == 0, injected.stdout + injected.stderr
+        server.wait_for(lambda: any("patient-left" in r["reason"] for r in server.bodies("/pelea/replan_request")),
+                        60, "the replan for the injected event")
         hosts.link(up=False)  # and not back before both have given up
         assert server.wait(120) == 7, server.output()
         assert robot.wait(120) == 7, robot.output()

@@ -369,6 +369,7 @@ class Launcher:
             "objects": objects,  # each object's type and the types above it, for pelea inject
             "model": str(self.config.model) if self.config.model else None,  # for pelea edit --attach
             "namespace": self.config.namespace,
+            "peer": self.config.split.peer if self.config.split else "",  # a split run's other host
         }
         return self.update_current_run()
 

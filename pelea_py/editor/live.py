@@ -63,7 +63,8 @@ class SessionLink:
         trace = Path(run["run_dir"]) / "trace.jsonl"
         for record in read_trace(trace) if trace.is_file() else []:
             self._add(record)
-        os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log"))
+        os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log",
+                                          peer=run.get("peer") or ""))
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
