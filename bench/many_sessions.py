@@ -27,6 +27,7 @@ import threading
 import time
 from pathlib import Path
 
+from bench import hosts
 from bench.replan import summary
 from bench.sessions import _ours, request_to_plan
 from pelea_py.core import topics
@@ -102,35 +103,20 @@ def concurrent(count: int, folder: Path, domain_id: int, duration: float = 0.3) 
             "memory_per_session_mb": round(peak[0] / count / 2**20, 1)}
 
 
-def _ip(*args: str) -> None:
-    subprocess.run(["ip", *args], check=True, capture_output=True, timeout=30)
-
-
 def two_hosts(folder: Path, domain_id: int, repetitions: int = 5) -> dict | None:
     """Event → corrective command of one session split over two network namespaces, and of the same
     session on one host, alternated; None where network namespaces cannot be made (not root)."""
     if os.geteuid() != 0 or shutil.which("ip") is None:
         return None
-    tag = f"{os.getpid() % 100000}"
-    server, robot, made = f"pelea-bs{tag}", f"pelea-br{tag}", []
     try:
-        for name in (server, robot):
-            _ip("netns", "add", name)
-            made.append(name)
-        _ip("link", "add", f"pb{tag}s", "type", "veth", "peer", "name", f"pb{tag}r")
-        for name, end, host in ((server, f"pb{tag}s", 1), (robot, f"pb{tag}r", 2)):
-            _ip("link", "set", end, "netns", name)
-            _ip("-n", name, "addr", "add", f"10.232.0.{host}/24", "dev", end)
-            _ip("-n", name, "link", "set", end, "up")
-            _ip("-n", name, "link", "set", "lo", "up")
-        split, local = [], []
-        for number in range(repetitions):
-            split.append(_split_session(folder / f"split{number}", server, robot, domain_id, f"bench-{tag}-{number}"))
-            local.append(_local_session(folder / f"local{number}", domain_id))
-        return {"two_hosts_ms": _ms(split), "one_host_ms": _ms(local), "n": repetitions}
-    finally:
-        for name in made:
-            subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
+        with hosts.two_hosts(net=232) as made:
+            split, local = [], []
+            for number in range(repetitions):
+                split.append(_split_session(folder / f"split{number}", made, domain_id, f"bench-{os.getpid()}-{number}"))
+                local.append(_local_session(folder / f"local{number}", domain_id))
+    except hosts.HostsUnavailable:
+        return None
+    return {"two_hosts_ms": _ms(split), "one_host_ms": _ms(local), "n": repetitions}
 
 
 def _ms(samples: list[float | None]) -> dict:
@@ -153,15 +139,15 @@ def _reaction(runs: Path) -> float | None:
     return event_to_command([json.loads(line) for line in trace.read_text().splitlines() if line.strip()])
 
 
-def _split_session(folder: Path, server: str, robot: str, domain_id: int, session: str) -> float | None:
+def _split_session(folder: Path, made: hosts.Hosts, domain_id: int, session: str) -> float | None:
     from pelea_py.ros.seal import make_key
 
     folder.mkdir(parents=True)
     key = make_key(folder / "pair.key")
     common = [*ARGS, "--key", str(key), "--session", session]
-    robot_side = _run(["ip", "netns", "exec", robot], [*common, "--side", "robot", "--peer", "10.232.0.1"],
+    robot_side = _run(list(made.run_in(made.robot)), [*common, "--side", "robot", "--peer", made.server_address],
                       folder / "robot-runs", domain_id)
-    server_side = _run(["ip", "netns", "exec", server], [*common, "--side", "server", "--peer", "10.232.0.2",
+    server_side = _run(list(made.run_in(made.server)), [*common, "--side", "server", "--peer", made.robot_address,
                                                          "--inject-after", "correct-pose", "patient-left p1"],
                        folder / "server-runs", domain_id)
     server_side.wait(240)

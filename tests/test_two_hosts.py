@@ -9,6 +9,7 @@ a user copies). The link is taken down by setting one end of the pair down.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shutil
@@ -16,11 +17,11 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 
+from bench.hosts import Hosts, HostsUnavailable, two_hosts
 from pelea_py.ros.seal import make_key
 from tests.system import Session, alive, private_domain_id
 
@@ -31,47 +32,13 @@ SERVER_NODES = {"monitoring", "decision_support", "execution"}
 ROBOT_NODES = {"sim_robot", "high_to_low", "low_to_high"}
 
 
-@dataclass
-class Hosts:
-    server: str  # network namespace names
-    robot: str
-    server_address: str
-    robot_address: str
-    server_link: str  # the server's end of the veth pair
-
-    def link(self, up: bool) -> None:
-        _ip("-n", self.server, "link", "set", self.server_link, "up" if up else "down")
-
-
-def _ip(*args: str) -> None:
-    subprocess.run(["ip", *args], check=True, capture_output=True, timeout=30)
-
-
 @pytest.fixture()
 def hosts() -> Iterator[Hosts]:
-    tag = f"{os.getpid() % 100000}"
-    server, robot = f"pelea-srv{tag}", f"pelea-rob{tag}"
-    subnet = 10 + os.getpid() % 200
-    made: list[str] = []
     try:
-        for name in (server, robot):
-            _ip("netns", "add", name)
-            made.append(name)
-        _ip("link", "add", f"pv{tag}s", "type", "veth", "peer", "name", f"pv{tag}r")
-        for name, end, host in ((server, f"pv{tag}s", 1), (robot, f"pv{tag}r", 2)):
-            _ip("link", "set", end, "netns", name)
-            _ip("-n", name, "addr", "add", f"10.231.{subnet}.{host}/24", "dev", end)
-            _ip("-n", name, "link", "set", end, "up")
-            _ip("-n", name, "link", "set", "lo", "up")
-    except (subprocess.CalledProcessError, OSError) as error:
-        for name in made:
-            subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
-        pytest.skip(f"network namespaces cannot be made here: {getattr(error, 'stderr', b'') or error}")
-    try:
-        yield Hosts(server, robot, f"10.231.{subnet}.1", f"10.231.{subnet}.2", f"pv{tag}s")
-    finally:
-        for name in made:  # the veth pair goes with its namespaces
-            subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
+        with two_hosts() as made:
+            yield made
+    except HostsUnavailable as error:
+        pytest.skip(str(error))
 
 
 def _sides(tmp_path: Path, hosts: Hosts, session: str, extra: list[str], inject: bool = True) -> tuple[Session, Session]:
@@ -83,13 +50,24 @@ def _sides(tmp_path: Path, hosts: Hosts, session: str, extra: list[str], inject:
     shutil.copy2(key, robot_key)  # what the user does with scp
     domain = private_domain_id()  # both sides compute the same one anyway; this keeps it private to the test
     robot = Session(tmp_path / "robot-host", [*shared, "--side", "robot", "--peer", hosts.server_address,
-                                              "--key", str(robot_key)], prefix=("ip", "netns", "exec", hosts.robot),
+                                              "--key", str(robot_key)], prefix=hosts.run_in(hosts.robot),
                     domain_id=domain)
     server = Session(tmp_path / "server-host", [*shared, "--side", "server", "--peer", hosts.robot_address,
                                                 "--key", str(key),
                                                 *(["--inject-after", "correct-pose", "patient-left p1"] if inject else [])],
-                     prefix=("ip", "netns", "exec", hosts.server), domain_id=domain)
+                     prefix=hosts.run_in(hosts.server), domain_id=domain)
     return server, robot
+
+
+@contextlib.contextmanager
+def _ended(hosts: Hosts, *sessions: Session) -> Iterator[None]:
+    """The link back up and every session stopped, whatever the test found."""
+    try:
+        yield
+    finally:
+        hosts.link(up=True)
+        for session in sessions:
+            session.close()
 
 
 def _logs(session: Session) -> set[str]:
@@ -98,17 +76,13 @@ def _logs(session: Session) -> set[str]:
 
 def test_a_session_split_over_two_hosts_recovers_and_survives_a_short_link_loss(tmp_path, hosts):
     server, robot = _sides(tmp_path, hosts, "split-short", ["--set", "execution.action_timeout=5"])
-    try:
+    with _ended(hosts, server, robot):
         server.wait_for_dispatch("start-training", timeout=120)
         hosts.link(up=False)
         time.sleep(7.0)  # longer than the action's time-out: the session waits, it does not replan for it
         hosts.link(up=True)
         assert server.wait(180) == 0, server.output()
         assert robot.wait(60) == 0, robot.output()
-    finally:
-        hosts.link(up=True)
-        server.close()
-        robot.close()
     assert _logs(server) == SERVER_NODES and _logs(robot) == ROBOT_NODES  # each host ran its side only
     for side, other in ((server, "the robot side"), (robot, "the server side")):
         said = side.output()
@@ -125,10 +99,10 @@ def test_a_session_split_over_two_hosts_recovers_and_survives_a_short_link_loss(
 
 def test_a_link_lost_for_long_ends_both_sides_cleanly(tmp_path, hosts):
     server, robot = _sides(tmp_path, hosts, "split-long", ["--set", "sim_robot.command_duration=1.0"], inject=False)
-    try:
+    with _ended(hosts, server, robot):
         server.wait_for_dispatch("greet-patient", timeout=120)
         # pelea inject from a second terminal on the server reaches the robot on its own host
-        injected = subprocess.run(["ip", "netns", "exec", hosts.server, sys.executable, "-m", "pelea_py.cli",
+        injected = subprocess.run([*hosts.run_in(hosts.server), sys.executable, "-m", "pelea_py.cli",
                                    "inject", "patient-left", "p1"], env=server.env, capture_output=True, text=True,
                                   timeout=60)
         assert injected.returncode == 0, injected.stdout + injected.stderr
@@ -137,10 +111,6 @@ def test_a_link_lost_for_long_ends_both_sides_cleanly(tmp_path, hosts):
         hosts.link(up=False)  # and not back before both have given up
         assert server.wait(120) == 7, server.output()
         assert robot.wait(120) == 7, robot.output()
-    finally:
-        hosts.link(up=True)
-        server.close()
-        robot.close()
     for side, last in ((server, "the robot side has not been heard for"), (robot, "the server side has not been heard for")):
         failed = [line for line in side.output().splitlines() if line.startswith("FAILED")]
         assert len(failed) == 1 and last in failed[0], side.output()
