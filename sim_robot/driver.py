@@ -81,8 +81,8 @@ class SimulatedDriver:
         self.busy_until = None
         step = command.step
         report = ", ".join(f"{c.command}({' '.join(c.args)})" for c in command.commands)
-        if not command.commands:  # the architecture's bookkeeping: nothing physical can fail
-            return self.perform(step, "bookkeeping: no robot command")
+        if step.name in self.info.bookkeeping:  # the architecture's bookkeeping (its words at most): never fails
+            return self.perform(step, report or "bookkeeping: no robot command")
         if step.name in self.fail_once:
             self.fail_once.discard(step.name)
             return Outcome("failed", "commanded failure (fail_once)")

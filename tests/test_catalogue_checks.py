@@ -30,7 +30,7 @@ EXPECTED = {
     "no-commands": ("high_to_low", 41, "action 'finish-pose' lists no command, so the robot would do nothing; give at least one"),
     "not-a-parameter": ("high_to_low", 13, "'q' is not a parameter of 'identify-patient', which takes [r, p]"),
     "parameters-in-another-order": ("high_to_low", 31, "the parameters of 'execute-pose' are in another order: the action takes [r, p, s, e], in that order; list them so, or the robot gets one object for another"),
-    "restorer-listed": ("high_to_low", 7, "'restore-island-1' is the architecture's own bookkeeping (it restores the flow), never sent to the robot: remove it"),
+    "restorer-with-parameters": ("high_to_low", 8, "'r' is not a parameter of 'restore-island-1', which takes []"),
     "same-reading-twice": ("low_to_high", 9, "reading 'person-tracker/in-zone' already means 'at-training-area'; one reading can mean one predicate only"),
     "too-few-parameters": ("high_to_low", 22, "'go-to-training-area' takes 3 parameter(s) [r, p, tr], the catalogue lists 2: list them all, in that order"),
     "unclosed-list": ("high_to_low", 13, "malformed YAML: a [ or { opened here is not closed (did not find expected ',' or ']'); close it, or quote the text"),

@@ -109,10 +109,8 @@ class HighToLow:
     def _entry(self, doc: _Located, name: str, entry: Any) -> tuple[list[str], list[_CommandTemplate]]:
         where = ("actions", name)
         info = self.info
-        if info is not None and name in info.bookkeeping:
-            raise doc.error(where, f"'{name}' is the architecture's own bookkeeping (it restores the flow), never "
-                                   "sent to the robot: remove it")
-        if info is not None and info.actions and name not in info.actions:
+        bookkeeping = info is not None and name in info.bookkeeping  # words when a phase restarts or resumes
+        if info is not None and info.actions and name not in info.actions and not bookkeeping:
             raise doc.error(where, f"'{name}' is not an action of the use case{did_you_mean(name, info.actions)}")
         if not isinstance(entry, dict) or not isinstance(entry.get("commands"), list):
             raise doc.error(where, f"action '{name}' needs 'parameters' and a list of 'commands'")
@@ -125,6 +123,8 @@ class HighToLow:
         params = [str(p) for p in params]
         if info is not None and name in info.actions:
             self._check_parameters(doc, name, params, list(info.actions[name].robot_parameters))
+        elif bookkeeping:  # a restorer and the resume take no parameter
+            self._check_parameters(doc, name, params, [])
         if not entry["commands"]:
             raise doc.error((*where, "commands"), f"action '{name}' lists no command, so the robot would do nothing; "
                                                   "give at least one")
@@ -189,8 +189,9 @@ class HighToLow:
         return self.info is not None and step.name in self.info.bookkeeping
 
     def translate(self, step: Step) -> list[Command]:
-        """The robot's commands for one step; [] for the architecture's bookkeeping (nothing to do)."""
-        if self.is_bookkeeping(step):
+        """The robot's commands for one step; for the architecture's bookkeeping, the words the catalogue
+        gives it (what the robot says when a phase restarts or the flow resumes), else none."""
+        if self.is_bookkeeping(step) and step.name not in self.actions:
             return []
         args = self.info.robot_args(step.name, step.args) if self.info else list(step.args)
         if step.name not in self.actions:

@@ -1,11 +1,11 @@
-# The architecture's bookkeeping given to the robot.
+# A restorer's words given a parameter: a restorer takes none.
 # Arguments are the action's parameters in braces. Actions not listed are sent as they are.
 format: 1
 domain: rehabilitation
 default: identity
 actions:
   restore-island-1:
-    parameters: []
+    parameters: [r]
     commands:
       - {command: say, args: ["Let's start again."]}
   detect-patient:
