@@ -6,7 +6,9 @@ session ``?s`` of start-training), a slip when it is a typo (``?pt`` for ``?p``)
 It is flagged when nothing else in the model uses that variable, or when it is
 one letter away from another variable of the same action. An event that
 changes an internal fact changes what the robot cannot sense: monitoring never
-learns of it.
+learns of it. An added fact whose predicate the target state lists with other
+variables never makes that state: the action adds a fact the flow never reads
+(``(at-location ?res ?g)`` into a state of ``(at-location ?res ?l)``).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ def slips(model: UseCase) -> list[ModelWarning]:
     warnings += _events_changing_internal_facts(model)
     warnings += _actions_changing_nothing(model)
     warnings += _untyped_parameters(model)
+    warnings += _effects_missing_their_target(model)
     return sorted(warnings, key=lambda w: w.where.line)
 
 
@@ -150,3 +153,30 @@ def _untyped_parameters(model: UseCase) -> list[ModelWarning]:
     return [ModelWarning(where, f"parameter '{p.name}' of {owner} has no type, so any object fits there, whatever its "
                                 f"type ({kinds}); give it type=\"…\"")
             for owner, where, params in owners for p in params if p.type is None]
+
+
+def _effects_missing_their_target(model: UseCase) -> list[ModelWarning]:
+    """An add effect of a predicate the target state lists, but with other variables: a typo (``?g``
+    for ``?l``) that compiles, gives the action one more parameter and never makes the state."""
+    warnings = []
+    for action in model.actions:
+        target = model.states.get(action.target) if action.target else None
+        if target is None or action.target == action.source:  # a self-loop moves its state's binding on
+            continue
+        uses = _variables(_nominal_args(model, action))
+        for fact in action.effects.add:
+            listed = [f for f in target.facts if f.predicate == fact.predicate and not f.negated
+                      and len(f.args) == len(fact.args)]
+            if not listed or any(f.args == fact.args for f in listed):
+                continue
+            closest = max(listed, key=lambda f: sum(a == b for a, b in zip(f.args, fact.args)))
+            meant = next(((a, b) for a, b in zip(fact.args, closest.args) if a != b and a.startswith("?")), None)
+            if meant is None or uses[meant[0]] == 1:  # used once: said by _variables_used_once already
+                continue
+            warnings.append(ModelWarning(
+                fact.where,
+                f"in '{action.name}', the effect ({' '.join([fact.predicate, *fact.args])}) never makes state "
+                f"'{target.id}', which has ({' '.join([closest.predicate, *closest.args])}): is {meant[0]} meant to "
+                f"be {meant[1]}?",
+            ))
+    return warnings

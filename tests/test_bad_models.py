@@ -106,6 +106,7 @@ EXPECTED_WARNINGS = {
     "near-variable": (24, "in 'finish', ?ppe is used once, so it becomes a parameter the planner may bind to any object; is it a typo of ?pep?"),
     "event-internal-fact": (32, "event 'person-left' changes internal fact 'greeted', which the robot cannot sense: monitoring never learns of it (the island's restorer undoes internal facts); make it sensed, or leave it to the corrective action"),
     "untyped-parameter": (11, "parameter 'p' of predicate 'done' has no type, so any object fits there, whatever its type (robot, person); give it type=\"…\""),
+    "effect-misses-target": (24, "in 'finish', the effect (done ?g) never makes state 'end', which has (done ?p): is ?g meant to be ?p?"),
     "action-changes-nothing": (25, "action 'look-again' changes no fact, so no plan needs it and the robot is never sent to do it; give it the effects of going from state 'end' to state 'seen-person', or remove it"),
 }
 
