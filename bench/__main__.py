@@ -190,7 +190,7 @@ def many_sessions_section(results_dir: Path) -> list[str]:
     many = json.loads(found[-1].read_text())
     lines = ["", "## Many sessions on one machine", "",
              f"Measured by `python -m bench.many_sessions` on {many['date']} (a run of its own): N rehabilitation "
-             "sessions at once through `pelea serve`, each in its namespace on one ROS domain, `patient-left p1` "
+             "sessions at once through `pelea serve`, each in its namespace and on a ROS domain of its own, `patient-left p1` "
              "at a different step in each, robot commands of 0.3 s. Memory: the peak resident memory of every "
              "pelea process while they ran, divided by N.", "",
              "| sessions | reached goal | wall (s) | replan as seen p50 / worst (ms) | event → command p50 / worst (ms) "

@@ -1,7 +1,7 @@
 """Many sessions on one machine, and the robot on its own host: what a care home's server sees.
 
 ``pelea serve`` runs N rehabilitation sessions at once (N = 1, 5, 10, 20 on this
-2-core machine), each in its namespace, one ROS domain, ``patient-left p1`` injected
+2-core machine), each in its namespace and on a ROS domain of its own, ``patient-left p1`` injected
 at a different step in each and robot commands of 0.3 s (as a real robot's take
 time). From each session's trace: replan as seen (request → plan), event → the
 corrective command (``search-patient`` on ``/robot/command``), whether it reached

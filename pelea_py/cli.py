@@ -499,8 +499,8 @@ def _report(args: argparse.Namespace) -> int:
 
 
 SERVE_HELP = """Each session of the day file runs as its own pelea run, all at once, each in the namespace
-named by its name, on one ROS domain; one that fails leaves the others running. Exit 0 when every
-session reached its goal. The day file:
+named by its name and on a ROS domain of its own (consecutive from ROS_DOMAIN_ID, if set); one that
+fails leaves the others running. Exit 0 when every session reached its goal. The day file:
 
   sessions:
     - name: room1

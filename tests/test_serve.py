@@ -1,4 +1,4 @@
-"""A day of sessions on one server (``pelea serve``): each in its namespace, on one domain, none disturbing another."""
+"""A day of sessions on one server (``pelea serve``): each in its namespace and domain, none disturbing another."""
 
 from __future__ import annotations
 

@@ -1,8 +1,9 @@
 """A day of sessions on one server: ``pelea serve DAY.yaml`` runs each listed session at once.
 
 A care home has a robot per room: each session of the day file runs as its own
-``pelea run`` in a namespace of its own (the room), all on one ROS domain and one
-runs folder, started together and followed until each has its outcome. Each keeps
+``pelea run`` in a namespace of its own (the room) and on a ROS domain of its own (so
+that DDS discovery, and every participant's ports to every other, stay within a
+session), from one runs folder, started together and followed until each has its outcome. Each keeps
 its own nodes, memory, secret, trace and exit code, in its own process group: one
 that fails, is refused or is stopped leaves the others running. The console gets one
 line per session when it starts and when it ends, then the day's table; the exit code
@@ -128,13 +129,13 @@ def serve(day: list[PlannedSession], runs_root: Path, timeout: float, echo: Call
     folder = runs_root / f"day-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}"
     folder.mkdir(parents=True)
     env = dict(os.environ, PELEA_RUNS_DIR=str(runs_root))
-    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else 1 + os.getpid() % 100)
+    first = domain_id if domain_id is not None else _first_domain(len(day))
     interrupted: list[int] = []
     previous = {s: signal.signal(s, lambda number, _: interrupted.append(number)) for s in (signal.SIGINT, signal.SIGTERM)}
     running: list[Running] = []
     try:
-        for planned in day:
-            running.append(_start(planned, folder, env, timeout))
+        for number, planned in enumerate(day):  # a domain each: DDS discovery stays within a session
+            running.append(_start(planned, folder, {**env, "ROS_DOMAIN_ID": str(first + number)}, timeout))
             echo(f"{planned.name}: started ({' '.join(planned.arguments())})")
         _follow(running, echo, interrupted)
     finally:
@@ -144,6 +145,14 @@ def serve(day: list[PlannedSession], runs_root: Path, timeout: float, echo: Call
             signal.signal(number, handler)
     _table(running, echo, folder)
     return 0 if all(s.code == 0 for s in running) else 1
+
+
+def _first_domain(count: int) -> int:
+    """The first of ``count`` consecutive ROS domains for the day: the caller's ROS_DOMAIN_ID, else one
+    from this process's id, all within the domains a machine's ports allow (0..232)."""
+    given = os.environ.get("ROS_DOMAIN_ID", "")
+    start = int(given) if given.isdigit() else 1 + os.getpid() % 100
+    return start if start + count - 1 <= 232 else max(0, 232 - count + 1)
 
 
 def _start(planned: PlannedSession, folder: Path, env: dict[str, str], timeout: float) -> Running:
