@@ -65,6 +65,18 @@ DESIGN_FACTS = (
     "Every node of a run exits on SIGTERM within 0.8–1.3 s (launcher included); Ctrl-C ends a run in under 2 s.",
     "The robot senses every 50 ms until the session starts: at its usual 0.5 s period, the first reading cost up "
     "to 0.5 s of every start.",
+    "Ten rehabilitation sessions at once on one ROS domain (sixty participants discovering each other, 0.3 s "
+    "commands): Fast DDS logged `RTPS_TRANSPORT_SHM Error … open_and_lock_file failed` in ten node logs and 4 of "
+    "10 sessions reached their goal in 338 s (the others never got a plan, kept timing out on their first action, "
+    "or had a trace deaf to all but plans); a machine-wide lock around participant creation changed nothing; on a "
+    "domain each (what `pelea serve` does), 10 of 10 in 35 s with no such error, with or without the lock.",
+    "A split run's link down for 3 s: with Fast DDS's default 3 s writer heartbeat, a dispatch sent as the link "
+    "came back reached the robot's host 1.2 s late, past its action's time-out; with 200 ms "
+    "(`ros/fastdds_split_profile.xml`), on time.",
+    "A flood on every topic (the robustness test's intruder) delayed a hop of the session by up to 5.4 s: the "
+    "stall watch waits 8 s before it calls a node deaf, under execution's default 10 s action time-out.",
+    "CI once saw a robot node outlive its SIGKILLed launcher by 60 s without a word from its exit guard "
+    "(a thread that needs the interpreter lock): the guard now re-arms faulthandler's lock-free watchdog.",
 )
 
 
@@ -191,8 +203,11 @@ def many_sessions_section(results_dir: Path) -> list[str]:
     lines = ["", "## Many sessions on one machine", "",
              f"Measured by `python -m bench.many_sessions` on {many['date']} (a run of its own): N rehabilitation "
              "sessions at once through `pelea serve`, each in its namespace and on a ROS domain of its own, `patient-left p1` "
-             "at a different step in each, robot commands of 0.3 s. Memory: the peak resident memory of every "
-             "pelea process while they ran, divided by N.", "",
+             "at a different step in each, robot commands of 0.3 s. Event → command includes the wait for the "
+             "action in flight (monitoring asks for the recovery when its result comes; the reaction below is "
+             "measured with instantaneous commands). Memory: the peak resident memory of every pelea process "
+             "while they ran (shared libraries counted in each), divided by N. Before each session had a domain "
+             "of its own, ten on one domain reached their goal 4 times in 10 (see the measured facts).", "",
              "| sessions | reached goal | wall (s) | replan as seen p50 / worst (ms) | event → command p50 / worst (ms) "
              "| memory per session (MB) |", "|---|---|---|---|---|---|"]
     for row in many["concurrent"]:
