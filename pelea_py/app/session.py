@@ -142,6 +142,7 @@ def _unstall(observer, launcher: Launcher) -> None:
     one of the other host's is named, for that host to act on."""
     stall, waited = observer.stalled
     observer.stalled = None
+    observer.stalls.restarted(stall.node, observer.session_time())  # said once: it has its time to come back
     if stall.node in launcher.processes and launcher.processes[stall.node].poll() is None:
         observer.note_stall(stall, waited, f"restarting {stall.node}")
         launcher.stop_node(stall.node)
