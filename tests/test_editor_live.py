@@ -150,7 +150,8 @@ def test_the_page_attaches_to_the_chosen_one_of_two_namespaced_sessions(editor, 
     started = [subprocess.Popen([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set", SLOW,
                                  "--runs-dir", str(runs), "--namespace", room, *extra],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-               for room, extra in (("room1", ()), ("room2", ("--inject-after", "greet-patient", "patient-left p1")))]
+               for room, extra in (("room1", ("--set", "sim_robot.delay_once=finish-exercise=8")),
+                                   ("room2", ("--inject-after", "greet-patient", "patient-left p1")))]
     try:
         deadline = time.monotonic() + WAIT
         while not all((runs / f"current-run.{r}.json").exists() for r in ("room1", "room2")) and time.monotonic() < deadline:
@@ -165,6 +166,17 @@ def test_the_page_attaches_to_the_chosen_one_of_two_namespaced_sessions(editor, 
         events = page.js("return S.live.records.filter(r => r.topic === '/robot/events').length")
         assert events == 1  # room2's own event
         page.shot("attached-namespaced-session")
+        # From the page itself: room1 (still running, slower) chosen in the Run panel's list and attached.
+        page.panel("run-panel")
+        page.wait_for(lambda d: "/room1" in page.js("return [...document.getElementById('run-namespace').options]"
+                                                    ".map(o => o.value)"))
+        page.js("document.getElementById('run-namespace').value = '/room1'")
+        page.css("#run-attach").click()
+        page.wait_for(lambda d: page.js("return S.live.session") == sessions["room1"])
+        page.wait_for(lambda d: page.js("return S.live.view && S.live.view.outcome"))
+        heard = page.js("return S.live.records.filter(r => r.message).map(r => r.message.session)")
+        assert heard and set(heard) == {sessions["room1"]}, set(heard)
+        page.shot("attached-from-the-page-to-room1")
         assert all(p.wait(timeout=WAIT) == 0 for p in started)
     finally:
         for process in started:

@@ -171,7 +171,7 @@ export async function runStart() {
   if (answer) { setStatus(`session ${answer.session} started`); connectLive(); }
 }
 export async function runAttach() {
-  const answer = await api('/api/run/attach', {});
+  const answer = await api('/api/run/attach', {namespace: document.getElementById('run-namespace').value});
   if (answer) { setStatus(`attached to ${answer.session}`); connectLive(); }
 }
 export async function runStop() {
@@ -183,6 +183,12 @@ export async function refreshRuns() {
   if (!answer) return;
   const select = document.getElementById('replay-run');
   select.replaceChildren(...answer.runs.map(r => h('option', {value: r}, r)));
+  // The running sessions one may attach to: the one without a namespace, and each namespaced one (a room).
+  const rooms = document.getElementById('run-namespace');
+  const chosen = rooms.value;
+  rooms.replaceChildren(h('option', {value: ''}, 'the session without a namespace'),
+    ...(answer.namespaces || []).map(ns => h('option', {value: ns}, `the session in ${ns}`)));
+  rooms.value = [...rooms.options].some(o => o.value === chosen) ? chosen : '';
   if (answer.attached) connectLive();
 }
 export async function replayLoad() {
