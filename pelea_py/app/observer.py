@@ -25,6 +25,7 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from pelea_py.app.injection import Injector
+from pelea_py.app.recording import RECORDING_NAME, Recording
 from pelea_py.app.sides import Split
 from pelea_py.core import topics
 from pelea_py.core.link import BEAT_EVERY, LinkWatch
@@ -67,6 +68,7 @@ class Observer(Node):
         self.wire = SessionWire(session, secret, name)
         self.trace_path = trace_path
         self.trace: IO[str] = open(trace_path, "a", encoding="utf-8")
+        self.recording = Recording(trace_path.parent / RECORDING_NAME)  # the same session for ROS's tools
         self.trace_bytes, self.trace_full = 0, False
         self.disk_trouble = ""  # why the trace could not be written (a full disk): the session stops
         self.budget = TRACE_CAP
@@ -156,6 +158,7 @@ class Observer(Node):
             elif "other_run" in record:
                 self.note_other_run(record["other_run"])
             elif is_real(record, self.session):
+                self._record(topic, message.data, record)
                 try:
                     self.stalls.heard(topic, record["message"]["body"], self.session_time(), record["message"]["sender"])
                     self.show(topic, record["message"]["body"])
@@ -163,6 +166,17 @@ class Observer(Node):
                     pass  # not ours to judge: the nodes reject it and the trace keeps it
 
         return receive
+
+    def _record(self, topic: str, text: str, record: dict) -> None:
+        """A message of the session into the MCAP recording too (not once the trace is full or failing)."""
+        if self.disk_trouble or self.trace_full or self.recording.closed:
+            return
+        sent = record["message"].get("sent")
+        try:
+            self.recording.write(topic, text, time.time_ns(),
+                                 int(sent * 1e9) if isinstance(sent, (int, float)) else None)
+        except OSError as error:
+            self._cannot_write(error)
 
     def note_other_run(self, session: str) -> None:
         """Another run on the same ROS domain: said once per run, counted apart, never shown as rejected."""
@@ -325,4 +339,8 @@ class Observer(Node):
         try:
             self.trace.close()  # flushes what is left
         except OSError as error:
+            self._cannot_write(error)
+        try:
+            self.recording.close()  # its index: ros2 bag info reads the summary
+        except OSError as error:  # a full disk: the messages written so far stay readable
             self._cannot_write(error)
