@@ -154,6 +154,16 @@ class Session:
         self._output.close()
 
 
+def session_to_its_goal(tmp_path: Path, args: list[str], timeout: float = 120.0) -> Session:
+    """``pelea run ARGS`` to its end, which must be the goal (exit 0); the finished session, to read."""
+    run = Session(tmp_path, args)
+    try:
+        assert run.wait(timeout) == 0, run.output()
+    finally:
+        run.close()
+    return run
+
+
 def _well_formed(topic: str, envelope: dict) -> bool:
     try:
         decode(json.dumps(envelope), TOPICS[topic])

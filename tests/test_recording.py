@@ -8,16 +8,12 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from pelea_py.app.recording import RECORDING_NAME
-from tests.system import Session
+from tests.system import session_to_its_goal
 
 
 def test_a_session_s_recording_has_every_dispatch_result_and_event_as_its_trace_does(tmp_path):
-    run = Session(tmp_path, ["rehabilitation", "--set", "sim_robot.command_duration=0.05",
-                             "--inject-after", "correct-pose", "patient-left p1"])
-    try:
-        assert run.wait(120) == 0, run.output()
-    finally:
-        run.close()
+    run = session_to_its_goal(tmp_path, ["rehabilitation", "--set", "sim_robot.command_duration=0.05",
+                                         "--inject-after", "correct-pose", "patient-left p1"])
     path = run.trace_path().parent / RECORDING_NAME
     with open(path, "rb") as stream:
         reader = make_reader(stream, decoder_factories=[DecoderFactory()])

@@ -17,7 +17,7 @@ import pytest
 
 from pelea_py.core.robot_protocol import performed_in
 from pelea_py.ros.memory import read_memory
-from tests.system import Session
+from tests.system import Session, session_to_its_goal
 
 #: The node stopped at the dispatch of greet-patient (a slow one), and what it then fails to act on.
 CASES = {
@@ -50,10 +50,6 @@ def test_a_node_that_stops_hearing_is_named_restarted_and_the_session_goes_on(tm
 
 
 def test_a_session_without_trouble_says_nothing_of_stalls(tmp_path):
-    run = Session(tmp_path, ["rehabilitation", "--set", "sim_robot.command_duration=0.05",
-                             "--inject-after", "correct-pose", "patient-left p1"])
-    try:
-        assert run.wait(120) == 0, run.output()
-    finally:
-        run.close()
+    run = session_to_its_goal(tmp_path, ["rehabilitation", "--set", "sim_robot.command_duration=0.05",
+                                         "--inject-after", "correct-pose", "patient-left p1"])
     assert "STALL" not in run.output()
