@@ -81,7 +81,7 @@ class SimulatedDriver:
         self.busy_until = None
         step = command.step
         report = ", ".join(f"{c.command}({' '.join(c.args)})" for c in command.commands)
-        if step.name in self.info.bookkeeping:  # the architecture's bookkeeping (its words at most): never fails
+        if not command.commands or step.name in self.info.bookkeeping:  # bookkeeping (its words at most): never fails
             return self.perform(step, report or "bookkeeping: no robot command")
         if step.name in self.fail_once:
             self.fail_once.discard(step.name)

@@ -482,6 +482,9 @@ def test_a_command_added_in_the_catalogue_table_is_saved_and_checked(editor, tmp
     page.type_into(box.find_elements(By.CSS_SELECTOR, 'input[data-attr="command"]')[-1], "smile")
     box = page.css('#catalogue [data-action="greet-patient"]')
     page.type_into(box.find_elements(By.CSS_SELECTOR, 'textarea[data-attr="args"]')[-1], "at {p}")
+    # both fields in the page's catalogue before Save (a busy machine once saved without them)
+    page.wait_for(lambda d: page.js("const a = S.catalogues.high_to_low.actions['greet-patient'].commands; "
+                                    "return JSON.stringify(a[a.length - 1])") == '{"command":"smile","args":["at {p}"]}')
     page.shot("catalogue-command-added")
     page.css("#save").click()
     page.wait_for(lambda d: "saved" in page.css("#status").text)
