@@ -207,6 +207,8 @@ def test_a_finished_run_replayed_to_its_middle_shows_that_moment(editor, tmp_pat
     assert page.js("return S.live.view.state") == expected
     assert page.js(f"return cy.getElementById('state:{expected}').hasClass('live-state')")
     page.wait_for(lambda d: page.css("#timeline").get_attribute("hidden") is None)
+    buttons = page.js("return [...document.querySelectorAll('#run-events button')].map(b => b.disabled)")
+    assert buttons and all(buttons)  # an event during a replay would go nowhere: its buttons are off
     page.shot("replay-middle")
     report = tmp_path / "report.html"
     made = subprocess.run([sys.executable, "-m", "pelea_py.cli", "report", str(run_dir), "-o", str(report)],

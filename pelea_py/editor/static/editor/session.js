@@ -95,7 +95,15 @@ function liveChanged() {
     tab.classList.toggle('live-event', tab.dataset.tab === `event:${sensed}`);
   }
   renderRun();
+  eventButtonsFollowReplay();
   scheduleTimeline();
+}
+// An event is for a running session: while a finished run is replayed its buttons are off, and say why.
+function eventButtonsFollowReplay() {
+  for (const button of document.querySelectorAll('#run-events button')) {
+    button.disabled = Boolean(S.live.replay);
+    button.title = S.live.replay ? 'a finished run is replayed: an event goes to a running session' : '';
+  }
 }
 function scheduleTimeline() {
   clearTimeout(S.timelineTimer);
@@ -157,6 +165,7 @@ export function renderEventButtons() {
     return h('div', {class: 'event-row row'}, h('button', {'data-inject': e.attrs.name, onclick: () => inject(e.attrs.name, selects)},
       `⚡ ${e.attrs.name}`), ...selects);
   }));
+  eventButtonsFollowReplay();
 }
 async function inject(name, selects) {
   const answer = await api('/api/run/inject', {event: name, args: selects.map(s => s.value)});
