@@ -98,7 +98,7 @@ class RunConfig:
         if self.usecase:
             common["usecase"] = str(self.usecase)
         if self.split:  # the nodes' clocks stop while the other host is silent
-            common["link_other_side"] = "robot" if self.split.side == "server" else "server"
+            common["link_other_side"] = self.split.other_side
         per_node = {name: dict(values) for name, values in self.settings.items()}
         if self.high_to_low:
             per_node.setdefault("high_to_low", {})["catalogue"] = str(self.high_to_low)

@@ -28,12 +28,12 @@ from pelea_py.app.injection import Injector
 from pelea_py.app.recording import RECORDING_NAME, Recording
 from pelea_py.app.sides import Split
 from pelea_py.core import topics
-from pelea_py.core.link import BEAT_EVERY, LinkWatch
-from pelea_py.core.payloads import Heartbeat, RobotEvent
+from pelea_py.core.payloads import RobotEvent
 from pelea_py.core.stall import Stall, StallWatch
 from pelea_py.core.topics import TOPICS, ros_name
 from pelea_py.core.trace import exit_cause, is_real, trace_record
 from pelea_py.ros.envelope import SessionWire
+from pelea_py.ros.heartbeats import LinkFollower, send_heartbeats
 from pelea_py.ros.node import Rejections
 from pelea_py.ros.qos import qos_for, reader_qos
 
@@ -98,51 +98,27 @@ class Observer(Node):
             topic: self.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic)) for topic in TOPICS
         }
 
-        self.link_gone = ""  # why a split run's other side is given up (a link lost for too long)
         self.side = split.side if split else ""
-        self.link: LinkWatch | None = None
-        if split is not None:
-            self._watch_link(split)
+        self.link: LinkFollower | None = None
+        if split is not None:  # a split run: say this side is alive, and follow the other side's heartbeats
+            send_heartbeats(self, self.wire, split.side)
+            self.link = LinkFollower(self, self.wire, split.other_side, self.say)
         self.stalls = StallWatch()  # a node that has stopped hearing (see pelea_py.core.stall)
         self.stalled: tuple[Stall, float] | None = None
         self.create_timer(0.5, self._check_stalls)
 
+    @property
+    def link_gone(self) -> str:
+        """Why a split run's other side is given up (a link lost for too long), or ""."""
+        return self.link.gone if self.link is not None else ""
+
     def session_time(self) -> float:
         """Monotonic, but stopped while a split run's link is lost (nothing can be answered then)."""
-        now = time.monotonic()
-        return now - self.link.paused(now) if self.link is not None else now
+        return self.link.session_time() if self.link is not None else time.monotonic()
 
     def _check_stalls(self) -> None:
         if self.outcome is None and self.stalled is None:
             self.stalled = self.stalls.check(self.session_time())
-
-    def _watch_link(self, split: Split) -> None:
-        """A split run: say this side is alive, and follow the other side's heartbeats."""
-        self.side, self.link = split.side, LinkWatch(split.other)
-        beats = self.create_publisher(String, ros_name(topics.HEARTBEAT), qos_for(topics.HEARTBEAT))
-        self.create_timer(BEAT_EVERY, lambda: beats.publish(String(data=self.wire.encode(
-            topics.HEARTBEAT, Heartbeat(self.side)))))
-        self.create_timer(BEAT_EVERY / 2, self._check_link)
-        self.create_subscription(String, ros_name(topics.HEARTBEAT), self._heartbeat, reader_qos(topics.HEARTBEAT))
-
-    def _heartbeat(self, message: String) -> None:
-        try:
-            beat = self.wire.decode(topics.HEARTBEAT, message.data, Heartbeat).body
-        except ValueError:  # MessageError, AuthError
-            return  # not this session's: the other side's heartbeat is all that counts
-        if self.link is not None and isinstance(beat, Heartbeat) and beat.side != self.side:
-            said = self.link.heard(time.monotonic())
-            if said:
-                self.say(said)
-
-    def _check_link(self) -> None:
-        if self.link is None:
-            return
-        now = time.monotonic()
-        said = self.link.check(now)
-        if said:
-            self.say(said)
-        self.link_gone = self.link.given_up(now) or ""
 
     def matched_everything(self) -> bool:
         """Whether every topic a node publishes on is matched, so the trace will miss nothing."""

@@ -51,8 +51,8 @@ class Split:
             raise SplitError(f"--peer '{self.peer[:80]}' is not an IP address") from None
 
     @property
-    def other(self) -> str:
-        return "the robot side" if self.side == "server" else "the server side"
+    def other_side(self) -> str:
+        return "robot" if self.side == "server" else "server"
 
     def domain_id(self) -> int:
         """The ROS domain both sides compute from the session id alone (1..100, as a local run's)."""

@@ -25,14 +25,12 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from std_msgs.msg import String
 
-from pelea_py.core import topics
 from pelea_py.core.codec import MessageError
-from pelea_py.core.link import BEAT_EVERY, LinkWatch
 from pelea_py.core.outgoing import Outgoing
-from pelea_py.core.payloads import Heartbeat
 from pelea_py.core.topics import KEPT_TOPICS, TOPICS, ros_name
 from pelea_py.ros import parameters
 from pelea_py.ros.envelope import SessionWire
+from pelea_py.ros.heartbeats import LinkFollower
 from pelea_py.ros.memory import NodeMemory
 from pelea_py.ros.node_log import NodeLog
 from pelea_py.ros.processes import ExitGuard, launcher_pid, stop_children
@@ -120,34 +118,12 @@ class PeleaNode(Node):
         self.rejections = Rejections(self.log.warning)
         self.keeps_senders = False  # see remember_senders
         self.memory = NodeMemory("", name)  # nothing kept until node_memory()
-        self.link: LinkWatch | None = None
-        other_side = self.param("link_other_side")
-        if other_side:
-            self._follow_link(other_side)
-
-    def _follow_link(self, other_side: str) -> None:
-        """A split run: hear the other side's heartbeats, so that :meth:`session_time` stops while it is silent."""
-        self.link = LinkWatch(f"the {other_side} side")
-        self.create_timer(BEAT_EVERY / 2, lambda: self._say(self.link.check(time.monotonic()) if self.link else None))
-        self.create_subscription(String, ros_name(topics.HEARTBEAT), self._heartbeat, reader_qos(topics.HEARTBEAT))
-        self.other_side = other_side
-
-    def _heartbeat(self, message: String) -> None:
-        try:
-            beat = self.wire.decode(topics.HEARTBEAT, message.data, Heartbeat).body
-        except ValueError:  # not this session's (MessageError, AuthError): only the other side's counts
-            return
-        if self.link is not None and isinstance(beat, Heartbeat) and beat.side == self.other_side:
-            self._say(self.link.heard(time.monotonic()))
-
-    def _say(self, line: str | None) -> None:
-        if line:
-            self.log.warning(line)
+        other_side = self.param("link_other_side")  # a split run: its clock stops while that side is silent
+        self.link = LinkFollower(self, self.wire, other_side, self.log.warning) if other_side else None
 
     def session_time(self) -> float:
         """The clock of the node's decisions: monotonic, but stopped while a split run's link is lost."""
-        now = time.monotonic()
-        return now - self.link.paused(now) if self.link is not None else now
+        return self.link.session_time() if self.link is not None else time.monotonic()
 
     @property
     def dropped(self) -> int:
