@@ -10,7 +10,6 @@ import argparse
 import json
 import math
 import os
-import re
 import sys
 import time
 from pathlib import Path
@@ -55,16 +54,15 @@ def _count(text: str) -> int:
     return int(text)
 
 
-_NAME_TOKEN = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
-
-
 def _namespace(text: str) -> str:
     """A ROS namespace (``room1``, ``/care_home/room1``), as the absolute name the nodes get."""
-    parts = text.strip("/").split("/")
-    if not text.strip("/") or not all(_NAME_TOKEN.fullmatch(part) for part in parts):
+    from pelea_py.app.runs import as_namespace
+
+    namespace = as_namespace(text)
+    if namespace is None:
         raise argparse.ArgumentTypeError(f"'{text}' is not a ROS namespace (letters, digits and _, "
                                          "starting with a letter; / between levels)")
-    return "/" + "/".join(parts)
+    return namespace
 
 
 def _port(text: str) -> int:

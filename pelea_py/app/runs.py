@@ -18,6 +18,18 @@ _RUN_FOLDER = re.compile(r"^\d{8}-\d{6}-.+-\d+$")
 _TYPES = {"pid": int, "domain_id": int, "session": str, "run_dir": str}
 
 
+_NAME_TOKEN = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
+def as_namespace(text: str) -> str | None:
+    """``text`` as the absolute ROS namespace a session's nodes get (``room1`` -> ``/room1``, levels
+    joined by /), or None if it is none: each level letters, digits and _, starting with a letter."""
+    parts = text.strip("/").split("/")
+    if not text.strip("/") or not all(_NAME_TOKEN.fullmatch(part) for part in parts):
+        return None
+    return "/" + "/".join(parts)
+
+
 def current_run_file(runs_root: Path, namespace: str = "") -> Path:
     """Where the live run of a namespace is said: ``current-run.json``, or ``current-run.room1.json``
     for the session under ``/room1`` (several sessions run from one runs folder, one per namespace)."""

@@ -32,11 +32,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from pelea_py.app.runs import as_namespace
 from pelea_py.core.located_yaml import LocatedYaml
 from pelea_py.errors import PeleaError
 
 SESSION_KEYS = ("name", "model", "problem", "target", "inject_after", "set")
-_NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
 
 
 class DayError(PeleaError):
@@ -94,9 +94,9 @@ def _session(doc: LocatedYaml, number: int, entry: object, folder: Path) -> Plan
         if not isinstance(entry.get(key), str) or not entry[key]:
             raise doc.error((*where, key) if key in entry else where, f"a session needs a {key} (text)")
     name = entry["name"]
-    if not set(name) <= _NAME_CHARS or name[0].isdigit():
+    if "/" in name or as_namespace(name) is None:  # one level: the room
         raise doc.error((*where, "name"), f"name '{name}' is not a namespace: letters, digits and _, "
-                                          "not starting with a digit")
+                                          "starting with a letter")
     model = entry["model"]
     if model.endswith(".xml") and not Path(model).is_absolute():
         model = str(folder / model)
