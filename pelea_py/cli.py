@@ -13,7 +13,7 @@ import os
 import sys
 import time
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from compiler import ModelError
 from compiler.output import write_outputs
@@ -146,6 +146,15 @@ def _check(args: argparse.Namespace) -> int:
             compiled.append(checked.compiled)
     except (ModelError, PreflightError) as error:
         return _fail(str(error))
+    if args.robot:
+        from pelea_py.app.preflight import check_robot_catalogue
+        from pelea_py.core.usecase import UseCaseInfo
+
+        try:
+            check_robot_catalogue(Path(args.robot), UseCaseInfo.parse(compiled[0].files["usecase.yaml"]),
+                                  catalogues.high_to_low)
+        except PreflightError as error:
+            return _fail(str(error))
     _warn(warnings)  # before a goal no plan reaches: a warning may say why
     try:
         for each in compiled:
@@ -153,7 +162,8 @@ def _check(args: argparse.Namespace) -> int:
     except ModelError as error:
         return _fail(str(error))
     count = len(dict.fromkeys(warnings))
-    print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()})")
+    robot = f"; robot catalogue {args.robot}" if args.robot else ""
+    print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()}{robot})")
     return 0
 
 
@@ -241,6 +251,8 @@ def _run(args: argparse.Namespace) -> int:
         return _fail("pelea run: give a scenario name or a model .xml (or --domain D --problem P)")
     try:
         settings, overrides = _settings(args.set or [])
+        if args.robot:  # the ros driver, with this robot catalogue (read by the node from its own host)
+            settings.setdefault("sim_robot", {}).update(driver="ros", robot_catalogue=str(Path(args.robot).resolve()))
         injections = parse_injections(args.inject_after or [])
         root = _runs_root(args)
         if args.domain:
@@ -256,6 +268,8 @@ def _run(args: argparse.Namespace) -> int:
             actions = {name: len(spec.robot_parameters) for name, spec in checked.info.actions.items()}
             actions.update(dict.fromkeys(checked.info.bookkeeping, 0))
             check_injections(injections, checked.info, object_types(checked.compiled.model, args.problem), actions)
+            if settings.get("sim_robot", {}).get("driver") == "ros":
+                _check_ros_robot(settings, checked.info, checked.catalogues.high_to_low, injections)
             config = scenario_config(checked, root, settings)
             _warn(checked.warnings)
             print(checked.catalogues.describe())
@@ -268,6 +282,20 @@ def _run(args: argparse.Namespace) -> int:
         except PeleaError as error:
             return _fail(str(error))
     return run_session(config, root, timeout=args.timeout, injections=injections, max_restarts=args.max_restarts)
+
+
+def _check_ros_robot(settings: dict[str, dict], info: Any, high_to_low: Path | None, injections: list) -> None:
+    """A run on a ROS 2 robot: its robot catalogue is good for this use case, and nothing is injected
+    (a real robot's sensors see events for themselves)."""
+    from pelea_py.app.preflight import PreflightError, check_robot_catalogue
+
+    path = settings["sim_robot"].get("robot_catalogue", "")
+    if not path:
+        raise PreflightError("pelea run: the ros driver needs a robot catalogue: --robot FILE (docs/robots.md)")
+    if injections or "fail_once" in settings["sim_robot"] or "delay_once" in settings["sim_robot"]:
+        raise PreflightError("pelea run: --inject-after, fail_once and delay_once script the simulated robot; a ROS 2 "
+                             "robot's own sensors and servers say what happens")
+    check_robot_catalogue(Path(path), info, high_to_low)
 
 
 def _serve(args: argparse.Namespace) -> int:
@@ -529,6 +557,7 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--catalogue", metavar="DIR", help="the folder with high_to_low.yaml / low_to_high.yaml "
                        "(default: the model's folder)")
     check.add_argument("--target", choices=TARGETS, help="check one target only (default: both)")
+    check.add_argument("--robot", metavar="FILE", help="also check a robot catalogue (the ros driver's; docs/robots.md)")
     check.add_argument("--problem", help="check only this problem of the model (with --domain: the PDDL problem file)")
     check.set_defaults(handler=_check)
 
@@ -539,6 +568,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--catalogue", metavar="DIR", help="the folder with high_to_low.yaml / low_to_high.yaml "
                      "(default: the model's folder, else identity)")
     run.add_argument("--target", choices=TARGETS, default="numeric", help="compile a scenario for this target")
+    run.add_argument("--robot", metavar="FILE", help="drive a ROS 2 robot (action servers, topics) as this robot "
+                     "catalogue says, instead of the simulated one (docs/robots.md)")
     run.add_argument("--timeout", type=_seconds, default=300.0, help="give up after this many seconds")
     run.add_argument("--max-restarts", type=_count, default=3, metavar="N",
                      help="restart a node that dies mid-session up to N times (default 3; 0: a death ends the run)")

@@ -22,7 +22,9 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-PACKAGES = ("compiler", "pelea_py", "sim_robot")
+PACKAGES = ("compiler", "pelea_py", "sim_robot", "skill_robot")
+#: Packages that stand apart: a robot of standard ROS 2 parts that knows nothing of pelea.
+APART = ("skill_robot",)
 CORE = "pelea_py.core"
 #: The rooms from the bottom up: a module may import its own room and the rooms before it.
 LAYERS = ("pelea_py.errors", "compiler", "pelea_py.core", "pelea_py.ports", "pelea_py.planners", "sim_robot",
@@ -168,10 +170,17 @@ def upward(edges: dict[str, dict[str, int]]) -> list[str]:
     return found
 
 
+def apart_reaching_in(edges: dict[str, dict[str, int]]) -> list[str]:
+    """Imports from a package that stands apart (:data:`APART`) into the rest of the project."""
+    return [f"{module} (line {line}) imports {target}: {module.split('.')[0]} knows nothing of pelea"
+            for module in sorted(edges) if module.split(".")[0] in APART
+            for target, line in sorted(edges[module].items()) if target.split(".")[0] != module.split(".")[0]]
+
+
 def problems(root: Path) -> list[str]:
     edges, outside = graph(root)
     known = modules(root)
-    said = []
+    said = [f"a package apart imports the project: {line}" for line in apart_reaching_in(edges)]
     for members in circles(edges):
         ties = [f"{a} -> {b} (line {edges[a][b]})" for a in members for b in sorted(edges[a]) if b in members]
         said.append(f"import circle of {len(members)} modules: {'; '.join(ties)}")

@@ -56,8 +56,10 @@ class SimulatedDriver:
         self.busy_until: float | None = None
 
     @classmethod
-    def from_settings(cls, setting: Callable[[str], Any]) -> SimulatedDriver:
-        """The driver the robot node's parameters describe (the task read with unified-planning)."""
+    def from_settings(cls, setting: Callable[[str], Any], host: Any = None,
+                      changed: Callable[[], None] = lambda: None) -> SimulatedDriver:
+        """The driver the robot node's parameters describe (the task read with unified-planning); its
+        world changes only through its commands and events, so it needs neither the node nor ``changed``."""
         from pelea_py.core.pddl_input import load_task  # unified-planning
 
         usecase = setting("usecase")

@@ -110,6 +110,20 @@ def check_model(model: Path, target: str, problem: str | None, catalogues: Catal
     return CheckedModel(compiled, info, catalogues, warnings, problem)
 
 
+def check_robot_catalogue(path: Path, info: UseCaseInfo | None, high_to_low: Path | None) -> None:
+    """A robot catalogue (``--robot FILE``) read, checked against the ROS 2 types it names, and found to
+    bind every command highToLow can send: PreflightError at its line otherwise."""
+    from pelea_py.core.catalogue import HighToLow
+    from pelea_py.core.robot_catalogue import RobotCatalogueError
+    from pelea_py.ros.interface_types import load_checked  # the types are imported: a ROS environment
+
+    try:
+        catalogue = load_checked(str(path))
+        catalogue.check_commands(HighToLow(high_to_low, info).commands_sent())
+    except (RobotCatalogueError, CatalogueError) as error:
+        raise PreflightError(str(error)) from None
+
+
 #: How long ``pelea check`` lets the planner try to prove a problem's goal unreachable (nothing is
 #: said when it runs out: only a proof is an error).
 GOAL_PROOF_SECONDS = 5.0

@@ -185,6 +185,16 @@ class HighToLow:
             raise doc.error(("default",), f"default: none, but '{missing[0]}' is not listed, so the robot could never "
                                           "perform it; add it, or say default: identity")
 
+    def commands_sent(self) -> dict[str, int]:
+        """Every command this catalogue can send the robot, with its number of arguments (what a robot
+        catalogue must bind): the listed actions' commands, and each unlisted action as itself."""
+        sent = {c.command: len(c.args) for _, commands in self.actions.values() for c in commands}
+        if self.identity and self.info is not None:
+            for name, spec in self.info.actions.items():
+                if name not in self.actions and name not in self.info.bookkeeping:
+                    sent.setdefault(name, len(spec.robot_parameters))
+        return sent
+
     def is_bookkeeping(self, step: Step) -> bool:
         return self.info is not None and step.name in self.info.bookkeeping
 

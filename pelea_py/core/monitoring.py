@@ -151,6 +151,8 @@ class MonitoringDecisions:
         sensed = _facts(snapshot) or frozenset()
         self.sensed_once = True
         self.pending_events += self.belief.new_events(sensed)
+        if self.awaiting is not None and self.pending_events:
+            return self.interrupt_action(sensed)
         if self.awaiting is not None:
             return []  # the action's own result brings the sensed state it left behind
         self.belief.sensed(sensed)
@@ -261,14 +263,24 @@ class MonitoringDecisions:
             return self.authorize(result.index + 1)
         return self.replan(f"mismatch after {step.text()}: {verdict.reason}{detail}")
 
-    def react_to_events(self, differences: list[str]) -> list[Outgoing]:
+    def interrupt_action(self, sensed: frozenset[GroundAtom]) -> list[Outgoing]:
+        """An exogenous event sensed while an action is in flight stops it, as a therapist stops the
+        exercise when the child walks away: monitoring no longer waits for it (the robot cancels it,
+        without its effects) and plans the recovery now; the new plan does the step again if needed."""
+        assert self.awaiting is not None
+        step = self.authorized.get(self.awaiting[0], self.awaiting[0])
+        self.awaiting = None
+        return self.react_to_events(self.belief.sensed(sensed), during=step)
+
+    def react_to_events(self, differences: list[str], during: str = "") -> list[Outgoing]:
         """The paper's reaction to an exogenous event: no (can-continue), then a new plan."""
         events = sorted(set(self.pending_events))
         self.pending_events = []
         self.belief.interrupt()
         detail = f"; sensed {' '.join(differences)}" if differences else ""
-        return self.replan(f"exogenous event {' '.join(atom_text(e) for e in events)}: the nominal flow is interrupted "
-                           f"(can-continue removed){detail}")
+        stopped = f" during {during}, which is stopped" if during else ""
+        return self.replan(f"exogenous event {' '.join(atom_text(e) for e in events)}{stopped}: the nominal flow is "
+                           f"interrupted (can-continue removed){detail}")
 
     # -- memory ----------------------------------------------------------------------------
     def memory(self) -> dict[str, Any]:

@@ -43,7 +43,7 @@ if TYPE_CHECKING:  # the port: drivers implement it, the protocol only calls it
 HELD = 8
 #: The memory entries of the completed dispatches are named this, then their rank.
 DONE = "done "
-ABANDONED = "abandoned: monitoring stopped waiting for it (its time ran out); not performed"
+ABANDONED = "abandoned: monitoring stopped waiting for it (an event, its time-out, or the session's end); not performed"
 
 
 def _completed(memory: dict) -> list[dict]:

@@ -7,7 +7,9 @@ monitoring stopped waiting for — is the core's
 ``ActionExecutorClient`` and a performer overrides ``do_work()``. A driver only
 performs: it begins a step's commands, says when and how they ended, cancels
 them, and reports what its sensors read. ``sim`` is the simulated robot
-(:mod:`sim_robot.driver`); another driver plugs in with
+(:mod:`sim_robot.driver`); ``ros`` sends each command to a ROS 2 action server or
+topic as a robot catalogue says (:mod:`pelea_py.ros.skills_driver`, docs/robots.md);
+another driver plugs in with
 :meth:`DriverRegistry.register` and ``--set sim_robot.driver=NAME``.
 """
 
@@ -50,8 +52,10 @@ class RobotDriver(Protocol):
         """Take up what :meth:`memory` kept, after a restart."""
 
 
-#: Makes a driver from the robot node's settings: ``setting(name)`` gives one of its parameters.
-DriverFactory = Callable[[Callable[[str], Any]], RobotDriver]
+#: Makes a driver from the robot node's settings: ``setting(name)`` gives one of its parameters, ``host``
+#: is the robot's ROS node (for a driver whose robot speaks ROS 2), ``changed()`` publishes the
+#: readings at once (a driver whose sensors change between its commands calls it).
+DriverFactory = Callable[[Callable[[str], Any], Any, Callable[[], None]], RobotDriver]
 
 
 class DriverRegistry:
@@ -66,12 +70,14 @@ class DriverRegistry:
     def names(self) -> list[str]:
         return sorted(self._named)
 
-    def create(self, name: str, setting: Callable[[str], Any]) -> RobotDriver:
+    def create(self, name: str, setting: Callable[[str], Any], host: Any = None,
+               changed: Callable[[], None] = lambda: None) -> RobotDriver:
         if name not in self._named:
             raise ValueError(f"unknown robot driver '{name}' (drivers: {', '.join(self.names())})")
-        driver: RobotDriver = load(self._named[name])(setting)
+        driver: RobotDriver = load(self._named[name])(setting, host, changed)
         return driver
 
 
 DRIVERS = DriverRegistry()
 DRIVERS.register("sim", "sim_robot.driver:SimulatedDriver.from_settings")
+DRIVERS.register("ros", "pelea_py.ros.skills_driver:RosSkillsDriver.from_settings")

@@ -29,6 +29,8 @@ NODE_PARAMETERS: dict[str, dict[str, Any]] = {
         "delay_once": "",
         "clock": "",
         "sensor_period": 0.5,
+        "robot_catalogue": "",  # the ros driver: how this robot performs each command (docs/robots.md)
+        "server_wait": 10.0,  # the ros driver: seconds its action servers and topics have to appear
     },
     "low_to_high": {"catalogue": ""},
     "high_to_low": {"catalogue": ""},
@@ -51,6 +53,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "command_duration": (0.0, math.inf, True),
     "failure_probability": (0.0, 1.0, True),
     "sensor_period": (0.0, math.inf, False),
+    "server_wait": (0.0, math.inf, False),
     "action_timeout": (0.0, math.inf, False),
     "planner_timeout": (0.0, math.inf, False),
     "max_replans": (0.0, math.inf, True),

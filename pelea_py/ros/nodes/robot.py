@@ -43,7 +43,7 @@ class RobotNode(PeleaNode):
         # only once it has heard them, and waiting for a whole period cost up to that at every start.
         self.sensor_timer = self.create_timer(min(self.sensor_period, STARTUP_SENSOR_PERIOD), self.publish_sensors)
         self.steady = False
-        driver = DRIVERS.create(driver_name, self.param)
+        driver = DRIVERS.create(driver_name, self.param, self, self.sensors_changed)
         self.protocol = RobotProtocol(driver, refuse=lambda reason: self.rejections.count(topics.ROBOT_COMMAND, reason))
         self.node_memory()
         memory = self.recall_memory()
@@ -54,6 +54,12 @@ class RobotNode(PeleaNode):
     def tell(self, messages: list[Outgoing]) -> None:
         """The protocol's messages, its memory kept first (once an outcome is told, a restart must not redo it)."""
         self.emit(messages, keep=self.protocol.memory_changes())
+
+    def sensors_changed(self) -> None:
+        """The driver's readings changed between commands (a real robot's sensors): told at once, not
+        at the next period, so that monitoring hears an exogenous event as soon as the robot does."""
+        if getattr(self, "protocol", None) is not None:
+            self.tell([self.protocol.sensors()])
 
     def publish_sensors(self) -> None:
         self.tell([self.protocol.sensors()])

@@ -1,0 +1,245 @@
+"""The ``ros`` robot driver: each command a ROS 2 action goal or a topic message, as the robot catalogue says.
+
+It is what connects pelea to a robot that speaks ROS 2 and nothing else (nav2,
+a TIAGo's text-to-speech, ROS4HRI skills, naoqi_driver2's topics). For the step in
+flight it sends the commands in order: an action goal (``send_goal_async``), whose
+feedback is logged as progress and whose result — the server's status, then the
+catalogue's ``succeeded`` rule and ``reason`` field — ends the command; or a
+message on a topic, ended at once, after a fixed time, or by the next message on
+a done topic. When monitoring stops waiting (an event mid-action, a time-out, a
+replan, the end of the session) the protocol cancels the step, and the goal in
+flight is cancelled on its server. Its readings come from the typed sensor topics
+through the catalogue's rules; a change is published at once (``changed``).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from action_msgs.msg import GoalStatus
+from rclpy.action import ActionClient
+from rclpy.node import Node
+
+from pelea_py.core.payloads import Outcome, Reading, RobotCommand, RobotEvent
+from pelea_py.core.robot_catalogue import Binding, RobotCatalogue, lookup
+from pelea_py.core.usecase import UseCaseInfo
+from pelea_py.ros.interface_types import InterfaceError, fill, import_type, load_checked, plain
+
+STATUS_WORDS = {GoalStatus.STATUS_ABORTED: "aborted", GoalStatus.STATUS_CANCELED: "canceled",
+                GoalStatus.STATUS_SUCCEEDED: "succeeded", GoalStatus.STATUS_UNKNOWN: "ended in an unknown state"}
+
+
+@dataclass
+class _Run:
+    """One step in flight: which of its commands, the goal on its server, and how it ended."""
+
+    command: RobotCommand
+    index: int = -1
+    goal: Any = None  # the goal handle of the action in flight
+    wait_until: float | None = None  # a topic command done after a fixed time
+    waiting_done: str = ""  # a topic command done by the next message on this topic
+    outcome: Outcome | None = None
+    said: list[str] = field(default_factory=list)
+
+
+class RosSkillsDriver:
+    def __init__(self, node: Node, catalogue: RobotCatalogue, info: UseCaseInfo, *, server_wait: float = 10.0,
+                 changed: Callable[[], None] = lambda: None) -> None:
+        self.node = node
+        self.catalogue = catalogue
+        self.info = info
+        self.changed = changed
+        self.run: _Run | None = None
+        self.clients: dict[str, ActionClient] = {}
+        self.publishers: dict[str, Any] = {}
+        self.latest: dict[str, dict] = {}  # sensor topic -> its last message, as plain data
+        self.seen: dict[int, set[str]] = {}  # gone: rules' items ever listed
+        self.last_readings: list[Reading] = []
+        for binding in catalogue.bindings.values():
+            self._connect(binding)
+        self.seen = {number: set() for number in range(len(catalogue.sensors))}
+        # One subscription per topic, whatever the number of its rules: a message changes all their
+        # readings at once (two subscriptions would show a person both gone and still tracked).
+        for topic, type_name in dict.fromkeys((rule.topic, rule.type) for rule in catalogue.sensors):
+            node.create_subscription(import_type(type_name), topic, self._sensor_callback(topic), 10)
+        self._wait_for_peers(server_wait)
+
+    @classmethod
+    def from_settings(cls, setting: Callable[[str], Any], node: Node, changed: Callable[[], None]) -> RosSkillsDriver:
+        path = setting("robot_catalogue")
+        if not path:
+            raise ValueError("the ros driver needs a robot catalogue: pelea run --robot FILE (see docs/robots.md)")
+        usecase = setting("usecase")
+        return cls(node, load_checked(path), UseCaseInfo.load(usecase) if usecase else UseCaseInfo.plain("pddl"),
+                   server_wait=float(setting("server_wait")), changed=changed)
+
+    # -- start-up ----------------------------------------------------------------------------
+    def _connect(self, binding: Binding) -> None:
+        kind = import_type(binding.type)
+        if binding.kind == "action" and binding.name not in self.clients:
+            self.clients[binding.name] = ActionClient(self.node, kind, binding.name)
+        elif binding.kind == "topic" and binding.name not in self.publishers:
+            self.publishers[binding.name] = self.node.create_publisher(kind, binding.name, 10)
+        if binding.done.get("topic"):
+            topic = binding.done["topic"]
+            self.node.create_subscription(import_type(binding.done["type"]), topic, self._done_callback(topic), 10)
+
+    def _wait_for_peers(self, limit: float) -> None:
+        """Every action server and every topic's other end is there within ``limit`` seconds, or one line
+        naming each one missing (never a session that hangs on a server nobody started)."""
+        deadline = time.monotonic() + limit
+        while True:
+            missing = self._missing()
+            if not missing:
+                return
+            if time.monotonic() >= deadline:
+                raise RuntimeError(f"not there after {limit:g} s: {'; '.join(missing)} (is the robot's driver "
+                                   "running, on this ROS domain?)")
+            time.sleep(0.1)
+
+    def _missing(self) -> list[str]:
+        types = {b.name: b.type for b in self.catalogue.bindings.values()}
+        missing = [f"action server {name} ({types[name]})" for name, client in self.clients.items()
+                   if not client.server_is_ready()]
+        missing += [f"a subscriber of {name} ({types[name]})" for name, publisher in self.publishers.items()
+                    if publisher.get_subscription_count() == 0]
+        missing += [f"a publisher of {rule.topic} ({rule.type})" for rule in self.catalogue.sensors
+                    if self.node.count_publishers(rule.topic) == 0]
+        return sorted(set(missing))
+
+    # -- the robot port ----------------------------------------------------------------------
+    def begin(self, command: RobotCommand, now: float) -> None:
+        self.run = _Run(command)
+        self._next(self.run, now)
+
+    def outcome(self, command: RobotCommand, now: float) -> Outcome | None:
+        run = self.run
+        if run is None or run.command.dispatch_id != command.dispatch_id:
+            return Outcome("failed", "not in flight on this robot")
+        if run.wait_until is not None and now >= run.wait_until:
+            run.wait_until = None
+            self._next(run, now)
+        if run.outcome is not None:
+            self.run = None
+        return run.outcome
+
+    def cancel(self, command: RobotCommand) -> None:
+        run, self.run = self.run, None
+        if run is not None and run.goal is not None:
+            self.node.get_logger().info(f"cancelling the goal in flight of {run.command.step.text()}")
+            run.goal.cancel_goal_async()
+
+    def readings(self) -> list[Reading]:
+        found: list[Reading] = []
+        for number, rule in enumerate(self.catalogue.sensors):
+            if rule.topic in self.latest:
+                found += rule.readings(self.latest[rule.topic], self.seen[number])
+        unique = {(r.reading, tuple(r.args)): r for r in found}  # two rules may say the same
+        return [unique[key] for key in sorted(unique)]
+
+    def apply_event(self, event: RobotEvent) -> None:
+        raise ValueError("this robot's sensors see events for themselves (the ros driver takes no injected event)")
+
+    def memory(self) -> dict[str, Any]:
+        return {"gone_seen": {str(n): sorted(items) for n, items in self.seen.items()}}
+
+    def restore(self, memory: dict[str, Any]) -> None:
+        for number, items in (memory.get("gone_seen") or {}).items():
+            if int(number) in self.seen:
+                self.seen[int(number)] = set(items)
+
+    # -- one step's commands, in order ---------------------------------------------------------
+    def _next(self, run: _Run, now: float) -> None:
+        run.index += 1
+        run.goal = None
+        commands = run.command.commands
+        if run.index >= len(commands):
+            words = "; ".join(run.said) or "bookkeeping: no robot command"
+            run.outcome = Outcome("succeeded", words)
+            return
+        command = commands[run.index]
+        try:
+            binding = self.catalogue.binding(command.command)
+            kind = import_type(binding.type)
+            values = binding.values(list(command.args))
+            if binding.kind == "action":
+                goal = fill(kind.Goal(), values, command.command)
+                future = self.clients[binding.name].send_goal_async(
+                    goal, feedback_callback=lambda message, b=binding: self._progress(b, message))
+                future.add_done_callback(lambda f, r=run, b=binding: self._accepted(r, b, f))
+            else:
+                self.publishers[binding.name].publish(fill(kind(), values, command.command))
+                self._sent(run, binding, now)
+        except (ValueError, InterfaceError) as error:
+            self._end(run, Outcome("failed", f"{command.command}: {error}"))
+
+    def _sent(self, run: _Run, binding: Binding, now: float) -> None:
+        run.said.append(f"{binding.command} on {binding.name}")
+        if "after" in binding.done:
+            run.wait_until = now + binding.done["after"]
+        elif binding.done.get("topic"):
+            run.waiting_done = binding.done["topic"]
+        else:
+            self._next(run, now)
+
+    def _done_callback(self, topic: str) -> Callable[[Any], None]:
+        return lambda _message: self._done_message(topic)
+
+    def _done_message(self, topic: str) -> None:
+        run = self.run
+        if run is not None and run.waiting_done == topic:
+            run.waiting_done = ""
+            self._next(run, time.monotonic())
+
+    def _accepted(self, run: _Run, binding: Binding, future: Any) -> None:
+        handle = future.result()
+        if run is not self.run:  # cancelled while the goal was on its way: cancel it on the server too
+            if handle is not None and handle.accepted:
+                handle.cancel_goal_async()
+            return
+        if handle is None or not handle.accepted:
+            self._end(run, Outcome("failed", f"{binding.command}: {binding.name} rejected the goal"))
+            return
+        run.goal = handle
+        handle.get_result_async().add_done_callback(lambda f, r=run, b=binding: self._result(r, b, f))
+
+    def _result(self, run: _Run, binding: Binding, future: Any) -> None:
+        if run is not self.run:
+            return
+        response = future.result()
+        result = plain(response.result)
+        reason = str(lookup(result, binding.reason) or "") if binding.reason else ""
+        succeeded = response.status == GoalStatus.STATUS_SUCCEEDED
+        if succeeded and binding.succeeded is not None:
+            succeeded = lookup(result, binding.succeeded["field"]) == binding.succeeded["equals"]
+        if succeeded:
+            run.said.append(f"{binding.command} by {binding.name}")
+            self._next(run, time.monotonic())
+            return
+        status = STATUS_WORDS.get(response.status, f"status {response.status}")
+        self._end(run, Outcome("failed", f"{binding.command}: {binding.name} {status}" + (f": {reason}" if reason else "")))
+
+    def _end(self, run: _Run, outcome: Outcome) -> None:
+        """A command failed; a bookkeeping step's words are only words: the step itself never fails."""
+        if run.command.step.name in self.info.bookkeeping:
+            outcome = Outcome("succeeded", f"bookkeeping (its words not performed: {outcome.message})")
+        run.outcome = outcome
+
+    def _progress(self, binding: Binding, message: Any) -> None:
+        feedback = plain(message.feedback)
+        self.node.get_logger().info(f"progress of {binding.command} on {binding.name}: {feedback}",
+                                    throttle_duration_sec=1.0)
+
+    # -- sensors ---------------------------------------------------------------------------------
+    def _sensor_callback(self, topic: str) -> Callable[[Any], None]:
+        return lambda message: self._sensed(topic, message)
+
+    def _sensed(self, topic: str, message: Any) -> None:
+        self.latest[topic] = plain(message)
+        now = self.readings()
+        if now != self.last_readings:
+            self.last_readings = now
+            self.changed()
