@@ -130,6 +130,27 @@ def test_the_patient_leaving_interrupts_the_nominal_flow_and_the_new_plan_recove
     assert any(s.name.startswith("restore-island") for s in rig.decisions.plan.steps)
 
 
+def test_an_event_sensed_while_an_action_is_in_flight_stops_it_and_the_recovery_is_planned_at_once(rig):
+    _started(rig)
+    rig.answer(rig.last("/pelea/replan_request"))
+    for _ in range(6):
+        rig.perform(rig.last("/pelea/status"))
+    in_flight = rig.last("/pelea/status")
+    assert in_flight.phase == "executing"
+    rig.world = rig.info.apply_event(rig.world, "patient-left", ["p1"])
+    out = rig.take(rig.decisions.on_state(rig.sensed(), rig.now))  # the sensors, before any result
+    assert [m.topic for m in out] == ["/pelea/replan_request", "/pelea/status"]
+    status = rig.last("/pelea/status")
+    assert status.phase == "planning" and "during (correct-pose nao e1 p1), which is stopped" in status.message
+    assert rig.decisions.awaiting is None  # no longer waiting: the robot cancels the step
+    late = ActionResult(f"1:{in_flight.next_index}", 1, in_flight.next_index, rig.decisions.plan.steps[in_flight.next_index],
+                        "failed", "abandoned", rig.sensed())
+    assert rig.decisions.on_result(late, rig.now) == []  # its abandonment changes nothing
+    rig.answer(rig.last("/pelea/replan_request"))
+    assert rig.decisions.plan.steps[0].name == "search-patient"
+    assert rig.run_to_the_end().outcome == "goal-reached"
+
+
 def test_a_failed_action_is_replanned_with_its_reason_until_the_limit(compiled_dir):
     rig = _started(Rig(compiled_dir("rehabilitation", "numeric"), Limits(max_replans=2)))
     for _ in range(3):

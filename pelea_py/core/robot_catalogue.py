@@ -88,6 +88,10 @@ class Binding:
     succeeded: dict[str, Any] | None = None  # an action result's rule: {field, equals}
     reason: str = ""  # the result field with the server's own words
     done: dict[str, Any] = field(default_factory=dict)  # a topic command: {after: s} | {topic, type} | {} (sent)
+    lines: dict[str, int] = field(default_factory=dict)  # the line of each of its keys
+
+    def line_of(self, key: str) -> int:
+        return self.lines.get(key, self.line)
 
     def arguments(self, values: list[str]) -> dict[str, str]:
         """The command's arguments by name; ValueError when their number is not the binding's."""
@@ -113,6 +117,10 @@ class SensorRule:
     reading: str
     args: tuple[str, ...]
     line: int
+    lines: dict[str, int] = field(default_factory=dict)  # the line of each of its keys
+
+    def line_of(self, key: str) -> int:
+        return self.lines.get(key, self.line)
 
     def readings(self, message: dict[str, Any], seen: set[str]) -> list[Reading]:
         """This rule's readings of ``message`` (plain data); ``seen``: the items ever listed (gone's memory)."""
@@ -228,7 +236,8 @@ class RobotCatalogue:
                                                      f"its args ({', '.join(args) or 'none'}); add it to args")
         return Binding(name, tuple(args), kind, self._ros_name(where, entry[kind], kind), self._type(where, entry, kind),
                        fields, self.doc.line(where), succeeded=self._succeeded(where, entry),
-                       reason=self._field_name(where, entry, "reason"), done=self._done(where, entry, kind))
+                       reason=self._field_name(where, entry, "reason"), done=self._done(where, entry, kind),
+                       lines=self._lines(where, entry))
 
     def _field_name(self, where: tuple, entry: dict, key: str) -> str:
         value = entry.get(key, "")
@@ -282,7 +291,14 @@ class RobotCatalogue:
         if mode == "when" and any("{" in str(arg) for arg in args):
             raise self.doc.error((*where, "args"), "a when: rule has no item: its args are written out, like [nao]")
         return SensorRule(self._ros_name(where, rule.get("topic"), "topic"), self._type(where, rule, "msg"), mode,
-                          path, condition, reading, tuple(str(arg) for arg in args), self.doc.line(where))
+                          path, condition, reading, tuple(str(arg) for arg in args), self.doc.line(where),
+                          self._lines(where, {**rule, "path": mode}))
+
+    def _lines(self, where: tuple, entry: dict) -> dict[str, int]:
+        lines = {str(key): self.doc.line((*where, key)) for key in entry}
+        if "path" in entry:  # a rule's list or compared field: the line of its each/gone/when
+            lines["path"] = lines.get(str(entry["path"]), self.doc.line(where))
+        return lines
 
     def _mode(self, where: tuple, mode: str, value: Any) -> tuple[str, dict[str, Any]]:
         if mode in ("each", "gone"):

@@ -133,39 +133,44 @@ def field_type(message_class: Any, path: str) -> str | None:
 # -- the robot catalogue against the types ---------------------------------------------------
 def check_binding(catalogue: RobotCatalogue, binding: Binding) -> None:
     """The binding's type exists and its goal (message) fills from sample arguments."""
+    key = "type"
     try:
         kind = import_type(binding.type)
+        key = "goal" if binding.kind == "action" else "message"
         target = kind.Goal() if binding.kind == "action" else kind()
         fill(target, binding.values([f"0{n}" for n, _ in enumerate(binding.args)]), binding.command)
-        if binding.kind == "action":
-            for rule_field in ([binding.succeeded["field"]] if binding.succeeded else []) + \
-                    ([binding.reason] if binding.reason else []):
-                if field_type(kind.Result, rule_field) is None:
-                    raise InterfaceError(f"the result of {binding.type} has no field '{rule_field}' (fields: "
-                                         f"{', '.join(kind.Result.get_fields_and_field_types())})")
+        for key, rule_field in (("succeeded", binding.succeeded["field"] if binding.succeeded else ""),
+                                ("reason", binding.reason)):
+            if rule_field and field_type(kind.Result, rule_field) is None:
+                raise InterfaceError(f"the result of {binding.type} has no field '{rule_field}' (fields: "
+                                     f"{', '.join(kind.Result.get_fields_and_field_types())})")
+        key = "done"
         if binding.done.get("type"):
             import_type(binding.done["type"])
     except InterfaceError as error:
-        raise catalogue.error_at(binding.line, f"command '{binding.command}': {error}") from None
+        raise catalogue.error_at(binding.line_of(key), f"command '{binding.command}': {error}") from None
 
 
 def check_rule(catalogue: RobotCatalogue, rule: SensorRule) -> None:
     """The rule's type exists and has the fields the rule reads."""
+    key = "type"
     try:
         kind = import_type(rule.type)
+        key = "path"
         found = field_type(kind, rule.path)
         if found is None:
             raise InterfaceError(f"{rule.type} has no field '{rule.path}' "
                                  f"(fields: {', '.join(kind.get_fields_and_field_types())})")
         if rule.mode != "when" and _element(found) is None:
             raise InterfaceError(f"field '{rule.path}' of {rule.type} is a {found}, not a list")
+        key = "args"
         for arg in rule.args:
             for name in re.findall(r"\{item\.([A-Za-z0-9_.]+)\}", arg):
                 element = _element(found) or ""
                 if "/" not in element or field_type(_message_class(element), name) is None:
                     raise InterfaceError(f"the items of '{rule.path}' ({element}) have no field '{name}'")
     except InterfaceError as error:
-        raise catalogue.error_at(rule.line, f"sensor rule on {rule.topic}: {error}") from None
+        raise catalogue.error_at(rule.line_of(key), f"sensor rule on {rule.topic}: {error}") from None
 
 
 def check_catalogue(catalogue: RobotCatalogue) -> None:

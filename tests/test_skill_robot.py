@@ -1,0 +1,157 @@
+"""The rehabilitation session on a robot of standard ROS 2 parts, through the ``ros`` driver.
+
+The skill robot (``python -m skill_robot``) is a separate process that knows nothing of
+pelea: action servers at ``/skill/*`` (``pelea_skills`` actions) and a person tracker
+publishing typed topics. Each test starts it on the session's private domain, runs
+``pelea run rehabilitation --robot catalogues/rehabilitation/skill_robot.yaml`` and reads
+what both sides did: the server's own log of goals, cancels and departures, and the
+session's trace.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from tests.system import Session, private_domain_id, session_env
+
+ROOT = Path(__file__).resolve().parents[1]
+CATALOGUE = ROOT / "catalogues" / "rehabilitation" / "skill_robot.yaml"
+
+
+class SkillRobot:
+    """``python -m skill_robot`` in its own process group, stopped by the test (SIGTERM, then SIGKILL)."""
+
+    def __init__(self, tmp_path: Path, domain_id: int, *options: str) -> None:
+        self.log_path = tmp_path / "skill-robot.out"
+        self._log = open(self.log_path, "wb")
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "skill_robot", "--name", "nao", "--zone", "gym", "--person", "p1=waiting-room",
+             *options],
+            env=session_env(tmp_path / "runs", domain_id), stdout=self._log, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, start_new_session=True)
+        deadline = time.monotonic() + 60
+        while "ready" not in self.output() and time.monotonic() < deadline:
+            assert self.process.poll() is None, self.output()
+            time.sleep(0.05)
+        assert "ready" in self.output(), self.output()
+
+    def output(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text(errors="replace")
+
+    def close(self) -> None:
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait(timeout=5)
+        self._log.close()
+
+
+@pytest.fixture()
+def skill_session(tmp_path):
+    """Start the skill robot with OPTIONS, then ``pelea run rehabilitation --robot …`` with ARGS on its domain."""
+    started: list = []
+
+    def start(options: list[str], args: list[str] = ()) -> tuple[SkillRobot, Session]:
+        domain = private_domain_id()
+        robot = SkillRobot(tmp_path, domain, *options)
+        started.append(robot)
+        session = Session(tmp_path, ["rehabilitation", "--robot", str(CATALOGUE), "--timeout", "120", *args],
+                          domain_id=domain)
+        started.append(session)
+        return robot, session
+
+    yield start
+    for each in reversed(started):
+        each.close()
+
+
+def results(session: Session) -> list[tuple[str, str, str]]:
+    return [(r["step"]["name"], r["status"], r["message"]) for r in session.bodies("/pelea/action_result")]
+
+
+def test_the_session_reaches_its_goal_through_the_skill_servers(skill_session):
+    robot, session = skill_session([])
+    assert session.wait(180) == 0, session.output()
+    said = robot.output()
+    assert "goal /skill/say #1: {'text': 'Hello, p1!'}" in said
+    assert "goal /skill/navigate_to #1: {'target': 'gym'}" in said
+    assert said.count("succeeded /skill/play_motion") == 4  # the wave and three poses
+    assert [name for name, status, _ in results(session) if status == "succeeded"] == session.dispatched()
+    assert "GOAL REACHED" in session.output()
+
+
+def test_a_person_leaving_mid_action_cancels_the_goal_on_its_server_and_the_session_recovers(skill_session):
+    robot, session = skill_session(["--skill-duration", "play_motion=1.5", "--leave", "p1@play_motion#3",
+                                    "--return-after", "0.3"])
+    assert session.wait(180) == 0, session.output()
+    said = robot.output()
+    assert "p1 left" in said
+    assert "canceled /skill/play_motion #3" in said  # the server saw the cancel of the goal in flight
+    reasons = [r["reason"] for r in session.bodies("/pelea/replan_request")]
+    assert any("patient-left p1" in r and "during (execute-pose nao p1 s1 e1), which is stopped" in r
+               for r in reasons), reasons
+    names = session.dispatched()
+    stopped = names.index("search-patient") - 1
+    assert names[stopped] == "execute-pose"
+    restarted = names[names.index("restore-island-2") + 1:]  # the exercise island starts again
+    assert restarted.count("execute-pose") == 3  # all of the exercise's poses (pose-number e1 = 3)
+    assert restarted[-1] == "finish-exercise"
+
+
+def test_an_aborted_goal_is_a_failed_action_with_the_servers_reason_and_is_replanned(skill_session):
+    robot, session = skill_session(["--fail", "play_motion#2"])
+    assert session.wait(180) == 0, session.output()
+    failed = [(name, message) for name, status, message in results(session) if status == "failed"]
+    assert failed == [("execute-pose", "perform-pose: /skill/play_motion aborted: commanded failure (play_motion#2)")]
+    assert "aborted /skill/play_motion #2" in robot.output()
+
+
+def test_a_goal_that_never_ends_is_cancelled_at_its_time_out_and_the_session_goes_on(skill_session):
+    robot, session = skill_session(["--hang", "look_at#2"], ["--set", "monitoring.action_timeout=3",
+                                                              "--set", "execution.action_timeout=3"])
+    assert session.wait(180) == 0, session.output()
+    assert "canceled /skill/look_at #2" in robot.output()
+    assert "GOAL REACHED" in session.output()
+
+
+def test_a_missing_action_server_ends_the_run_at_once_in_one_line(tmp_path):
+    session = Session(tmp_path, ["rehabilitation", "--robot", str(CATALOGUE), "--set", "sim_robot.server_wait=2",
+                                 "--timeout", "120"])
+    try:
+        code = session.wait(90)
+    finally:
+        session.close()
+    assert code != 0
+    lines = [line for line in session.output().splitlines() if "not there after 2 s" in line]
+    assert len(lines) == 1, session.output()
+    assert "action server /skill/say (pelea_skills/action/Say)" in lines[0]
+    assert "could not start" in session.output()
+
+
+def test_a_wrong_field_in_the_robot_catalogue_is_refused_before_anything_starts(tmp_path):
+    bad = tmp_path / "robot.yaml"
+    bad.write_text(CATALOGUE.read_text().replace("goal: {target: \"{place}\"}", "goal: {place: \"{place}\"}"))
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--robot", str(bad)],
+                          env=session_env(tmp_path / "runs", private_domain_id()), capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 2
+    assert f"{bad}:" in done.stderr and "NavigateTo_Goal has no field 'place'" in done.stderr, done.stderr
+    assert not list((tmp_path / "runs").glob("*"))  # no run folder, no node
+
+
+def test_the_ros_driver_refuses_injected_events_before_the_run(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--robot", str(CATALOGUE),
+                           "--inject-after", "correct-pose", "patient-left p1"],
+                          env=session_env(tmp_path / "runs", private_domain_id()), capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 2
+    assert "a ROS 2 robot's own sensors" in done.stderr
