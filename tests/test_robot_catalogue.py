@@ -105,6 +105,34 @@ def test_nested_messages_and_numbers_are_filled_by_their_types_and_a_wrong_one_i
         fill(import_type("std_msgs/msg/Int32")(), {"data": "three"}, "goal")
 
 
+GOAL_POSE = """\
+format: 1
+commands:
+  navigate:
+    args: [place]
+    topic: /goal_pose
+    type: geometry_msgs/msg/PoseStamped
+    message: {header: {frame_id: map}, pose: {position: "{place}"}}
+    values:
+      place:
+        gym: {x: 2.0, y: 1.5}
+        entrance: {x: 0.0, y: -1.0}
+    done: {after: 1.0}
+"""
+
+
+def test_a_values_table_turns_a_place_name_into_a_pose_and_every_entry_is_checked(tmp_path):
+    catalogue = load_checked(str(write(tmp_path, GOAL_POSE)))
+    binding = catalogue.binding("navigate")
+    pose = fill(import_type("geometry_msgs/msg/PoseStamped")(), binding.values(["gym"]), "navigate")
+    assert (pose.header.frame_id, pose.pose.position.x, pose.pose.position.y) == ("map", 2.0, 1.5)
+    with pytest.raises(ValueError, match="place 'kitchen' has no entry in its values \\(entries: entrance, gym\\)"):
+        binding.values(["kitchen"])
+    bad = write(tmp_path, GOAL_POSE.replace("entrance: {x: 0.0, y: -1.0}", "entrance: {x: 0.0, w: -1.0}"))
+    with pytest.raises(RobotCatalogueError, match="robot.yaml:7: .*Point has no field 'w' .*\\(with place = entrance from its values\\)"):
+        load_checked(str(bad))
+
+
 def sensor_catalogue(tmp_path: Path) -> RobotCatalogue:
     return load_checked(str(write(tmp_path, SAY + """\
 sensors:

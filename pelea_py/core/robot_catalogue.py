@@ -27,8 +27,8 @@ from pelea_py.core.payloads import Reading
 from pelea_py.errors import PeleaError
 
 KEYS = ("format", "robot", "commands", "sensors")
-ACTION_KEYS = ("args", "action", "type", "goal", "succeeded", "reason")
-TOPIC_KEYS = ("args", "topic", "type", "message", "done")
+ACTION_KEYS = ("args", "action", "type", "goal", "values", "succeeded", "reason")
+TOPIC_KEYS = ("args", "topic", "type", "message", "values", "done")
 SENSOR_KEYS = ("topic", "type", "each", "gone", "when", "reading", "args")
 CONDITIONS = ("below", "above", "equals")
 #: ``pkg/action/Name`` or ``pkg/msg/Name``: the way ROS 2 names an interface type.
@@ -47,15 +47,18 @@ class Template:
 
     value: Any
 
-    def fill(self, arguments: dict[str, str]) -> Any:
+    def fill(self, arguments: dict[str, Any]) -> Any:
         return _fill(self.value, arguments)
 
     def names(self) -> set[str]:
         return _names(self.value)
 
 
-def _fill(value: Any, arguments: dict[str, str]) -> Any:
+def _fill(value: Any, arguments: dict[str, Any]) -> Any:
     if isinstance(value, str):
+        whole = re.fullmatch(r"\{([A-Za-z_][A-Za-z0-9_]*)\}", value)
+        if whole and not isinstance(arguments.get(whole.group(1)), str):  # a looked-up value: data, not text
+            return arguments[whole.group(1)]
         return value.format_map(arguments)
     if isinstance(value, list):
         return [_fill(item, arguments) for item in value]
@@ -89,16 +92,28 @@ class Binding:
     reason: str = ""  # the result field with the server's own words
     done: dict[str, Any] = field(default_factory=dict)  # a topic command: {after: s} | {topic, type} | {} (sent)
     lines: dict[str, int] = field(default_factory=dict)  # the line of each of its keys
+    tables: dict[str, dict[str, Any]] = field(default_factory=dict)  # argument -> its value -> data (values:)
 
     def line_of(self, key: str) -> int:
         return self.lines.get(key, self.line)
 
-    def arguments(self, values: list[str]) -> dict[str, str]:
-        """The command's arguments by name; ValueError when their number is not the binding's."""
+    def arguments(self, values: list[str]) -> dict[str, Any]:
+        """The command's arguments by name, each through its ``values`` table if it has one (a place name
+        to a pose); ValueError when their number is not the binding's, or a value has no entry."""
         if len(values) != len(self.args):
             raise ValueError(f"command '{self.command}' takes {len(self.args)} argument(s) "
                              f"({', '.join(self.args) or 'none'}), got {len(values)}: {values}")
-        return dict(zip(self.args, values))
+        named: dict[str, Any] = dict(zip(self.args, values))
+        for name, table in self.tables.items():
+            if named[name] not in table:
+                raise ValueError(f"command '{self.command}': {name} '{named[name]}' has no entry in its values "
+                                 f"(entries: {', '.join(sorted(table))})")
+            named[name] = table[named[name]]
+        return named
+
+    def sample(self) -> list[str]:
+        """Arguments to check the goal with: a table's first entry, else a text that is also a number."""
+        return [next(iter(self.tables[name])) if name in self.tables else f"0{n}" for n, name in enumerate(self.args)]
 
     def values(self, values: list[str]) -> Any:
         """The goal's (or message's) field values for one command, as plain data."""
@@ -234,10 +249,21 @@ class RobotCatalogue:
         if unknown:
             raise self.doc.error((*where, body_key), f"'{name}' uses {{{sorted(unknown)[0]}}}, which is not one of "
                                                      f"its args ({', '.join(args) or 'none'}); add it to args")
-        return Binding(name, tuple(args), kind, self._ros_name(where, entry[kind], kind), self._type(where, entry, kind),
-                       fields, self.doc.line(where), succeeded=self._succeeded(where, entry),
+        type_name = self._type(where, entry, "action" if kind == "action" else "msg")
+        return Binding(name, tuple(args), kind, self._ros_name(where, entry[kind], kind), type_name, fields, self.doc.line(where), succeeded=self._succeeded(where, entry),
                        reason=self._field_name(where, entry, "reason"), done=self._done(where, entry, kind),
-                       lines=self._lines(where, entry))
+                       lines=self._lines(where, entry), tables=self._tables(where, entry, args))
+
+    def _tables(self, where: tuple, entry: dict, args: list[str]) -> dict[str, dict[str, Any]]:
+        tables = entry.get("values", {})
+        if not isinstance(tables, dict) or not all(isinstance(t, dict) and t for t in tables.values()):
+            raise self.doc.error((*where, "values"), "'values' maps an argument to a table of its values, like "
+                                                     "{place: {gym: {x: 2.0, y: 1.5}}}")
+        for name in tables:
+            if name not in args:
+                raise self.doc.error((*where, "values", name), f"values of '{name}', which is not one of the "
+                                                               f"command's args ({', '.join(args) or 'none'})")
+        return {str(name): {str(key): value for key, value in table.items()} for name, table in tables.items()}
 
     def _field_name(self, where: tuple, entry: dict, key: str) -> str:
         value = entry.get(key, "")

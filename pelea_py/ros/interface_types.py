@@ -138,7 +138,13 @@ def check_binding(catalogue: RobotCatalogue, binding: Binding) -> None:
         kind = import_type(binding.type)
         key = "goal" if binding.kind == "action" else "message"
         target = kind.Goal() if binding.kind == "action" else kind()
-        fill(target, binding.values([f"0{n}" for n, _ in enumerate(binding.args)]), binding.command)
+        for sample in _samples(binding):
+            try:
+                fill(target, binding.values(sample), binding.command)
+            except InterfaceError as error:
+                used = ", ".join(f"{name} = {value}" for name, value in zip(binding.args, sample)
+                                 if name in binding.tables)
+                raise InterfaceError(f"{error} (with {used} from its values)" if used else str(error)) from None
         for key, rule_field in (("succeeded", binding.succeeded["field"] if binding.succeeded else ""),
                                 ("reason", binding.reason)):
             if rule_field and field_type(kind.Result, rule_field) is None:
@@ -149,6 +155,16 @@ def check_binding(catalogue: RobotCatalogue, binding: Binding) -> None:
             import_type(binding.done["type"])
     except InterfaceError as error:
         raise catalogue.error_at(binding.line_of(key), f"command '{binding.command}': {error}") from None
+
+
+def _samples(binding: Binding) -> list[list[str]]:
+    """Arguments that between them use every entry of every ``values`` table once."""
+    first = binding.sample()
+    samples = [first]
+    for number, name in enumerate(binding.args):
+        for entry in list(binding.tables.get(name, {}))[1:]:
+            samples.append([*first[:number], entry, *first[number + 1:]])
+    return samples
 
 
 def check_rule(catalogue: RobotCatalogue, rule: SensorRule) -> None:
