@@ -30,6 +30,7 @@ def parse(argv: list[str]) -> World:
     parser.add_argument("--leave", action="append", default=[], metavar="PERSON@SKILL[#N]",
                         help="PERSON leaves when the Nth goal of SKILL starts")
     parser.add_argument("--return-after", type=float, default=1.0, help="seconds before a person who left comes back")
+    parser.add_argument("--namespace", default="", help="put the servers and topics under /NAMESPACE (one robot of several)")
     args = parser.parse_args(argv)
     try:
         leave = {}
@@ -46,7 +47,9 @@ def parse(argv: list[str]) -> World:
     for text in args.person:
         person, _, zone = text.partition("=")
         persons[person] = zone or args.zone
-    return World(args.name, args.zone, persons, script)
+    if args.namespace and not args.namespace.replace("_", "a").isalnum():
+        parser.error(f"--namespace {args.namespace}: letters, digits and _ only (a ROS name)")
+    return World(args.name, args.zone, persons, script, namespace=args.namespace)
 
 
 def main() -> None:

@@ -39,17 +39,18 @@ def _fields(message: Any) -> dict[str, Any]:
 
 class SkillRobot(Node):
     def __init__(self, world: World) -> None:
-        super().__init__("skill_robot")
+        super().__init__("skill_robot", namespace=f"/{world.namespace}" if world.namespace else "/")
         self.world = world
+        root = self.root = f"/{world.namespace}" if world.namespace else ""
         self.lock = threading.Lock()
         group = ReentrantCallbackGroup()
         self.servers = [
-            ActionServer(self, kind, f"/skill/{skill}", self._executor_for(skill, kind),
+            ActionServer(self, kind, f"{root}/skill/{skill}", self._executor_for(skill, kind),
                          goal_callback=lambda _goal: GoalResponse.ACCEPT,
                          cancel_callback=lambda _goal: CancelResponse.ACCEPT, callback_group=group)
             for skill, kind in TYPES.items()]
-        self.tracked = self.create_publisher(IdsList, "/humans/persons/tracked", 10)
-        self.placements = self.create_publisher(Placements, "/humans/placements", 10)
+        self.tracked = self.create_publisher(IdsList, f"{root}/humans/persons/tracked", 10)
+        self.placements = self.create_publisher(Placements, f"{root}/humans/placements", 10)
         self.create_timer(0.1, self.publish_sensors, callback_group=group)
 
     def _executor_for(self, skill: str, kind: Any):
@@ -61,7 +62,7 @@ class SkillRobot(Node):
         request = _fields(goal.request)
         with self.lock:
             number, said = self.world.start(skill, time.monotonic())
-        say(f"goal /skill/{skill} #{number}: {request}")
+        say(f"goal {self.root}/skill/{skill} #{number}: {request}")
         for line in said:
             say(line)
         self.publish_sensors()
@@ -71,7 +72,7 @@ class SkillRobot(Node):
         while hang or time.monotonic() - started < duration:
             if goal.is_cancel_requested:
                 goal.canceled()
-                say(f"canceled /skill/{skill} #{number}")
+                say(f"canceled {self.root}/skill/{skill} #{number}")
                 return self._result(kind, 1, "canceled")
             if not rclpy.ok():
                 goal.abort()
@@ -83,10 +84,10 @@ class SkillRobot(Node):
         self.publish_sensors()
         if ok:
             goal.succeed()
-            say(f"succeeded /skill/{skill} #{number}")
+            say(f"succeeded {self.root}/skill/{skill} #{number}")
             return self._result(kind, 0, "")
         goal.abort()
-        say(f"aborted /skill/{skill} #{number}: {why}")
+        say(f"aborted {self.root}/skill/{skill} #{number}: {why}")
         return self._result(kind, 1, why)
 
     @staticmethod
@@ -126,7 +127,7 @@ def serve(world: World) -> None:
     node = SkillRobot(world)
     executor = MultiThreadedExecutor(num_threads=4)
     executor.add_node(node)
-    say(f"skill robot {world.robot} ready in {world.robot_zone}: /skill/{{{','.join(TYPES)}}}")
+    say(f"skill robot {world.robot} ready in {world.robot_zone}: {node.root}/skill/{{{','.join(TYPES)}}}")
     try:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -49,6 +49,7 @@ class World:
     robot_zone: str
     persons: dict[str, str | None]  # person -> zone (None: away)
     script: Script = field(default_factory=Script)
+    namespace: str = ""  # its servers and topics under /NAMESPACE
     tracked: set[str] = field(default_factory=set)
     away_since: dict[str, float] = field(default_factory=dict)
     goals: dict[str, int] = field(default_factory=dict)  # skill -> goals received so far

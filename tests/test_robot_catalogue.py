@@ -129,7 +129,8 @@ def test_a_values_table_turns_a_place_name_into_a_pose_and_every_entry_is_checke
     with pytest.raises(ValueError, match="place 'kitchen' has no entry in its values \\(entries: entrance, gym\\)"):
         binding.values(["kitchen"])
     bad = write(tmp_path, GOAL_POSE.replace("entrance: {x: 0.0, y: -1.0}", "entrance: {x: 0.0, w: -1.0}"))
-    with pytest.raises(RobotCatalogueError, match="robot.yaml:7: .*Point has no field 'w' .*\\(with place = entrance from its values\\)"):
+    with pytest.raises(RobotCatalogueError,
+                       match="robot.yaml:7: .*Point has no field 'w' .*\\(with place = entrance from its values\\)"):
         load_checked(str(bad))
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import re
 import string
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +26,9 @@ from pelea_py.core.located_yaml import LocatedYaml
 from pelea_py.core.payloads import Reading
 from pelea_py.errors import PeleaError
 
-KEYS = ("format", "robot", "commands", "sensors")
+KEYS = ("format", "robot", "robots", "commands", "sensors")
+#: In an action, topic or sensor topic name: the step's robot (one of ``robots:``), for several robots in one use case.
+ROBOT = "{robot}"
 ACTION_KEYS = ("args", "action", "type", "goal", "values", "succeeded", "reason")
 TOPIC_KEYS = ("args", "topic", "type", "message", "values", "done")
 SENSOR_KEYS = ("topic", "type", "each", "gone", "when", "reading", "args")
@@ -96,6 +98,14 @@ class Binding:
 
     def line_of(self, key: str) -> int:
         return self.lines.get(key, self.line)
+
+    @property
+    def per_robot(self) -> bool:
+        """Whether each robot has its own server (or topic) for this command: ``/{robot}/skill/say``."""
+        return ROBOT in self.name
+
+    def name_for(self, robot: str) -> str:
+        return self.name.replace(ROBOT, robot)
 
     def arguments(self, values: list[str]) -> dict[str, Any]:
         """The command's arguments by name, each through its ``values`` table if it has one (a place name
@@ -197,6 +207,7 @@ class RobotCatalogue:
         if data.get("format", 1) != 1:
             raise self.doc.error(("format",), f"format {data['format']!r} is not known: this version reads format 1")
         self.robot = str(data.get("robot", ""))
+        self.robots = self._robots(data.get("robots", []))
         commands = data.get("commands") or {}
         if not isinstance(commands, dict) or not commands:
             raise self.doc.error(("commands",), "'commands' is a mapping with one entry per robot command, "
@@ -205,9 +216,31 @@ class RobotCatalogue:
         sensors = data.get("sensors") or []
         if not isinstance(sensors, list):
             raise self.doc.error(("sensors",), "'sensors' is a list of rules, each with topic, type and reading")
-        self.sensors = [self._rule(number, rule) for number, rule in enumerate(sensors)]
+        self.sensors = [each for number, rule in enumerate(sensors) for each in self._rules(number, rule)]
 
     # -- reading -------------------------------------------------------------------------
+    def _robots(self, robots: Any) -> list[str]:
+        if not isinstance(robots, list) or not all(isinstance(r, str) and re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", r)
+                                                   for r in robots):
+            raise self.doc.error(("robots",), "'robots' lists the problem's robots whose servers are under their own "
+                                              "name, like [nao, tiago] (letters, digits and _, as in ROS names)")
+        return list(robots)
+
+    def _per_robot(self, where: tuple, key: str, name: str) -> None:
+        if ROBOT in name and not self.robots:
+            raise self.doc.error((*where, key), f"{key} {name} is per robot: list the robots, like robots: [nao, tiago]")
+
+    def _rules(self, number: int, rule: Any) -> list[SensorRule]:
+        """A sensor rule, once per robot when its topic is per robot (``/{robot}/humans/persons/tracked``)."""
+        found = self._rule(number, rule)
+        if ROBOT not in found.topic:
+            if any(ROBOT in arg for arg in found.args):
+                raise self.doc.error(("sensors", number, "args"), "{robot} in a reading's args needs a topic per "
+                                                                  "robot, like /{robot}/humans/persons/tracked")
+            return [found]
+        self._per_robot(("sensors", number), "topic", found.topic)
+        return [replace(found, topic=found.topic.replace(ROBOT, robot),
+                        args=tuple(arg.replace(ROBOT, robot) for arg in found.args)) for robot in self.robots]
     def _keys(self, entry: dict, where: tuple, allowed: tuple[str, ...], what: str) -> None:
         for key in entry:
             if key not in allowed:
@@ -221,7 +254,7 @@ class RobotCatalogue:
         return name
 
     def _ros_name(self, where: tuple, value: Any, key: str) -> str:
-        if not isinstance(value, str) or not ROS_NAME.match(value):
+        if not isinstance(value, str) or not ROS_NAME.match(value.replace(ROBOT, "robot")):
             raise self.doc.error((*where, key), f"{key} {value!r} is not a ROS 2 name (letters, digits, _ and /, "
                                                 "like /skill/say)")
         return value
@@ -250,7 +283,9 @@ class RobotCatalogue:
             raise self.doc.error((*where, body_key), f"'{name}' uses {{{sorted(unknown)[0]}}}, which is not one of "
                                                      f"its args ({', '.join(args) or 'none'}); add it to args")
         type_name = self._type(where, entry, "action" if kind == "action" else "msg")
-        return Binding(name, tuple(args), kind, self._ros_name(where, entry[kind], kind), type_name, fields, self.doc.line(where), succeeded=self._succeeded(where, entry),
+        self._per_robot(where, kind, str(entry[kind]))
+        return Binding(name, tuple(args), kind, self._ros_name(where, entry[kind], kind), type_name, fields,
+                       self.doc.line(where), succeeded=self._succeeded(where, entry),
                        reason=self._field_name(where, entry, "reason"), done=self._done(where, entry, kind),
                        lines=self._lines(where, entry), tables=self._tables(where, entry, args))
 
@@ -314,7 +349,7 @@ class RobotCatalogue:
         args = rule.get("args", [])
         if not isinstance(args, list):
             raise self.doc.error((*where, "args"), "'args' of a reading is a list, like [nao, \"{item}\"]")
-        if mode == "when" and any("{" in str(arg) for arg in args):
+        if mode == "when" and any("{" in str(arg).replace(ROBOT, "") for arg in args):
             raise self.doc.error((*where, "args"), "a when: rule has no item: its args are written out, like [nao]")
         return SensorRule(self._ros_name(where, rule.get("topic"), "topic"), self._type(where, rule, "msg"), mode,
                           path, condition, reading, tuple(str(arg) for arg in args), self.doc.line(where),

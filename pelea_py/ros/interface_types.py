@@ -145,10 +145,10 @@ def check_binding(catalogue: RobotCatalogue, binding: Binding) -> None:
                 used = ", ".join(f"{name} = {value}" for name, value in zip(binding.args, sample)
                                  if name in binding.tables)
                 raise InterfaceError(f"{error} (with {used} from its values)" if used else str(error)) from None
-        for key, rule_field in (("succeeded", binding.succeeded["field"] if binding.succeeded else ""),
-                                ("reason", binding.reason)):
-            if rule_field and field_type(kind.Result, rule_field) is None:
-                raise InterfaceError(f"the result of {binding.type} has no field '{rule_field}' (fields: "
+        read = {"succeeded": binding.succeeded["field"] if binding.succeeded else "", "reason": binding.reason}
+        for key in (k for k, result_field in read.items() if result_field):
+            if field_type(kind.Result, read[key]) is None:
+                raise InterfaceError(f"the result of {binding.type} has no field '{read[key]}' (fields: "
                                      f"{', '.join(kind.Result.get_fields_and_field_types())})")
         key = "done"
         if binding.done.get("type"):

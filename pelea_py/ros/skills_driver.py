@@ -41,6 +41,7 @@ class _Run:
     goal: Any = None  # the goal handle of the action in flight
     wait_until: float | None = None  # a topic command done after a fixed time
     waiting_done: str = ""  # a topic command done by the next message on this topic
+    server: str = ""  # the action server (or topic) of the command in flight
     outcome: Outcome | None = None
     said: list[str] = field(default_factory=list)
 
@@ -55,6 +56,7 @@ class RosSkillsDriver:
         self.run: _Run | None = None
         self.clients: dict[str, ActionClient] = {}
         self.publishers: dict[str, Any] = {}
+        self.types: dict[str, str] = {}  # each server's or topic's name -> its type
         self.latest: dict[str, dict] = {}  # sensor topic -> its last message, as plain data
         self.seen: dict[int, set[str]] = {}  # gone: rules' items ever listed
         self.last_readings: list[Reading] = []
@@ -78,11 +80,14 @@ class RosSkillsDriver:
 
     # -- start-up ----------------------------------------------------------------------------
     def _connect(self, binding: Binding) -> None:
+        """The binding's action client or publisher; one per robot when each robot has its own."""
         kind = import_type(binding.type)
-        if binding.kind == "action" and binding.name not in self.clients:
-            self.clients[binding.name] = ActionClient(self.node, kind, binding.name)
-        elif binding.kind == "topic" and binding.name not in self.publishers:
-            self.publishers[binding.name] = self.node.create_publisher(kind, binding.name, 10)
+        for name in [binding.name_for(r) for r in self.catalogue.robots] if binding.per_robot else [binding.name]:
+            self.types[name] = binding.type
+            if binding.kind == "action" and name not in self.clients:
+                self.clients[name] = ActionClient(self.node, kind, name)
+            elif binding.kind == "topic" and name not in self.publishers:
+                self.publishers[name] = self.node.create_publisher(kind, name, 10)
         if binding.done.get("topic"):
             topic = binding.done["topic"]
             self.node.create_subscription(import_type(binding.done["type"]), topic, self._done_callback(topic), 10)
@@ -101,7 +106,7 @@ class RosSkillsDriver:
             time.sleep(0.1)
 
     def _missing(self) -> list[str]:
-        types = {b.name: b.type for b in self.catalogue.bindings.values()}
+        types = self.types
         missing = [f"action server {name} ({types[name]})" for name, client in self.clients.items()
                    if not client.server_is_ready()]
         missing += [f"a subscriber of {name} ({types[name]})" for name, publisher in self.publishers.items()
@@ -165,19 +170,31 @@ class RosSkillsDriver:
             binding = self.catalogue.binding(command.command)
             kind = import_type(binding.type)
             values = binding.values(list(command.args))
+            name = run.server = self._name(binding, run.command)
             if binding.kind == "action":
                 goal = fill(kind.Goal(), values, command.command)
-                future = self.clients[binding.name].send_goal_async(
-                    goal, feedback_callback=lambda message, b=binding: self._progress(b, message))
+                future = self.clients[name].send_goal_async(
+                    goal, feedback_callback=lambda message, b=binding, n=name: self._progress(b, n, message))
                 future.add_done_callback(lambda f, r=run, b=binding: self._accepted(r, b, f))
             else:
-                self.publishers[binding.name].publish(fill(kind(), values, command.command))
+                self.publishers[name].publish(fill(kind(), values, command.command))
                 self._sent(run, binding, now)
         except (ValueError, InterfaceError) as error:
             self._end(run, Outcome("failed", f"{command.command}: {error}"))
 
+    def _name(self, binding: Binding, command: RobotCommand) -> str:
+        """The server (or topic) of this step's robot: the first of its arguments the catalogue lists as a
+        robot, when each robot has its own (steps of several robots, one after the other as planned)."""
+        if not binding.per_robot:
+            return binding.name
+        robot = next((arg for arg in command.step.args if arg in self.catalogue.robots), None)
+        if robot is None:
+            raise ValueError(f"{command.step.text()} names none of the robots ({', '.join(self.catalogue.robots)}) "
+                             f"that {binding.name} is for")
+        return binding.name_for(robot)
+
     def _sent(self, run: _Run, binding: Binding, now: float) -> None:
-        run.said.append(f"{binding.command} on {binding.name}")
+        run.said.append(f"{binding.command} on {run.server}")
         if "after" in binding.done:
             run.wait_until = now + binding.done["after"]
         elif binding.done.get("topic"):
@@ -201,7 +218,7 @@ class RosSkillsDriver:
                 handle.cancel_goal_async()
             return
         if handle is None or not handle.accepted:
-            self._end(run, Outcome("failed", f"{binding.command}: {binding.name} rejected the goal"))
+            self._end(run, Outcome("failed", f"{binding.command}: {run.server} rejected the goal"))
             return
         run.goal = handle
         handle.get_result_async().add_done_callback(lambda f, r=run, b=binding: self._result(r, b, f))
@@ -216,11 +233,12 @@ class RosSkillsDriver:
         if succeeded and binding.succeeded is not None:
             succeeded = lookup(result, binding.succeeded["field"]) == binding.succeeded["equals"]
         if succeeded:
-            run.said.append(f"{binding.command} by {binding.name}")
+            run.said.append(f"{binding.command} by {run.server}")
             self._next(run, time.monotonic())
             return
         status = STATUS_WORDS.get(response.status, f"status {response.status}")
-        self._end(run, Outcome("failed", f"{binding.command}: {binding.name} {status}" + (f": {reason}" if reason else "")))
+        why = f": {reason}" if reason else ""
+        self._end(run, Outcome("failed", f"{binding.command}: {run.server} {status}{why}"))
 
     def _end(self, run: _Run, outcome: Outcome) -> None:
         """A command failed; a bookkeeping step's words are only words: the step itself never fails."""
@@ -228,9 +246,9 @@ class RosSkillsDriver:
             outcome = Outcome("succeeded", f"bookkeeping (its words not performed: {outcome.message})")
         run.outcome = outcome
 
-    def _progress(self, binding: Binding, message: Any) -> None:
+    def _progress(self, binding: Binding, server: str, message: Any) -> None:
         feedback = plain(message.feedback)
-        self.node.get_logger().info(f"progress of {binding.command} on {binding.name}: {feedback}",
+        self.node.get_logger().info(f"progress of {binding.command} on {server}: {feedback}",
                                     throttle_duration_sec=1.0)
 
     # -- sensors ---------------------------------------------------------------------------------
