@@ -30,7 +30,8 @@ STEP = 0.02  # seconds between a running goal's looks at the clock and at a canc
 
 
 def say(line: str) -> None:
-    print(line, flush=True)
+    """One line of what happened, after the wall-clock time it happened at (for benchmarks and tests)."""
+    print(f"{time.time():.6f} {line}", flush=True)
 
 
 def _fields(message: Any) -> dict[str, Any]:

@@ -27,6 +27,7 @@ class SkillRobot:
     """``python -m skill_robot`` in its own process group, stopped by the test (SIGTERM, then SIGKILL)."""
 
     def __init__(self, tmp_path: Path, domain_id: int, *options: str) -> None:
+        tmp_path.mkdir(parents=True, exist_ok=True)
         self.log_path = tmp_path / "skill-robot.out"
         self._log = open(self.log_path, "wb")
         self.process = subprocess.Popen(
@@ -41,7 +42,8 @@ class SkillRobot:
         assert "ready" in self.output(), self.output()
 
     def output(self) -> str:
-        self._log.flush()
+        if not self._log.closed:
+            self._log.flush()
         return self.log_path.read_text(errors="replace")
 
     def close(self) -> None:
@@ -72,6 +74,18 @@ def skill_session(tmp_path):
     yield start
     for each in reversed(started):
         each.close()
+
+
+def typed_messages(session: Session, topic: str) -> list[tuple[str, object]]:
+    """The session's MCAP recording read back with the mcap reader: (schema, decoded message) on ``topic``."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    trace = session.trace_path()
+    assert trace is not None
+    with open(trace.parent / "session.mcap", "rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        return [(schema.name, message) for schema, channel, _, message in reader.iter_decoded_messages(topics=[topic])]
 
 
 def results(session: Session) -> list[tuple[str, str, str]]:
@@ -105,6 +119,12 @@ def test_a_person_leaving_mid_action_cancels_the_goal_on_its_server_and_the_sess
     restarted = names[names.index("restore-island-2") + 1:]  # the exercise island starts again
     assert restarted.count("execute-pose") == 3  # all of the exercise's poses (pose-number e1 = 3)
     assert restarted[-1] == "finish-exercise"
+    # The recording holds the robot's own typed topic: the tracker listing p1, then not, then again.
+    tracked = typed_messages(session, "/humans/persons/tracked")
+    assert tracked[0][0] == "pelea_skills/msg/IdsList"
+    seen = [tuple(message.ids) for _, message in tracked]
+    first_gone = seen.index((), seen.index(("p1",)))
+    assert ("p1",) in seen[first_gone:]  # back after the search
 
 
 def test_an_aborted_goal_is_a_failed_action_with_the_servers_reason_and_is_replanned(skill_session):
@@ -155,3 +175,29 @@ def test_the_ros_driver_refuses_injected_events_before_the_run(tmp_path):
                           timeout=120)
     assert done.returncode == 2
     assert "a ROS 2 robot's own sensors" in done.stderr
+
+
+def test_two_robots_in_one_use_case_each_get_only_their_own_steps_and_a_departure_is_recovered(tmp_path):
+    """The two-robots scenario: a NAO greets and plays, a carrier fetches the ball, each a skill robot in
+    its own namespace; the child leaves during the game (the NAO's goal is cancelled) and comes back."""
+    domain = private_domain_id()
+    nao = SkillRobot(tmp_path / "nao", domain, "--namespace", "nao", "--zone", "playroom1", "--person", "c1=hall",
+                     "--skill-duration", "play_motion=1.5", "--leave", "c1@play_motion#2", "--return-after", "0.3")
+    tiago = SkillRobot(tmp_path / "tiago", domain, "--namespace", "tiago", "--name", "tiago", "--zone", "dock")
+    session = Session(tmp_path, ["two-robots", "--robot", str(ROOT / "catalogues" / "two-robots" / "skill_robots.yaml"),
+                                 "--timeout", "120"], domain_id=domain)
+    try:
+        assert session.wait(180) == 0, session.output()
+    finally:
+        for each in (session, tiago, nao):
+            each.close()
+    at_nao, at_tiago = nao.output(), tiago.output()
+    assert "goal /nao/skill/say #1: {'text': 'Hello, c1!'}" in at_nao
+    assert "goal /tiago/skill/navigate_to #1: {'target': 'store1'}" in at_tiago
+    assert "goal /tiago/skill/navigate_to #2: {'target': 'playroom1'}" in at_tiago
+    # each robot only its own commands
+    assert "goal /nao/skill/navigate_to" not in at_nao and "goal /tiago/skill/look_for_human" not in at_tiago
+    assert "canceled /nao/skill/play_motion #2" in at_nao
+    names = session.dispatched()
+    assert names.index("fetch-item") < names.index("bring-item") < names.index("call-child-back")
+    assert names[-1] == "play-game"

@@ -19,7 +19,7 @@ import os
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 from rclpy.node import Node
 from std_msgs.msg import String
@@ -61,7 +61,8 @@ def folder_bytes(folder: Path, skip: Path | None = None) -> int:
 
 class Observer(Node):
     def __init__(self, trace_path: Path, session: str, secret: bytes, echo: Callable[[str], None] = print,
-                 injector: Injector | None = None, namespace: str = "", split: Split | None = None) -> None:
+                 injector: Injector | None = None, namespace: str = "", split: Split | None = None,
+                 robot_topics: tuple[tuple[str, str], ...] = ()) -> None:
         name = "pelea_observer_robot" if split and split.side == "robot" else "pelea_observer"
         super().__init__(name, namespace=namespace or None)
         self.session = session
@@ -103,6 +104,8 @@ class Observer(Node):
         if split is not None:  # a split run: say this side is alive, and follow the other side's heartbeats
             send_heartbeats(self, self.wire, split.side)
             self.link = LinkFollower(self, self.wire, split.other_side, self.say)
+        for topic, type_name in robot_topics:  # a ROS 2 robot's typed sensor topics, into the recording
+            self._record_robot_topic(topic, type_name)
         self.stalls = StallWatch()  # a node that has stopped hearing (see pelea_py.core.stall)
         self.stalled: tuple[Stall, float] | None = None
         self.create_timer(0.5, self._check_stalls)
@@ -153,6 +156,27 @@ class Observer(Node):
                                  int(sent * 1e9) if isinstance(sent, (int, float)) else None)
         except OSError as error:
             self._cannot_write(error)
+
+    def _record_robot_topic(self, topic: str, type_name: str) -> None:
+        from pelea_py.ros.interface_types import InterfaceError, import_type, plain
+        from pelea_py.ros.message_definitions import definition
+
+        try:
+            self.recording.add_type(type_name, definition(type_name))
+            kind = import_type(type_name)
+        except InterfaceError as error:
+            self.say(f"not recording {topic}: {error}")
+            return
+
+        def receive(message: Any) -> None:
+            if self.disk_trouble or self.trace_full or self.recording.closed:
+                return
+            try:
+                self.recording.write_typed(topic, type_name, plain(message), time.time_ns())
+            except OSError as error:
+                self._cannot_write(error)
+
+        self.create_subscription(kind, topic, receive, 10)
 
     def note_other_run(self, session: str) -> None:
         """Another run on the same ROS domain: said once per run, counted apart, never shown as rejected."""

@@ -31,6 +31,16 @@ EXIT_LINK_LOST = 7
 EXIT_BY_OUTCOME = {"goal-reached": EXIT_GOAL, "rejected": EXIT_REJECTED}
 
 
+def robot_topics(config: RunConfig) -> tuple[tuple[str, str], ...]:
+    """The typed sensor topics of a ROS 2 robot's catalogue (``--robot``), to record; none for the simulated one."""
+    path = config.settings.get("sim_robot", {}).get("robot_catalogue", "")
+    if not path or "sim_robot" not in config.nodes_here():
+        return ()
+    from pelea_py.core.robot_catalogue import RobotCatalogue
+
+    return tuple(dict.fromkeys((rule.topic, rule.type) for rule in RobotCatalogue(path).sensors))
+
+
 def run_session(
     config: RunConfig,
     runs_root: Path,
@@ -69,7 +79,8 @@ def run_session(
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         info = UseCaseInfo.load(config.usecase) if config.usecase else None
         observer = Observer(config.run_dir / "trace.jsonl", config.session, read_secret(config.secret_file), echo,
-                            Injector(list(injections), info), namespace=config.namespace, split=split)
+                            Injector(list(injections), info), namespace=config.namespace, split=split,
+                            robot_topics=robot_topics(config))
         executor = EventsExecutor()  # the C++ one: the trace hears every message for less CPU, beside the nodes
         executor.add_node(observer)
         try:

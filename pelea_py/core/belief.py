@@ -48,7 +48,9 @@ class Belief:
         self.event_predicates = frozenset(a[0] for e in info.events.values() for a in e.add)
 
     def sensed_part(self, facts: Iterable[GroundAtom]) -> frozenset[GroundAtom]:
-        return frozenset(f for f in facts if self.info.is_sensed(f[0]))
+        """The sensed facts of the task among ``facts``: a real robot's sensors also report what the task
+        has no fact for (a person's place, where the predicate wants a robot), which is no difference."""
+        return frozenset(f for f in facts if self.info.is_sensed(f[0]) and self.task.is_fact(f))
 
     def merged(self, state: WorldState, sensed: Iterable[GroundAtom] | None) -> WorldState:
         """``state`` with its sensed facts replaced by what the robot reports."""

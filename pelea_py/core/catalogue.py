@@ -69,6 +69,7 @@ def _header(doc: _Located, keys: tuple[str, ...], section: str, info: UseCaseInf
 class _CommandTemplate:
     command: str
     args: tuple[str, ...]
+    robot: str = ""  # "{k}": the parameter naming the robot that performs it (several robots in one use case)
 
 
 def _placeholders(template: str) -> list[str]:
@@ -157,8 +158,13 @@ class HighToLow:
         if not isinstance(args, list):
             raise doc.error((*where, "args"), f"'args' of a command of '{name}' is a list")
         for key in command:
-            if key not in ("command", "args"):
-                raise doc.error((*where, key), f"unknown key '{key}' in a command of '{name}' (keys: command, args)")
+            if key not in ("command", "args", "robot"):
+                raise doc.error((*where, key), f"unknown key '{key}' in a command of '{name}' (keys: command, args, "
+                                               "robot)")
+        robot = str(command.get("robot", ""))
+        if robot and (robot[:1] != "{" or robot[-1:] != "}" or robot[1:-1] not in params):
+            raise doc.error((*where, "robot"), f"'robot' of a command of '{name}' names the parameter of the robot "
+                                               f"that performs it, like \"{{r}}\" (parameters: {', '.join(params) or 'none'})")
         for arg in args:
             try:
                 fields = _placeholders(str(arg))
@@ -171,7 +177,7 @@ class HighToLow:
                     raise doc.error((*where, "args"), f"placeholder {{{field}}} in a command of '{name}' names no "
                                                       f"parameter (parameters: {', '.join(params) or 'none'})"
                                                       f"{did_you_mean(field, params)}")
-        return _CommandTemplate(command["command"], tuple(str(a) for a in args))
+        return _CommandTemplate(command["command"], tuple(str(a) for a in args), robot)
 
     def _coverage(self, doc: _Located, data: dict) -> None:
         assert self.info is not None
@@ -213,7 +219,8 @@ class HighToLow:
             raise CatalogueError(f"action '{step.name}' has {len(args)} arguments, the catalogue expects {len(params)}")
         values = dict(zip(params, args))
         try:
-            return [Command(c.command, [string.Formatter().vformat(a, (), values) for a in c.args]) for c in commands]
+            return [Command(c.command, [string.Formatter().vformat(a, (), values) for a in c.args],
+                            values[c.robot[1:-1]] if c.robot else "") for c in commands]
         except (KeyError, IndexError, ValueError) as exc:
             raise CatalogueError(f"action '{step.name}': bad argument template ({exc})") from None
 

@@ -114,8 +114,11 @@ class ExpectedState:
 
 @dataclass(frozen=True)
 class Command:
+    """One low-level command; ``robot``: which robot performs it, when a use case has several (else "")."""
+
     command: str
     args: list[str]
+    robot: str = ""
 
 
 @dataclass(frozen=True)

@@ -55,6 +55,18 @@ def _message_class(field_type: str) -> Any:
     return import_type(f"{package}/msg/{name}")
 
 
+def nested_types(message_class: Any) -> list[str]:
+    """The message types ``message_class``'s fields hold (``pkg/msg/Name``), in field order, each once."""
+    found: list[str] = []
+    for kind in message_class.get_fields_and_field_types().values():
+        inner = _element(kind) or kind
+        if "/" in inner:
+            package, *_, name = inner.split("/")
+            if f"{package}/msg/{name}" not in found:
+                found.append(f"{package}/msg/{name}")
+    return found
+
+
 def _scalar(field_type: str, value: Any, where: str) -> Any:
     base = field_type.split("<")[0]  # string<=10 is a bounded string
     try:

@@ -170,7 +170,7 @@ class RosSkillsDriver:
             binding = self.catalogue.binding(command.command)
             kind = import_type(binding.type)
             values = binding.values(list(command.args))
-            name = run.server = self._name(binding, run.command)
+            name = run.server = self._name(binding, run.command, command.robot)
             if binding.kind == "action":
                 goal = fill(kind.Goal(), values, command.command)
                 future = self.clients[name].send_goal_async(
@@ -182,16 +182,18 @@ class RosSkillsDriver:
         except (ValueError, InterfaceError) as error:
             self._end(run, Outcome("failed", f"{command.command}: {error}"))
 
-    def _name(self, binding: Binding, command: RobotCommand) -> str:
-        """The server (or topic) of this step's robot: the first of its arguments the catalogue lists as a
-        robot, when each robot has its own (steps of several robots, one after the other as planned)."""
+    def _name(self, binding: Binding, command: RobotCommand, robot: str) -> str:
+        """The server (or topic) of the robot performing the command, when each robot has its own: the one
+        highToLow names (``robot: "{k}"``), else the first of the step's arguments that is a robot."""
         if not binding.per_robot:
             return binding.name
-        robot = next((arg for arg in command.step.args if arg in self.catalogue.robots), None)
-        if robot is None:
-            raise ValueError(f"{command.step.text()} names none of the robots ({', '.join(self.catalogue.robots)}) "
-                             f"that {binding.name} is for")
-        return binding.name_for(robot)
+        robots = self.catalogue.robots
+        chosen = robot or next((arg for arg in command.step.args if arg in robots), "")
+        if chosen not in robots:
+            raise ValueError(f"{command.step.text()}: {binding.command} is performed per robot ({binding.name}), but "
+                             f"{'robot ' + repr(chosen) if chosen else 'none of its arguments'} is not one of "
+                             f"{', '.join(robots)}")
+        return binding.name_for(chosen)
 
     def _sent(self, run: _Run, binding: Binding, now: float) -> None:
         run.said.append(f"{binding.command} on {run.server}")
