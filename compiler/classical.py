@@ -27,6 +27,11 @@ COUNT = "count"
 #: The largest counter value the classical target encodes: it writes one object per value and
 #: a ``(less ?n ?m)`` fact per pair, so a bound of K costs about K*K/2 facts.
 MAX_COUNT = 200
+#: Counter values written beyond the largest a problem or an action gives: a recovery may do a
+#: counted step again (an event in a loop's last round repeats its question), and a counter with no
+#: next value is a dead end the numeric target does not have. A counter at the last one has run out,
+#: and decision support says so (:func:`pelea_py.core.counters.exhausted_counters`).
+RECOVERY_HEADROOM = 10
 
 
 def island_flag(number: int) -> Atom:
@@ -208,7 +213,7 @@ def classical_problem(problem: Problem, domain: Domain) -> Problem:
         return replace(problem, init=init)
     constants = {name for name, _ in domain.constants}
     largest = max([largest, *(int(c[1:]) for c in constants)])
-    values = [count_object(v) for v in range(largest + 1)]
+    values = [count_object(v) for v in range(largest + 1 + RECOVERY_HEADROOM)]
     objects = list(problem.objects) + [(v, COUNT) for v in values if v not in constants]
     init += [Atom("next", (a, b)) for a, b in zip(values, values[1:])]
     init += [Atom("less", (a, b)) for i, a in enumerate(values) for b in values[i + 1 :]]

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from pelea_py.core import topics
 from pelea_py.core.codec import from_dict, to_plain
+from pelea_py.core.counters import ran_out
 from pelea_py.core.outgoing import Outgoing
 from pelea_py.core.payloads import Plan, ReplanRequest, Step, state_of
 from pelea_py.errors import describe_error
@@ -54,13 +55,14 @@ class DecisionSupportDecisions:
         """
         if request.request_id in self.answered:  # asked again: the plan may have been lost on its way
             return [Outgoing(topics.PLAN, self.answered[request.request_id], again=True)]
+        state = state_of(request.state)
         try:
-            outcome = self.planner.plan(state_of(request.state))
+            outcome = self.planner.plan(state)
         except Exception as error:  # a planner crash is an outcome, not the end of the node
             return self.answer(request, "error", [], self.engine, 0.0, f"planner failed: {describe_error(error)}")
         if outcome.steps is None:
-            return self.answer(request, "no-plan", [], outcome.engine, outcome.seconds,
-                               f"no plan: {outcome.why or outcome.status}")
+            why = "; ".join(part for part in (ran_out(state), outcome.why or outcome.status) if part)
+            return self.answer(request, "no-plan", [], outcome.engine, outcome.seconds, f"no plan: {why}")
         return self.answer(request, "solved", list(outcome.steps), outcome.engine, outcome.seconds, request.reason)
 
     def answer(self, request: ReplanRequest, status: str, steps: list[Step], engine: str, seconds: float,
