@@ -184,6 +184,7 @@ def report(results: dict) -> str:
     for c in results["compile"]:
         lines.append(f"| {c['states']} | {c['median_s']:.4f} | {c['us_per_state']} |")
     lines += many_sessions_section(ROOT / "bench" / "results")
+    lines += ros_driver_section(ROOT / "bench" / "results")
     lines += ["", "## Targets, judged on this run", "", "| target | measured | met |", "|---|---|---|"]
     for label, measured, met in targets(results):
         lines.append(f"| {label} | {measured} | {'yes' if met else '**no**'} |")
@@ -222,6 +223,28 @@ def many_sessions_section(results_dir: Path) -> list[str]:
                   f"{hosts['two_hosts_ms'].get('median')} ms (worst {hosts['two_hosts_ms'].get('worst')}) split over two "
                   f"hosts, {hosts['one_host_ms'].get('median')} ms (worst {hosts['one_host_ms'].get('worst')}) on one."]
     return lines
+
+
+def ros_driver_section(results_dir: Path) -> list[str]:
+    """The newest ``python -m bench.ros_driver`` run: the ros driver's event → corrective goal beside sim's."""
+    found = sorted(results_dir.glob("ros-driver-*.json"))
+    if not found:
+        return []
+    run = json.loads(found[-1].read_text())
+    ros, sim = run["ros"], run["sim"]
+    met = "yes" if (ros.get("median_ms") or float("inf")) <= 20 else "**no**"
+    return ["", "## A ROS 2 robot: the ros driver beside the simulated robot", "",
+            f"Measured by `python -m bench.ros_driver` on {run['date']}: {run['repetitions']} rehabilitation sessions "
+            "on each driver, alternated. `ros`: the skill robot's person tracker stops listing the patient at the "
+            "start of the second pose → the skill robot accepts the corrective action's first goal (the pose's goal "
+            "cancelled on the way). `sim`: `patient-left p1` on `/robot/events` after the same dispatch → the "
+            "corrective command on `/robot/command` (the simulated robot has no server to accept it).", "",
+            "| driver | sessions measured | p50 (ms) | p90 (ms) | worst (ms) |", "|---|---|---|---|---|",
+            f"| ros: event → corrective goal accepted by its server | {ros['n']} | {ros.get('median_ms')} | "
+            f"{ros.get('p90_ms')} | {ros.get('max_ms')} |",
+            f"| sim: event → corrective command | {sim['n']} | {sim.get('median_ms')} | {sim.get('p90_ms')} | "
+            f"{sim.get('max_ms')} |", "",
+            f"Target: the ros driver's event → corrective goal accepted p50 ≤ 20 ms: {met}."]
 
 
 def targets(results: dict) -> list[tuple[str, str, bool]]:

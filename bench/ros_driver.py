@@ -89,7 +89,8 @@ def run(repetitions: int = 10, domain: int = 61, echo=print) -> dict:
             else:
                 seconds[name].append(value)
             echo(f"{name} {number + 1}/{repetitions}: {value if value is None else round(value * 1000, 1)} ms")
-    return {driver: {**summary(values), "missing": missing[driver]} for driver, values in seconds.items()}
+    return {driver: {**(summary(values) if values else {"n": 0}), "missing": missing[driver]}
+            for driver, values in seconds.items()}
 
 
 def main() -> int:

@@ -26,7 +26,7 @@ from rclpy.node import Node
 from pelea_py.core.payloads import Outcome, Reading, RobotCommand, RobotEvent
 from pelea_py.core.robot_catalogue import Binding, RobotCatalogue, lookup
 from pelea_py.core.usecase import UseCaseInfo
-from pelea_py.ros.interface_types import InterfaceError, fill, import_type, load_checked, plain
+from pelea_py.ros.interface_types import fill, import_type, load_checked, plain
 
 STATUS_WORDS = {GoalStatus.STATUS_ABORTED: "aborted", GoalStatus.STATUS_CANCELED: "canceled",
                 GoalStatus.STATUS_SUCCEEDED: "succeeded", GoalStatus.STATUS_UNKNOWN: "ended in an unknown state"}
@@ -179,7 +179,7 @@ class RosSkillsDriver:
             else:
                 self.publishers[name].publish(fill(kind(), values, command.command))
                 self._sent(run, binding, now)
-        except (ValueError, InterfaceError) as error:
+        except Exception as error:  # noqa: BLE001 - a command this robot cannot take fails its step, never the node
             self._end(run, Outcome("failed", f"{command.command}: {error}"))
 
     def _name(self, binding: Binding, command: RobotCommand, robot: str) -> str:
@@ -214,7 +214,12 @@ class RosSkillsDriver:
             self._next(run, time.monotonic())
 
     def _accepted(self, run: _Run, binding: Binding, future: Any) -> None:
-        handle = future.result()
+        try:
+            handle = future.result()
+        except Exception as error:  # noqa: BLE001 - the goal never reached its server
+            if run is self.run:
+                self._end(run, Outcome("failed", f"{binding.command}: {run.server} did not take the goal: {error}"))
+            return
         if run is not self.run:  # cancelled while the goal was on its way: cancel it on the server too
             if handle is not None and handle.accepted:
                 handle.cancel_goal_async()
