@@ -253,6 +253,7 @@ def _run(args: argparse.Namespace) -> int:
         settings, overrides = _settings(args.set or [])
         if args.robot:  # the ros driver, with this robot catalogue (read by the node from its own host)
             settings.setdefault("sim_robot", {}).update(driver="ros", robot_catalogue=str(Path(args.robot).resolve()))
+            settings.setdefault("monitoring", {}).setdefault("stop_on_event", True)  # its goal is cancelled
         injections = parse_injections(args.inject_after or [])
         root = _runs_root(args)
         if args.domain:

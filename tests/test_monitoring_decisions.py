@@ -130,8 +130,8 @@ def test_the_patient_leaving_interrupts_the_nominal_flow_and_the_new_plan_recove
     assert any(s.name.startswith("restore-island") for s in rig.decisions.plan.steps)
 
 
-def test_an_event_sensed_while_an_action_is_in_flight_stops_it_and_the_recovery_is_planned_at_once(rig):
-    _started(rig)
+def test_an_event_sensed_while_an_action_is_in_flight_stops_it_and_the_recovery_is_planned_at_once(compiled_dir):
+    rig = _started(Rig(compiled_dir("rehabilitation", "numeric"), Limits(stop_on_event=True)))
     rig.answer(rig.last("/pelea/replan_request"))
     for _ in range(6):
         rig.perform(rig.last("/pelea/status"))
@@ -149,6 +149,17 @@ def test_an_event_sensed_while_an_action_is_in_flight_stops_it_and_the_recovery_
     rig.answer(rig.last("/pelea/replan_request"))
     assert rig.decisions.plan.steps[0].name == "search-patient"
     assert rig.run_to_the_end().outcome == "goal-reached"
+
+
+def test_without_stop_on_event_the_action_in_flight_ends_first_and_its_result_brings_the_event(rig):
+    _started(rig)
+    rig.answer(rig.last("/pelea/replan_request"))
+    for _ in range(6):
+        rig.perform(rig.last("/pelea/status"))
+    rig.world = rig.info.apply_event(rig.world, "patient-left", ["p1"])
+    assert rig.decisions.on_state(rig.sensed(), rig.now) == []  # the simulated robot's step goes on
+    rig.perform(rig.last("/pelea/status"))
+    assert rig.last("/pelea/status").message.startswith("exogenous event (patient-left p1): the nominal flow")
 
 
 def test_a_failed_action_is_replanned_with_its_reason_until_the_limit(compiled_dir):

@@ -15,6 +15,9 @@ are benchmarks and long runs (many minutes each).
 Lines with a host's prompt (``robot$``, ``server$``: the two hosts of a split run) are not run here:
 ``tests/test_two_hosts.py`` runs those commands on two network namespaces of its own.
 
+A block's ``.venv/bin/python -m skill_robot … &`` lines are the robot its ``pelea run --robot`` drives:
+started first (without the ``&``), in the same folder and domain, and stopped after the session.
+
 ``pelea edit`` serves until Ctrl-C: it is checked to print its URL and serve the page, then
 stopped with SIGINT (the browser it opens is ``BROWSER=true``: none). The commands "from a
 second terminal, while a session runs" run beside the first ``pelea run`` of their block.
@@ -69,8 +72,26 @@ def readme_make_lines() -> list[str]:
             for line in body.splitlines() if line.startswith("make ")]
 
 
+SKILL_ROBOT = (".venv/bin/python", "-m", "skill_robot")
+
+
+def readme_robots() -> dict[str, list[list[str]]]:
+    """For each ``pelea run`` (by its text) of a block with ``python -m skill_robot … &`` lines: those robots."""
+    text = README.read_text(encoding="utf-8")
+    found: dict[str, list[list[str]]] = {}
+    for body in re.findall(r"^```[^\n]*\n(.*?)^```", text, re.DOTALL | re.MULTILINE):
+        commands = [shlex.split(line, comments=True) for line in body.splitlines()]
+        lines = [shlex.split(line) for line in body.splitlines() if line.startswith(" ".join(SKILL_ROBOT))]
+        robots = [c[:-1] for c in lines if c[-1] == "&"]  # '#' is its own (play_motion#3), not a comment
+        for command in commands:
+            if robots and command and command[0] in PELEA and command[1:2] == ["run"]:
+                found[shlex.join(command)] = robots
+    return found
+
+
 BLOCKS = readme_blocks()
 COMMANDS = [c for block in BLOCKS for c in block]
+ROBOTS = readme_robots()
 
 
 def _id(command: list[str]) -> str:
@@ -105,6 +126,7 @@ def here(tmp_path_factory) -> Path:
         shim.write_text(f"#!/bin/sh\nexec {shlex.quote(sys.executable)} -m pelea_py.cli \"$@\"\n")
         shim.chmod(0o755)
     (folder / "scenarios").symlink_to(ROOT / "scenarios")
+    (folder / "catalogues").symlink_to(ROOT / "catalogues")
     shutil.copytree(ROOT / "tests" / "own_use_case", folder / "path" / "to" / "my-use-case")
     shutil.copyfile(CORRIDOR / "domain.pddl", folder / "D.pddl")
     shutil.copyfile(CORRIDOR / "problem.pddl", folder / "P.pddl")
@@ -233,7 +255,10 @@ def test_a_one_shot_command(start, here, command):
 @pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) == "run"], ids=_id)
 def test_a_session(start, here, command):
     """``pelea run`` exits 0 when the goals hold; a session with second-terminal commands in its
-    block has them run while it runs."""
+    block has them run while it runs, and one with skill robots has them started before it."""
+    for robot in ROBOTS.get(shlex.join(command), []):
+        process = start(robot)
+        process.wait_for(lambda p=process: " ready in " in p.stdout(), 60, "the skill robot's servers")
     session = start(command)
     others = [c for c in COMMANDS if _kind(c) in SECOND_TERMINAL and _host_of(c) == command]
     if others:

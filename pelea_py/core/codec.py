@@ -129,6 +129,10 @@ def _scalar_list(value: Any) -> list:
     return list(value)
 
 
+#: ``field(default=…, metadata={OMITTED_AT_DEFAULT: True})``: written only when it is not its default.
+OMITTED_AT_DEFAULT = "omitted_at_default"
+
+
 def to_plain(payload: Any) -> Any:
     """A payload as JSON-ready values (what :func:`dataclasses.asdict` gives, several times faster:
     the writer of each payload type is made once)."""
@@ -152,7 +156,13 @@ def _writer(kind: Any) -> Callable[[Any], Any]:
     if is_dataclass(kind):
         hints = typing.get_type_hints(kind)
         writers = [(item.name, _writer(hints[item.name])) for item in fields(kind)]
-        return lambda value: {name: write(getattr(value, name)) for name, write in writers}
+        # A field added later with OMITTED_AT_DEFAULT stays off the wire at its default: the messages,
+        # traces and memories written before it read the same, and say the same.
+        quiet = {item.name: item.default for item in fields(kind) if item.metadata.get(OMITTED_AT_DEFAULT)}
+        if not quiet:
+            return lambda value: {name: write(getattr(value, name)) for name, write in writers}
+        return lambda value: {name: write(getattr(value, name)) for name, write in writers
+                              if name not in quiet or getattr(value, name) != quiet[name]}
     return lambda value: value
 
 

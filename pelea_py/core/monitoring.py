@@ -63,6 +63,9 @@ class Limits:
     max_replans: int = 20  # replans in a row without progress before giving up
     result_deadline: float = 25.0  # seconds without a result before the action counts as timed out
     reannounce: float = 1.0  # seconds of silence before the status is announced again
+    #: An exogenous event sensed while an action is in flight stops it (a ROS 2 robot: its goal is cancelled)
+    #: instead of waiting for its result (the simulated robot's steps are short and scripted around them).
+    stop_on_event: bool = False
 
 
 def _names_its_step(result: ActionResult) -> bool:
@@ -151,7 +154,7 @@ class MonitoringDecisions:
         sensed = _facts(snapshot) or frozenset()
         self.sensed_once = True
         self.pending_events += self.belief.new_events(sensed)
-        if self.awaiting is not None and self.pending_events:
+        if self.awaiting is not None and self.pending_events and self.limits.stop_on_event:
             return self.interrupt_action(sensed)
         if self.awaiting is not None:
             return []  # the action's own result brings the sensed state it left behind

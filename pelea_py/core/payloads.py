@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from pelea_py.core.codec import MessageError
+from pelea_py.core.codec import OMITTED_AT_DEFAULT, MessageError
 from pelea_py.core.state import GroundAtom, WorldState
 
 
@@ -118,7 +118,7 @@ class Command:
 
     command: str
     args: list[str]
-    robot: str = ""
+    robot: str = field(default="", metadata={OMITTED_AT_DEFAULT: True})
 
 
 @dataclass(frozen=True)

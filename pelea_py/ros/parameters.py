@@ -43,6 +43,7 @@ NODE_PARAMETERS: dict[str, dict[str, Any]] = {
         "wait_for_nodes": "decision_support,execution,high_to_low,low_to_high,sim_robot",
         "start_file": "",
         "reannounce_period": 1.0,
+        "stop_on_event": False,  # an event sensed mid-action stops it (pelea run --robot sets it)
     },
 }
 

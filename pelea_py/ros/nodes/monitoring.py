@@ -28,7 +28,8 @@ class MonitoringNode(PeleaNode):
         if reannounce <= 0:
             raise ValueError("monitoring.reannounce_period must be a number of seconds above 0")
         limits = Limits(max_replans=int(self.param("max_replans")),
-                        result_deadline=float(self.param("action_timeout")) * 2 + 5.0, reannounce=reannounce)
+                        result_deadline=float(self.param("action_timeout")) * 2 + 5.0, reannounce=reannounce,
+                        stop_on_event=bool(self.param("stop_on_event")))
         self.startup_wait = float(self.param("startup_wait"))
         nodes = self.param("wait_for_nodes")
         self.wait_for_nodes = {n.strip() for n in nodes.split(",") if n.strip()}
