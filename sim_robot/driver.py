@@ -95,6 +95,9 @@ class SimulatedDriver:
     def cancel(self, command: RobotCommand) -> None:
         self.busy_until = None
 
+    def ready(self) -> bool:
+        return True  # its world is its own: sensed from the start
+
     def readings(self) -> list[Reading]:
         self.world = self.timed(self.world)
         sensed = sorted(f for f in self.world.facts if self.info.is_sensed(f[0]))

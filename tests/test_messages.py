@@ -77,8 +77,28 @@ EVERY_PAYLOAD = {
 def test_every_payload_type_is_written_as_asdict_would_and_read_back_equal(topic):
     payload = EVERY_PAYLOAD[topic]
     assert isinstance(payload, TOPICS[topic])
-    assert to_plain(payload) == asdict(payload)  # the fast writer, against the standard library's
+    assert to_plain(payload) == _without_quiet_defaults(asdict(payload))  # the fast writer, against the library's
     assert decode(_sealed(payload, topic=topic), TOPICS[topic], topic=topic, secret=SECRET).body == payload
+
+
+def _without_quiet_defaults(plain):
+    """asdict's output without the fields that stay off the wire at their default (a command's robot "")."""
+    if isinstance(plain, list):
+        return [_without_quiet_defaults(item) for item in plain]
+    if isinstance(plain, dict):
+        return {key: _without_quiet_defaults(value) for key, value in plain.items()
+                if not (key == "robot" and value == "" and "command" in plain)}
+    return plain
+
+
+def test_a_commands_robot_is_on_the_wire_only_when_it_has_one():
+    alone = RobotCommand("3:1", Step("fetch-item", ["tiago", "ball"]), [Command("navigate", ["store1"])])
+    named = RobotCommand("3:1", Step("fetch-item", ["tiago", "ball"]), [Command("navigate", ["store1"], "tiago")])
+    assert to_plain(alone)["commands"] == [{"command": "navigate", "args": ["store1"]}]
+    assert to_plain(named)["commands"] == [{"command": "navigate", "args": ["store1"], "robot": "tiago"}]
+    for payload in (alone, named):
+        assert decode(_sealed(payload, topic="/robot/command"), RobotCommand, topic="/robot/command",
+                      secret=SECRET).body == payload
 
 
 def test_a_string_where_a_list_belongs_is_refused_not_split_into_letters():

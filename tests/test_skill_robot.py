@@ -201,3 +201,22 @@ def test_two_robots_in_one_use_case_each_get_only_their_own_steps_and_a_departur
     names = session.dispatched()
     assert names.index("fetch-item") < names.index("bring-item") < names.index("call-child-back")
     assert names[-1] == "play-game"
+
+
+def test_ctrl_c_cancels_the_goal_in_flight_on_the_robots_server(skill_session):
+    """A real robot must not go on moving for a session that has ended: Ctrl-C cancels its goal first."""
+    import os
+    import signal
+
+    robot, session = skill_session(["--hang", "play_motion#2"])
+    deadline = time.monotonic() + 120
+    while "goal /skill/play_motion #2" not in robot.output() and time.monotonic() < deadline:
+        assert session.process.poll() is None, session.output()
+        time.sleep(0.05)
+    assert "goal /skill/play_motion #2" in robot.output(), session.output()
+    os.killpg(session.process.pid, signal.SIGINT)  # Ctrl-C in the terminal: the whole process group
+    assert session.wait(60) == 130, session.output()
+    deadline = time.monotonic() + 10
+    while "canceled /skill/play_motion #2" not in robot.output() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert "canceled /skill/play_motion #2" in robot.output()

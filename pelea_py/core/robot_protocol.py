@@ -176,6 +176,14 @@ class RobotProtocol:
         return Outgoing(topics.ROBOT_FEEDBACK, RobotFeedback(command.dispatch_id, command.step, outcome.status,
                                                             outcome.message, self.driver.readings()))
 
+    def stop(self) -> None:
+        """The robot's side is stopping (Ctrl-C, its launcher's stop): the command in progress is cancelled on
+        the robot, not finished — a real robot would otherwise go on moving for a session that has ended.
+        Nothing is recorded: a restarted robot begins it again if monitoring still authorizes it."""
+        if self.begun and self.queue:
+            self.driver.cancel(self.queue[0])
+            self.begun = False
+
     # -- memory ----------------------------------------------------------------------------
     def _keep(self, entries: dict[str, Any] | None = None) -> None:
         self._changes = {**(self._changes or {}), **self.driver.memory(), **(entries or {})}

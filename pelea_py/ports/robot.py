@@ -38,6 +38,10 @@ class RobotDriver(Protocol):
     def cancel(self, command: RobotCommand) -> None:
         """Stop ``command`` without its effects: monitoring stopped waiting for it."""
 
+    def ready(self) -> bool:
+        """Whether the sensors have reported at all yet: no reading is told before (a robot whose topics
+        are still silent would seem to sense nothing)."""
+
     def readings(self) -> list[Reading]:
         """What the robot's sensors report now (a reading not listed is false)."""
 

@@ -60,6 +60,7 @@ class RosSkillsDriver:
         self.latest: dict[str, dict] = {}  # sensor topic -> its last message, as plain data
         self.seen: dict[int, set[str]] = {}  # gone: rules' items ever listed
         self.last_readings: list[Reading] = []
+        self.said_waiting = False
         for binding in catalogue.bindings.values():
             self._connect(binding)
         self.seen = {number: set() for number in range(len(catalogue.sensors))}
@@ -100,6 +101,8 @@ class RosSkillsDriver:
             missing = self._missing()
             if not missing:
                 return
+            if not self.node.context.ok():
+                raise RuntimeError("stopped while waiting for the robot's servers and topics")
             if time.monotonic() >= deadline:
                 raise RuntimeError(f"not there after {limit:g} s: {'; '.join(missing)} (is the robot's driver "
                                    "running, on this ROS domain?)")
@@ -136,6 +139,15 @@ class RosSkillsDriver:
         if run is not None and run.goal is not None:
             self.node.get_logger().info(f"cancelling the goal in flight of {run.command.step.text()}")
             run.goal.cancel_goal_async()
+
+    def ready(self) -> bool:
+        """Whether every sensor topic has given its first message: readings before that would miss what
+        the silent ones sense (a robot's place), and monitoring would plan from a world that is not so."""
+        waiting = sorted({rule.topic for rule in self.catalogue.sensors} - set(self.latest))
+        if waiting and not self.said_waiting:
+            self.said_waiting = True
+            self.node.get_logger().info(f"waiting for the first message on {', '.join(waiting)}")
+        return not waiting
 
     def readings(self) -> list[Reading]:
         found: list[Reading] = []
