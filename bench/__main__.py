@@ -238,7 +238,8 @@ def ros_driver_section(results_dir: Path) -> list[str]:
             "on each driver, alternated. `ros`: the skill robot's person tracker stops listing the patient at the "
             "start of the second pose → the skill robot accepts the corrective action's first goal (the pose's goal "
             "cancelled on the way). `sim`: `patient-left p1` on `/robot/events` after the same dispatch → the "
-            "corrective command on `/robot/command` (the simulated robot has no server to accept it).", "",
+            "corrective command on `/robot/command` (the simulated robot has no server to accept it), with "
+            "`monitoring.stop_on_event` as `--robot` sets it.", "",
             "| driver | sessions measured | p50 (ms) | p90 (ms) | worst (ms) |", "|---|---|---|---|---|",
             f"| ros: event → corrective goal accepted by its server | {ros['n']} | {ros.get('median_ms')} | "
             f"{ros.get('p90_ms')} | {ros.get('max_ms')} |",

@@ -7,8 +7,9 @@ action's first goal (``search-patient``'s "p1, where are you?" on ``/skill/say``
 tracker's message, the ros driver's readings, lowToHigh, monitoring stopping the pose and
 asking for a plan, decision support, execution, highToLow, the robot node, the goal to
 the server. With the ``sim`` driver, in the same run, the event is ``patient-left p1``
-published on ``/robot/events`` after the same step's dispatch, and the figure is from it
-to the corrective command on ``/robot/command`` (the simulated robot has no server).
+published on ``/robot/events`` after the same step's dispatch, with ``monitoring.stop_on_event`` as
+``--robot`` sets it, and the figure is from it to the corrective command on ``/robot/command``
+(the simulated robot has no server).
 
 ``python -m bench.ros_driver`` writes ``bench/results/ros-driver-*.json``.
 """
@@ -64,14 +65,15 @@ def ros_once(folder: Path, domain: int) -> float | None:
             robot.terminate()
             robot.wait(timeout=10)
     said = (folder / "robot.out").read_text()
-    left, goal = _stamped(said, "p1 left"), _stamped(said, "'p1, where are you?'")
+    left, goal = _stamped(said, "p1 left"), _stamped(said, "accepted /skill/say: {'text': 'p1, where are you?'}")
     return goal - left if left is not None and goal is not None else None
 
 
 def sim_once(folder: Path, domain: int) -> float | None:
     """Seconds from ``patient-left p1`` on /robot/events to the corrective command, with the simulated robot."""
     subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set",
-                    "sim_robot.command_duration=0.3", "--inject-after", "execute-pose#2", "patient-left p1",
+                    "sim_robot.command_duration=0.3", "--set", "monitoring.stop_on_event=true",  # as --robot sets it
+                    "--inject-after", "execute-pose#2", "patient-left p1",
                     "--timeout", "120"], env=_env(domain, folder / "runs"), capture_output=True, timeout=180,
                    check=True)
     return event_to_command(_records(folder / "runs"))

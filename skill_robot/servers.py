@@ -47,12 +47,18 @@ class SkillRobot(Node):
         group = ReentrantCallbackGroup()
         self.servers = [
             ActionServer(self, kind, f"{root}/skill/{skill}", self._executor_for(skill, kind),
-                         goal_callback=lambda _goal: GoalResponse.ACCEPT,
+                         goal_callback=self._acceptor_for(skill),
                          cancel_callback=lambda _goal: CancelResponse.ACCEPT, callback_group=group)
             for skill, kind in TYPES.items()]
         self.tracked = self.create_publisher(IdsList, f"{root}/humans/persons/tracked", 10)
         self.placements = self.create_publisher(Placements, f"{root}/humans/placements", 10)
         self.create_timer(0.1, self.publish_sensors, callback_group=group)
+
+    def _acceptor_for(self, skill: str):
+        def accept(request: Any) -> GoalResponse:
+            say(f"accepted {self.root}/skill/{skill}: {_fields(request)}")
+            return GoalResponse.ACCEPT
+        return accept
 
     def _executor_for(self, skill: str, kind: Any):
         def execute(goal: Any) -> Any:
