@@ -29,6 +29,7 @@ from pathlib import Path
 
 from bench import hosts
 from bench.replan import summary
+from bench.saved import save
 from bench.sessions import _ours, request_to_plan
 from pelea_py.core import topics
 
@@ -177,12 +178,7 @@ def run(counts: tuple[int, ...] = (1, 5, 10, 20), domain_id: int = 91, echo=prin
 
 def main() -> int:
     counts = tuple(int(n) for n in sys.argv[1:]) or (1, 5, 10, 20)
-    results = run(counts)
-    out = ROOT / "bench" / "results"
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / f"many-sessions-{time.strftime('%Y%m%d-%H%M%S')}.json"
-    path.write_text(json.dumps(results, indent=2))
-    print(f"results: {path}")
+    save("many-sessions", run(counts))
     return 0
 
 

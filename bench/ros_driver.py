@@ -26,6 +26,7 @@ from pathlib import Path
 
 from bench.many_sessions import event_to_command
 from bench.replan import summary
+from bench.saved import save
 
 ROOT = Path(__file__).resolve().parents[1]
 CATALOGUE = ROOT / "catalogues" / "rehabilitation" / "skill_robot.yaml"
@@ -97,12 +98,7 @@ def run(repetitions: int = 10, domain: int = 61, echo=print) -> dict:
 
 def main() -> int:
     repetitions = int(sys.argv[1]) if len(sys.argv) > 1 else 10
-    results = {"date": time.strftime("%Y-%m-%d %H:%M:%S"), "repetitions": repetitions, **run(repetitions)}
-    out = ROOT / "bench" / "results"
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / f"ros-driver-{time.strftime('%Y%m%d-%H%M%S')}.json"
-    path.write_text(json.dumps(results, indent=2))
-    print(f"results: {path}")
+    save("ros-driver", {"date": time.strftime("%Y-%m-%d %H:%M:%S"), "repetitions": repetitions, **run(repetitions)})
     return 0
 
 

@@ -113,11 +113,16 @@ def test_a_plan_for_another_request_or_after_the_answer_is_ignored(rig):
     assert rig.decisions.plan.steps[0].name == "detect-patient"
 
 
-def test_the_patient_leaving_interrupts_the_nominal_flow_and_the_new_plan_recovers(rig):
-    _started(rig)
+def _six_steps_in(rig: Rig) -> Rig:
+    """The session planned and its first six steps performed: the exercise island has begun."""
     rig.answer(rig.last("/pelea/replan_request"))
     for _ in range(6):
         rig.perform(rig.last("/pelea/status"))
+    return rig
+
+
+def test_the_patient_leaving_interrupts_the_nominal_flow_and_the_new_plan_recovers(rig):
+    _six_steps_in(_started(rig))
     rig.world = rig.info.apply_event(rig.world, "patient-left", ["p1"])
     rig.perform(rig.last("/pelea/status"))
     status = rig.last("/pelea/status")
@@ -131,10 +136,7 @@ def test_the_patient_leaving_interrupts_the_nominal_flow_and_the_new_plan_recove
 
 
 def test_an_event_sensed_while_an_action_is_in_flight_stops_it_and_the_recovery_is_planned_at_once(compiled_dir):
-    rig = _started(Rig(compiled_dir("rehabilitation", "numeric"), Limits(stop_on_event=True)))
-    rig.answer(rig.last("/pelea/replan_request"))
-    for _ in range(6):
-        rig.perform(rig.last("/pelea/status"))
+    rig = _six_steps_in(_started(Rig(compiled_dir("rehabilitation", "numeric"), Limits(stop_on_event=True))))
     in_flight = rig.last("/pelea/status")
     assert in_flight.phase == "executing"
     rig.world = rig.info.apply_event(rig.world, "patient-left", ["p1"])
@@ -152,10 +154,7 @@ def test_an_event_sensed_while_an_action_is_in_flight_stops_it_and_the_recovery_
 
 
 def test_without_stop_on_event_the_action_in_flight_ends_first_and_its_result_brings_the_event(rig):
-    _started(rig)
-    rig.answer(rig.last("/pelea/replan_request"))
-    for _ in range(6):
-        rig.perform(rig.last("/pelea/status"))
+    _six_steps_in(_started(rig))
     rig.world = rig.info.apply_event(rig.world, "patient-left", ["p1"])
     assert rig.decisions.on_state(rig.sensed(), rig.now) == []  # the simulated robot's step goes on
     rig.perform(rig.last("/pelea/status"))
