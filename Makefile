@@ -47,7 +47,7 @@ browser:
 
 # Static checks first (seconds), then the whole suite.
 lint: $(STAMP)
-	$(VENV)/bin/ruff check compiler pelea_py sim_robot bench tests scripts
+	$(VENV)/bin/ruff check compiler pelea_py sim_robot skill_robot bench tests scripts
 	$(VENV)/bin/mypy
 	$(PY) scripts/check_imports.py
 

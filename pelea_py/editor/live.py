@@ -30,6 +30,7 @@ from pelea_py.errors import PeleaError
 from pelea_py.report.story import read_trace
 
 Listener = Callable[[dict[str, Any]], None]
+TOPIC_ORDER = tuple(topics.TOPICS)  # the link's subscriptions, one per topic, in this order
 
 
 class LiveError(PeleaError):
@@ -60,9 +61,8 @@ class SessionLink:
         self._seen: set[str] = set()
         self._lock = threading.Lock()
         self.listeners: list[Listener] = []
-        trace = Path(run["run_dir"]) / "trace.jsonl"
-        for record in read_trace(trace) if trace.is_file() else []:
-            self._add(record)
+        self.trace = Path(run["run_dir"]) / "trace.jsonl"
+        self._read_trace()
         os.environ.update(ros_environment(int(run["domain_id"]), log_dir=Path(run["run_dir"]) / "ros-log",
                                           peer=run.get("peer") or ""))
         import rclpy
@@ -70,7 +70,7 @@ class SessionLink:
         from rclpy.executors import SingleThreadedExecutor
         from std_msgs.msg import String
 
-        from pelea_py.core.topics import TOPICS, ros_name
+        from pelea_py.core.topics import ros_name
         from pelea_py.ros.qos import qos_for, reader_qos
 
         self._string = String
@@ -82,13 +82,31 @@ class SessionLink:
         self.node = rclpy.create_node("pelea_editor", context=self.context, start_parameter_services=False,
                                       enable_rosout=False, namespace=run.get("namespace") or None)
         self._subscriptions = [self.node.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic))
-                               for topic in TOPICS]
+                               for topic in TOPIC_ORDER]
         self.events = self.node.create_publisher(String, ros_name(topics.ROBOT_EVENTS), qos_for(topics.ROBOT_EVENTS))
+        # What is published between the trace's reading and the node's discovery reaches neither: the
+        # trace is read once more when the node hears the session (a record seen twice is given once).
+        self._caught_up = False
+        self._started = time.monotonic()
+        self._catch_up_timer = self.node.create_timer(0.25, self._catch_up)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._running = True
         self.thread = threading.Thread(target=self._spin, name="pelea-editor-ros", daemon=True)
         self.thread.start()
+
+    def _read_trace(self) -> None:
+        for record in read_trace(self.trace) if self.trace.is_file() else []:
+            self._add(record)
+
+    def _catch_up(self) -> None:
+        """Once the node hears the session's status (or after 10 s), the trace is read again."""
+        status = next(s for s, topic in zip(self._subscriptions, TOPIC_ORDER) if topic == topics.STATUS)
+        if self._caught_up or (status.get_publisher_count() == 0 and time.monotonic() - self._started < 10.0):
+            return
+        self._caught_up = True
+        self.node.destroy_timer(self._catch_up_timer)
+        self._read_trace()
 
     def _spin(self) -> None:
         while self._running and self.context.ok():

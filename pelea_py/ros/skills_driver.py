@@ -58,12 +58,12 @@ class RosSkillsDriver:
         self.publishers: dict[str, Any] = {}
         self.types: dict[str, str] = {}  # each server's or topic's name -> its type
         self.latest: dict[str, dict] = {}  # sensor topic -> its last message, as plain data
-        self.seen: dict[int, set[str]] = {}  # gone: rules' items ever listed
+        # gone: each rule's items ever listed
+        self.seen: dict[int, set[str]] = {number: set() for number in range(len(catalogue.sensors))}
         self.last_readings: list[Reading] = []
         self.said_waiting = False
         for binding in catalogue.bindings.values():
             self._connect(binding)
-        self.seen = {number: set() for number in range(len(catalogue.sensors))}
         # One subscription per topic, whatever the number of its rules: a message changes all their
         # readings at once (two subscriptions would show a person both gone and still tracked).
         for topic, type_name in dict.fromkeys((rule.topic, rule.type) for rule in catalogue.sensors):
