@@ -30,7 +30,10 @@ from pelea_py.errors import PeleaError
 from pelea_py.report.story import read_trace
 
 Listener = Callable[[dict[str, Any]], None]
-TOPIC_ORDER = tuple(topics.TOPICS)  # the link's subscriptions, one per topic, in this order
+#: Seconds after which the trace is read again even if a topic has no publisher yet.
+CATCH_UP_WITHIN = 10.0
+#: Seconds the run's observer may keep trace lines before writing them (it flushes every 0.1 s).
+TRACE_BATCH = 0.5
 
 
 class LiveError(PeleaError):
@@ -82,11 +85,11 @@ class SessionLink:
         self.node = rclpy.create_node("pelea_editor", context=self.context, start_parameter_services=False,
                                       enable_rosout=False, namespace=run.get("namespace") or None)
         self._subscriptions = [self.node.create_subscription(String, ros_name(topic), self._receiver(topic), reader_qos(topic))
-                               for topic in TOPIC_ORDER]
+                               for topic in topics.TOPICS]
         self.events = self.node.create_publisher(String, ros_name(topics.ROBOT_EVENTS), qos_for(topics.ROBOT_EVENTS))
         # What is published between the trace's reading and the node's discovery reaches neither: the
         # trace is read once more when the node hears the session (a record seen twice is given once).
-        self._caught_up = False
+        self._matched: float | None = None  # when every topic of the session had a publisher
         self._started = time.monotonic()
         self._catch_up_timer = self.node.create_timer(0.25, self._catch_up)
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -100,11 +103,14 @@ class SessionLink:
             self._add(record)
 
     def _catch_up(self) -> None:
-        """Once the node hears the session's status (or after 10 s), the trace is read again."""
-        status = next(s for s, topic in zip(self._subscriptions, TOPIC_ORDER) if topic == topics.STATUS)
-        if self._caught_up or (status.get_publisher_count() == 0 and time.monotonic() - self._started < 10.0):
+        """Once the node hears every topic of the session (or after 10 s), the trace is read again —
+        half a second later, as the run's observer writes its trace in batches."""
+        now = time.monotonic()
+        if self._matched is None and (all(s.get_publisher_count() > 0 for s in self._subscriptions)
+                                      or now - self._started >= CATCH_UP_WITHIN):
+            self._matched = now
+        if self._matched is None or now - self._matched < TRACE_BATCH:
             return
-        self._caught_up = True
         self.node.destroy_timer(self._catch_up_timer)
         self._read_trace()
 
