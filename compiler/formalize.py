@@ -11,8 +11,9 @@
   increases the counter. While-loops test a sensed fact.
 * Corrective actions add ``(restore-action)``; one restorer per island removes
   what the island added, so the flow restarts at its restoration point
-  (Figure 10), and sets the island's loop counters back to 0 — unless the
-  expert declared a counter persistent, to keep the rounds already done.
+  (Figure 10), and sets the island's loop counters back to 0. What the expert
+  declared persistent (a fact or a counter) it leaves alone, so the flow
+  resumes: the rounds already done, whose turn it was.
 * An event before any island was entered (``island-number`` still 0) has
   nothing to undo: ``resume-nominal-flow`` gives back ``(can-continue)``, so
   the flow goes on from where it was, as the paper describes for a flow
@@ -219,7 +220,8 @@ class Formalizer:
 
         It deletes every instance of the internal, non-persistent facts the island's actions add,
         gives back every instance of what the restoration point needs that the island's actions
-        delete, and sets the island's loop counters back to 0 (a persistent counter keeps its rounds).
+        delete, and sets the island's loop counters back to 0. Persistent facts and counters are left
+        alone: that is how a model resumes (whose turn it was, the rounds done) instead of restarting.
         """
         pddl = PddlAction(restorer_name(island), [])
         pddl.add_precondition(RESTORE_ACTION)
@@ -258,12 +260,15 @@ class Formalizer:
         return list(found.values())
 
     def taken_from_restoration_point(self, island: Island) -> list[Signature]:
-        """Internal predicates the restoration point needs that the island's own actions delete."""
+        """Internal, non-persistent predicates the restoration point needs that the island's own actions
+        delete. A persistent one is left as the event found it: given back to every object, a turn held by
+        one person would go to all of them and the planner would pick anyone."""
         deleted = {f.predicate for a in self.model.actions_in(island.number) for f in a.effects.delete}
         found: dict[str, Signature] = {}
         for fact in restoration_point_needs(self.model, island):
             signature = self.model.predicates[fact.predicate]
-            if not fact.negated and fact.predicate in deleted and signature.kind is FactKind.INTERNAL:
+            if (not fact.negated and fact.predicate in deleted and signature.kind is FactKind.INTERNAL
+                    and not signature.persistent):
                 found.setdefault(signature.name, signature)
         return list(found.values())
 

@@ -10,8 +10,9 @@ The rule the formalization follows (docs/model-format.md, "Where an event sends 
 
 So recovery in island *k* is impossible when its restoration point needs a fact that nothing can
 make true again after the event: a fact the event deletes that no corrective action of the event
-adds back, or an internal fact the island's own actions add, which its restorer removes. Both are
-reported at the element that blocks recovery, naming the fact.
+adds back, an internal fact the island's own actions add, which its restorer removes, or a
+persistent fact the island's actions delete and none adds back (the restorer leaves persistent
+facts as they are). Each is reported at the element that blocks recovery, naming the fact.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ def check_recovery(model: UseCase, domain: Domain) -> None:
     parameter_types = {a.name: dict(a.parameters) for a in domain.actions}
     for island in model.islands:
         _check_restorer_keeps_the_restoration_point(model, island)
+        _check_persistent_needs_survive(model, island)
         needs = [(f, _needed_types(model, island, f, parameter_types)) for f in restoration_point_needs(model, island)]
         for event in model.events:
             _check_event(model, island, event, needs)
@@ -48,6 +50,29 @@ def _check_restorer_keeps_the_restoration_point(model: UseCase, island: Island) 
                 "island removes it and the session could never start the island again; mark "
                 f"'{fact.predicate}' persistent, or let an action before the island add it",
             )
+
+
+def _check_persistent_needs_survive(model: UseCase, island: Island) -> None:
+    """A persistent fact the restoration point needs, which an island action deletes and none adds back."""
+    island_actions = model.actions_in(island.number)
+    added = {f.predicate for a in island_actions for f in a.effects.add}
+    for fact in restoration_point_needs(model, island):
+        signature = model.predicates[fact.predicate]
+        if fact.negated or not signature.persistent or fact.predicate in added:
+            continue
+        deleting = next(((a, f) for a in island_actions for f in a.effects.delete if f.predicate == fact.predicate),
+                        None)
+        if deleting is None:
+            continue
+        action, deleted = deleting
+        raise ModelError(
+            deleted.where,
+            f"'{action.name}' deletes ({' '.join([deleted.predicate, *deleted.args])}), which restoration point "
+            f"'{island.restoration_point}' of island '{island.name}' needs, and it is persistent, so restoring "
+            f"the island leaves it deleted and the session could never start the island again after an event; "
+            f"make '{fact.predicate}' not persistent (the restorer then gives it back), or let an action of the "
+            "island add it again",
+        )
 
 
 def _needed_types(model: UseCase, island: Island, fact: Fact, parameter_types) -> list[str | None]:

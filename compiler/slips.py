@@ -8,7 +8,8 @@ one letter away from another variable of the same action. An event that
 changes an internal fact changes what the robot cannot sense: monitoring never
 learns of it. An added fact whose predicate the target state lists with other
 variables never makes that state: the action adds a fact the flow never reads
-(``(at-location ?res ?g)`` into a state of ``(at-location ?res ?l)``).
+(``(at-location ?res ?g)`` into a state of ``(at-location ?res ?l)``), unless
+the source state binds that variable (``(turn ?next)`` of the next seat's resident).
 """
 
 from __future__ import annotations
@@ -38,6 +39,12 @@ def _effect_args(effects: Effects) -> Iterator[tuple[str, ...]]:
 
 
 def _nominal_args(model: UseCase, action: Action) -> Iterator[tuple[str, ...]]:
+    yield from _precondition_args(model, action)
+    yield from _effect_args(action.effects)
+
+
+def _precondition_args(model: UseCase, action: Action) -> Iterator[tuple[str, ...]]:
+    """The arguments the action's source state binds: its facts, enablings and loop tests."""
     state = model.states.get(action.source)
     if state is not None:
         yield from (f.args for f in state.facts)
@@ -51,7 +58,6 @@ def _nominal_args(model: UseCase, action: Action) -> Iterator[tuple[str, ...]]:
     for while_loop in model.while_loops:
         if while_loop.state == action.source:
             yield while_loop.until.args
-    yield from _effect_args(action.effects)
 
 
 def _corrective_args(corrective: CorrectiveAction) -> Iterator[tuple[str, ...]]:
@@ -164,6 +170,7 @@ def _effects_missing_their_target(model: UseCase) -> list[ModelWarning]:
         if target is None or action.target == action.source:  # a self-loop moves its state's binding on
             continue
         uses = _variables(_nominal_args(model, action))
+        bound = _variables(_precondition_args(model, action))
         for fact in action.effects.add:
             listed = [f for f in target.facts if f.predicate == fact.predicate and not f.negated
                       and len(f.args) == len(fact.args)]
@@ -172,6 +179,8 @@ def _effects_missing_their_target(model: UseCase) -> list[ModelWarning]:
             closest = max(listed, key=lambda f: sum(a == b for a, b in zip(f.args, fact.args)))
             meant = next(((a, b) for a, b in zip(fact.args, closest.args) if a != b and a.startswith("?")), None)
             if meant is None or uses[meant[0]] == 1:  # used once: said by _variables_used_once already
+                continue
+            if bound[meant[0]]:  # a value the source state binds (the next seat's resident): deliberate
                 continue
             warnings.append(ModelWarning(
                 fact.where,

@@ -86,6 +86,7 @@ EXPECTED = {
     "function-without-value": (39, "problem 'one' gives no value to (wave-goal ann), and every function needs one in each problem (only loop counters start at 0); add <value function=\"wave-goal\" args=\"ann\" value=\"...\"/> to its <init>"),
     "event-param-undefined-type": (30, "event 'person-left' uses undefined type 'human'; declare it in <types>"),
     # recovery that a model makes impossible
+    "persistent-fact-lost-in-island": (28, "'finish' deletes (welcome ?p), which restoration point 'seen-person' of island 'meeting' needs, and it is persistent, so restoring the island leaves it deleted and the session could never start the island again after an event; make 'welcome' not persistent (the restorer then gives it back), or let an action of the island add it again"),
     "event-breaks-restoration-point": (32, "event 'person-left' deletes (seen ?r ?p), which island 'meeting' needs at its restoration point 'seen-person', and no corrective action of 'person-left' adds it back: after 'person-left' in that island the session could not be recovered; add it to a corrective action's effects"),
     "restoration-point-needs-island-fact": (22, "restoration point 'seen-person' of island 'meeting' needs (greeted ?r ?p), which the island's own actions add, so restoring the island removes it and the session could never start the island again; mark 'greeted' persistent, or let an action before the island add it"),
 }
