@@ -20,7 +20,7 @@ from compiler.errors import ModelError
 from compiler.formalize import ISLAND_NUMBER
 from compiler.model import Action as ModelAction
 from compiler.model import CorrectiveAction, UseCase
-from compiler.syntax import Action, Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Problem
+from compiler.syntax import Action, Atom, Compare, Condition, Domain, Effect, Fluent, Forall, Not, NumericUpdate, Or, Problem
 
 COUNT = "count"
 
@@ -114,7 +114,9 @@ class _ActionRewriter:
         return self.bound[fluent]
 
     def condition(self, condition: Condition) -> None:
-        if not isinstance(condition, Compare):
+        if isinstance(condition, Or):
+            self.result.add_precondition(Or(tuple(self.island_test(part) for part in condition.parts)))
+        elif not isinstance(condition, Compare):
             self.result.add_precondition(condition)
         elif condition.left == ISLAND_NUMBER:
             assert not isinstance(condition.right, Fluent)  # formalize compares the island number to a number only
@@ -127,6 +129,13 @@ class _ActionRewriter:
                 self.result.add_precondition(Atom("less", (left, self.value_of(condition.right))))
         else:
             self.result.add_precondition(Atom(condition.left.function, (*condition.left.args, count_object(condition.right))))
+
+    def island_test(self, part: Condition) -> Condition:
+        """A part of a disjunction: an island-number test becomes its flag (formalize puts no other
+        numeric test in one)."""
+        if isinstance(part, Compare) and part.left == ISLAND_NUMBER and not isinstance(part.right, Fluent):
+            return island_flag(int(part.right))
+        return part
 
     def effect(self, effect: Effect) -> None:
         if isinstance(effect, Forall) and isinstance(effect.effect, NumericUpdate):

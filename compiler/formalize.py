@@ -6,7 +6,8 @@
 * With islands or exogenous events, every nominal action requires
   ``(can-continue)``; an action leaving a restoration point accepts
   ``(or (can-continue) (restore))`` instead and re-enters the nominal flow
-  (Figure 8).
+  (Figure 8); it also requires ``(or (can-continue) (= (island-number) k))``,
+  so that only its own island's restore lets the flow in there.
 * For-loops compare the counter with the bound; the loop's last action
   increases the counter. While-loops test a sensed fact.
 * Corrective actions add ``(restore-action)``; one restorer per island removes
@@ -195,6 +196,10 @@ class Formalizer:
                 pddl.add_effect(NumericUpdate("assign", ISLAND_NUMBER, 0))
             return
         pddl.preconditions.append(Or((CAN_CONTINUE, RESTORE)))
+        # ... and a restore is this island's: with both, (or can-continue (and restore (= island-number k))).
+        # Without it, a restore of island 2 let the session re-enter island 1 at its restoration point
+        # (the patient greeted again mid-exercise), a shortcut to (can-continue).
+        pddl.preconditions.append(Or((CAN_CONTINUE, Compare("=", ISLAND_NUMBER, island.number))))
         pddl.add_effect(CAN_CONTINUE)
         pddl.add_effect(Not(RESTORE))
         entered = 0 if self.leaves_islands(action) else island.number  # straight out: a closing phase

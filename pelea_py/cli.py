@@ -95,6 +95,12 @@ def _warn(warnings: list[str]) -> None:
         print(warning, file=sys.stderr)
 
 
+def _said_at(warning: str, said: list[str]) -> bool:
+    """Whether a warning at the same FILE:LINE was said (the other target's plan, its counters aside)."""
+    where = warning.split(": warning:", 1)[0]
+    return any(w.split(": warning:", 1)[0] == where for w in said)
+
+
 def _compile(args: argparse.Namespace) -> int:
     from pelea_py.app.preflight import Catalogues, PreflightError, check_model, find_catalogues, model_path
 
@@ -156,12 +162,15 @@ def _check(args: argparse.Namespace) -> int:
         except PreflightError as error:
             return _fail(str(error))
     _warn(warnings)  # before a goal no plan reaches: a warning may say why
+    planned: list[str] = []
     try:
         for each in compiled:
-            check_goals_reachable(each)
+            found = check_goals_reachable(each, recoveries=each is compiled[0])  # events played once
+            planned += [w for w in found if not _said_at(w, planned)]
     except ModelError as error:
         return _fail(str(error))
-    count = len(dict.fromkeys(warnings))
+    _warn(planned)
+    count = len(dict.fromkeys(warnings + planned))
     robot = f"; robot catalogue {args.robot}" if args.robot else ""
     print(f"{model}: no errors, {count} warning(s) ({' and '.join(targets)}; {catalogues.describe()}{robot})")
     return 0

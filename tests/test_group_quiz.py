@@ -9,16 +9,20 @@ the trace only, not off the compiler:
 * in the quiz (resume style), the first question after the event goes to the resident whose turn
   it was, and every resident passes the turn exactly the model's number of rounds;
 * no two residents ever have a question open at once;
-* in the welcome (restart style), the robot greets everyone again after the restore.
+* in the welcome (restart style), the robot greets everyone again after the restore;
+* every step follows the drawn flow (a restorer goes back to its restoration point).
 """
 
 from __future__ import annotations
 
 import pytest
 
+from compiler.drawn_flow import leaves_drawn_flow
+from compiler.reader import read_model
 from pelea_py.core.task import Task
 from pelea_py.core.usecase import UseCaseInfo, interrupt_nominal_flow
 from pelea_py.planners.kairos import KairosPlanner
+from tests.conftest import model_path
 
 RESIDENTS = ("ann", "bob", "cid")
 ROUNDS = 2  # the problem's questions (6) over its three residents
@@ -89,9 +93,11 @@ def test_the_nominal_session_runs_the_rounds_in_seat_order(quiz):
 @pytest.mark.parametrize(("event", "args"), EVENTS, ids=[" ".join([e, *a]) for e, a in EVENTS])
 def test_an_event_at_every_step_is_recovered_as_a_therapist_would(quiz, event, args):
     *_, nominal = quiz
+    model = read_model(model_path("group-quiz"))
     for step in range(len(nominal)):
         steps, turn, reached = _session_after(quiz, step, event, args)
         assert reached, f"the goal is not reached after {event} {args} at step {step}: {steps}"
+        assert leaves_drawn_flow(model, steps, "three-residents") is None, steps
         _questions_one_at_a_time(steps)
         assert _rounds_per_resident(steps) == dict.fromkeys(RESIDENTS, ROUNDS), steps
         _everyone_greeted_after_the_last_restart(steps)

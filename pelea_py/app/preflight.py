@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from compiler import CompiledUseCase, ModelError, compile_file
+from compiler.errors import ModelWarning
 from compiler.model import UseCase
 from compiler.reader import read_model
 from pelea_py.core.catalogue import CatalogueError, check_catalogues
@@ -129,18 +130,45 @@ def check_robot_catalogue(path: Path, info: UseCaseInfo | None, high_to_low: Pat
 GOAL_PROOF_SECONDS = 5.0
 
 
-def check_goals_reachable(compiled: CompiledUseCase, limit: float = GOAL_PROOF_SECONDS) -> None:
+def check_goals_reachable(compiled: CompiledUseCase, limit: float = GOAL_PROOF_SECONDS,
+                          recoveries: bool = False) -> list[str]:
     """Each compiled problem planned once: a goal no plan can reach is an error at the problem, before
-    any robot moves (it compiled, but the session would end in "no plan" after the nodes started)."""
-    from pelea_py.planners.kairos import unreachable_goal
+    any robot moves (it compiled, but the session would end in "no plan" after the nodes started).
+    Returns the warnings of the plans found: where one leaves the drawn flow, and with ``recoveries``
+    where a recovery does, after any event at any step (:mod:`pelea_py.app.recoveries`)."""
+    from compiler.drawn_flow import leaves_drawn_flow
+    from pelea_py.planners.kairos import first_plan
 
+    warnings = []
     for problem in compiled.model.problems:
         name = compiled.problem_file_of.get(problem.name)
         if name is None:
             continue  # --problem chose another
-        why = unreachable_goal(compiled.domain, compiled.files[name], limit)
+        steps, why = first_plan(compiled.domain, compiled.files[name], limit)
         if why is not None:
             raise ModelError(problem.where, f"problem '{problem.name}' can never reach its goal: {why}")
+        departure = leaves_drawn_flow(compiled.model, [(s.name, s.args) for s in steps or ()], problem.name)
+        if departure is not None and steps:  # again, passing over arrows that change nothing
+            departure = _leaves_with_facts(compiled, compiled.files[name], problem.name, steps)
+        if departure is None and recoveries and steps:
+            from pelea_py.app.recoveries import recovery_leaving_flow
+
+            info = UseCaseInfo.parse(compiled.files["usecase.yaml"])
+            departure = recovery_leaving_flow(compiled.model, compiled.domain, compiled.files[name], problem, steps,
+                                              info)
+        if departure is not None:
+            warnings.append(str(departure))
+    return warnings
+
+
+def _leaves_with_facts(compiled: CompiledUseCase, problem_text: str, problem: str, steps) -> ModelWarning | None:
+    from compiler.drawn_flow import leaves_drawn_flow
+    from pelea_py.app.recoveries import states_along
+    from pelea_py.core.task import Task
+
+    task = Task.from_texts(compiled.domain, problem_text)
+    before = [task.initial_state(), *states_along(task, steps, task.initial_state())][: len(steps)]
+    return leaves_drawn_flow(compiled.model, [(s.name, s.args) for s in steps], problem, facts_before=[s.facts for s in before])
 
 
 def check_scenario(scenario: str, target: str = "numeric", problem: str | None = None,

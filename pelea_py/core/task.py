@@ -68,6 +68,11 @@ class Task:
     def from_files(cls, domain: str | Path, problem: str | Path, environment: Environment | None = None) -> Task:
         return cls(PDDLReader(environment=environment).parse_problem(str(domain), str(problem)))
 
+    @classmethod
+    def from_texts(cls, domain: str, problem: str) -> Task:
+        """The pair as the compiler wrote it, before any file exists (``pelea check`` plans in memory)."""
+        return cls(PDDLReader().parse_problem_string(domain, problem))
+
     def object_types(self) -> dict[str, list[str]]:
         """Each object's type and the types above it (empty for an untyped domain)."""
         types: dict[str, list[str]] = {}

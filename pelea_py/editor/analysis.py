@@ -104,7 +104,8 @@ def _check(analysis: Analysis, model: Path, target: str, catalogues: Catalogues,
         analysis.parameters = {a.name: [[name.lstrip("?"), kind or "object"] for name, kind in a.parameters]
                                for a in domain.actions}
         try:  # as pelea check does, on the problem's card as the therapist draws (a proof only, in 1 s)
-            check_goals_reachable(checked.compiled, GOAL_PROOF_IN_EDITOR)
+            found += [_located("warning", w, None, root)
+                      for w in check_goals_reachable(checked.compiled, GOAL_PROOF_IN_EDITOR)]
         except ModelError as error:
             found.insert(0, _located("error", str(error), None, root))
     return found

@@ -165,15 +165,23 @@ class KairosPlanner:
 def unreachable_goal(domain_text: str, problem_text: str, timeout: float) -> str | None:
     """Why the problem's goal can never be reached, when Kairos proves it within ``timeout`` seconds;
     None when it finds a plan, runs out of time or cannot read the task (nothing is proven then)."""
+    return first_plan(domain_text, problem_text, timeout)[1]
+
+
+def first_plan(domain_text: str, problem_text: str, timeout: float) -> tuple[tuple[Step, ...] | None, str | None]:
+    """Kairos' first plan for the problem within ``timeout`` seconds, or why its goal can never be
+    reached when Kairos proves it; (None, None) when it runs out of time or cannot read the task."""
     try:
         domain = kairos.parse_domain(domain_text, "domain.pddl")
         result = kairos.Planner().solve(kairos.parse_problem(problem_text, domain, "problem.pddl"), anytime=False,
                                         timeout=timeout)
     except (kairos.PddlError, ValueError, RuntimeError):
-        return None
-    if result.plan is not None or _why_no_plan(result) != "unsolvable_proven":
-        return None
-    return _diagnosis(result) or "the planner proved it"
+        return None, None
+    if result.plan is not None:
+        return tuple(Step(s.name, list(s.args)) for s in result.plan.steps), None
+    if _why_no_plan(result) != "unsolvable_proven":
+        return None, None
+    return None, _diagnosis(result) or "the planner proved it"
 
 
 def _whole_ms(seconds: float) -> float:

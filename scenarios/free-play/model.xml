@@ -4,7 +4,8 @@
      which activity is the planner's choice (docs/model-format.md shows how to make it the child's).
      After the rounds it closes the play and says goodbye to each child. If a child gets upset, the
      robot comforts them; in the play island every invitation starts again, in the closing phase
-     the goodbyes go on where they stopped. -->
+     the goodbyes go on where they stopped. The robot leads one activity at a time: inviting a child
+     makes it busy until the activity is done, so no second invitation comes between. -->
 <use-case name="free-play" format="1">
   <description>Free-play music session for two children, led by a social robot.</description>
   <types>
@@ -17,6 +18,7 @@
     <predicate name="child-upset" kind="sensed"><param name="child" type="child"/></predicate>
     <predicate name="play-time" kind="internal"/>
     <predicate name="choice-open" kind="internal"><param name="child" type="child"/></predicate>
+    <predicate name="robot-free" kind="internal"><param name="robot" type="robot"/></predicate>
     <predicate name="invited" kind="internal">
       <param name="robot" type="robot"/><param name="child" type="child"/><param name="activity" type="activity"/>
     </predicate>
@@ -37,6 +39,7 @@
     <state id="waiting" x="40" y="200"/>
     <action name="open-play" from="waiting" to="free-play" x="120" y="200">
       <add predicate="play-time"/>
+      <add predicate="robot-free" args="?r"/>
     </action>
 
     <island name="play" restoration-point="free-play">
@@ -44,9 +47,11 @@
         <state id="free-play" x="240" y="200">
           <fact predicate="child-present" args="?c"/>
           <fact predicate="choice-open" args="?c"/>
+          <fact predicate="robot-free" args="?r"/>
         </state>
         <action name="invite-child" from="free-play" to="invited" x="320" y="120">
           <delete predicate="choice-open" args="?c"/>
+          <delete predicate="robot-free" args="?r"/>
           <add predicate="invited" args="?r ?c ?a"/>
         </action>
         <state id="invited" x="400" y="120">
@@ -57,6 +62,7 @@
           <delete predicate="invited" args="?r ?c ?a"/>
           <add predicate="activity-done" args="?c ?a"/>
           <add predicate="choice-open" args="?c"/>
+          <add predicate="robot-free" args="?r"/>
         </action>
       </enabling>
       <action name="end-play" from="free-play" to="closing" x="400" y="280">

@@ -23,6 +23,7 @@
     <predicate name="next-seat" kind="static">
       <param name="resident" type="resident"/><param name="next" type="resident"/>
     </predicate>
+    <predicate name="session-open" kind="internal" persistent="true"/>
     <predicate name="welcome-time" kind="internal"/>
     <predicate name="greeted" kind="internal">
       <param name="robot" type="robot"/><param name="resident" type="resident"/>
@@ -46,8 +47,13 @@
   </functions>
 
   <workflow start="waiting">
-    <state id="waiting" x="40" y="200"/>
+    <!-- Waiting means the session is not open yet: else the planner could open it again mid-quiz
+         (after a restart of the welcome) to greet someone there. -->
+    <state id="waiting" x="40" y="200">
+      <fact predicate="session-open" negated="true"/>
+    </state>
     <action name="open-session" from="waiting" to="welcome" x="120" y="200">
+      <add predicate="session-open"/>
       <add predicate="welcome-time"/>
     </action>
 

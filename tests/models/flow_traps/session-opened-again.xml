@@ -1,0 +1,169 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- A trap pelea check flags (tests/test_drawn_flow.py). The group quiz before its waiting state
+     required (session-open) false: after a restart of the welcome, the planner opens the session
+     again mid-quiz to greet someone there. Only a recovery shows it. -->
+<use-case name="group-quiz" format="1">
+  <description>Group quiz for three residents of a day centre, led by a social robot, in seat order.</description>
+  <types>
+    <type name="robot"/>
+    <type name="resident"/>
+  </types>
+  <predicates>
+    <predicate name="resident-present" kind="sensed"><param name="resident" type="resident"/></predicate>
+    <predicate name="resident-asleep" kind="sensed"><param name="resident" type="resident"/></predicate>
+    <predicate name="resident-away" kind="sensed"><param name="resident" type="resident"/></predicate>
+    <predicate name="noise" kind="sensed"/>
+    <predicate name="next-seat" kind="static">
+      <param name="resident" type="resident"/><param name="next" type="resident"/>
+    </predicate>
+    <predicate name="welcome-time" kind="internal"/>
+    <predicate name="greeted" kind="internal">
+      <param name="robot" type="robot"/><param name="resident" type="resident"/>
+    </predicate>
+    <predicate name="quiz-time" kind="internal"/>
+    <predicate name="turn" kind="internal" persistent="true"><param name="resident" type="resident"/></predicate>
+    <predicate name="question-open" kind="internal">
+      <param name="robot" type="robot"/><param name="resident" type="resident"/>
+    </predicate>
+    <predicate name="answered" kind="internal">
+      <param name="robot" type="robot"/><param name="resident" type="resident"/>
+    </predicate>
+    <predicate name="quiz-closed" kind="internal"/>
+    <predicate name="said-goodbye" kind="internal" persistent="true">
+      <param name="robot" type="robot"/><param name="resident" type="resident"/>
+    </predicate>
+  </predicates>
+  <functions>
+    <function name="questions-asked" kind="internal" persistent="true"/>
+    <function name="questions" kind="static"/>
+  </functions>
+
+  <workflow start="waiting">
+    <state id="waiting" x="40" y="200"/>
+    <action name="open-session" from="waiting" to="welcome" x="120" y="200">
+      <add predicate="welcome-time"/>
+    </action>
+
+    <!-- Restart style: nothing here is persistent, so an event undoes every greeting. -->
+    <island name="welcome" restoration-point="welcome">
+      <enabling predicate="welcome-time">
+        <state id="welcome" x="240" y="200">
+          <fact predicate="resident-present" args="?res"/>
+        </state>
+        <action name="greet-resident" from="welcome" to="welcome" x="240" y="100">
+          <add predicate="greeted" args="?r ?res"/>
+        </action>
+      </enabling>
+      <action name="start-quiz" from="welcome" to="quiz" x="340" y="200">
+        <delete predicate="welcome-time"/>
+        <add predicate="quiz-time"/>
+      </action>
+    </island>
+
+    <!-- Resume style: the turn and the questions asked survive a restore. -->
+    <island name="quiz" restoration-point="quiz">
+      <enabling predicate="quiz-time">
+        <state id="quiz" x="440" y="200">
+          <fact predicate="resident-present" args="?res"/>
+          <fact predicate="turn" args="?res"/>
+        </state>
+        <action name="ask-question" from="quiz" to="asked" x="520" y="120">
+          <add predicate="question-open" args="?r ?res"/>
+        </action>
+        <state id="asked" x="600" y="120">
+          <fact predicate="resident-present" args="?res"/>
+          <fact predicate="turn" args="?res"/>
+          <fact predicate="question-open" args="?r ?res"/>
+        </state>
+        <action name="give-feedback" from="asked" to="answered" x="680" y="120">
+          <delete predicate="question-open" args="?r ?res"/>
+          <add predicate="answered" args="?r ?res"/>
+        </action>
+        <state id="answered" x="680" y="40">
+          <fact predicate="turn" args="?res"/>
+          <fact predicate="answered" args="?r ?res"/>
+          <fact predicate="next-seat" args="?res ?next"/>
+        </state>
+        <action name="pass-turn" from="answered" to="quiz" x="520" y="40">
+          <delete predicate="answered" args="?r ?res"/>
+          <delete predicate="turn" args="?res"/>
+          <add predicate="turn" args="?next"/>
+        </action>
+      </enabling>
+      <action name="end-quiz" from="quiz" to="closing" x="560" y="280">
+        <delete predicate="quiz-time"/>
+        <add predicate="quiz-closed"/>
+      </action>
+    </island>
+    <for-loop state="quiz" counter="questions-asked" bound="questions" last="pass-turn" exit="end-quiz"/>
+
+    <!-- The closing phase, outside every island: an event here is handled where it happens. -->
+    <state id="closing" x="680" y="280">
+      <fact predicate="quiz-closed"/>
+      <fact predicate="resident-present" args="?res"/>
+    </state>
+    <action name="say-goodbye" from="closing" to="closing" x="760" y="280">
+      <add predicate="said-goodbye" args="?r ?res"/>
+    </action>
+  </workflow>
+
+  <events>
+    <event name="resident-dozes">
+      <param name="res" type="resident"/>
+      <unexpected><add predicate="resident-asleep" args="?res"/></unexpected>
+      <corrective-action name="wake-gently" x="300" y="400">
+        <fact predicate="resident-asleep" args="?res"/>
+        <delete predicate="resident-asleep" args="?res"/>
+      </corrective-action>
+    </event>
+    <event name="resident-leaves">
+      <param name="res" type="resident"/>
+      <unexpected>
+        <add predicate="resident-away" args="?res"/>
+        <delete predicate="resident-present" args="?res"/>
+      </unexpected>
+      <corrective-action name="bring-back" x="460" y="400">
+        <fact predicate="resident-away" args="?res"/>
+        <delete predicate="resident-away" args="?res"/>
+        <add predicate="resident-present" args="?res"/>
+      </corrective-action>
+    </event>
+    <event name="loud-noise">
+      <unexpected><add predicate="noise"/></unexpected>
+      <corrective-action name="calm-group" x="620" y="400">
+        <fact predicate="noise"/>
+        <delete predicate="noise"/>
+      </corrective-action>
+    </event>
+  </events>
+
+  <problems>
+    <problem name="three-residents">
+      <objects>
+        <object name="nao" type="robot"/>
+        <object name="ann" type="resident"/>
+        <object name="bob" type="resident"/>
+        <object name="cid" type="resident"/>
+      </objects>
+      <init>
+        <fact predicate="resident-present" args="ann"/>
+        <fact predicate="resident-present" args="bob"/>
+        <fact predicate="resident-present" args="cid"/>
+        <fact predicate="next-seat" args="ann bob"/>
+        <fact predicate="next-seat" args="bob cid"/>
+        <fact predicate="next-seat" args="cid ann"/>
+        <fact predicate="turn" args="ann"/>
+        <value function="questions" value="6"/>
+      </init>
+      <goal>
+        <fact predicate="greeted" args="nao ann"/>
+        <fact predicate="greeted" args="nao bob"/>
+        <fact predicate="greeted" args="nao cid"/>
+        <fact predicate="quiz-closed"/>
+        <fact predicate="said-goodbye" args="nao ann"/>
+        <fact predicate="said-goodbye" args="nao bob"/>
+        <fact predicate="said-goodbye" args="nao cid"/>
+      </goal>
+    </problem>
+  </problems>
+</use-case>
