@@ -112,3 +112,16 @@ def test_a_loop_body_is_never_passed_over():
     model = read_model(Path(__file__).resolve().parent / "models" / "leaves-restoration-point.xml")
     steps = [("look", ["robbie", "ann"]), ("finish", ["robbie", "ann"])]  # get-ready (the loop's exit) skipped
     assert leaves_drawn_flow(model, steps, "one", facts_before=[frozenset(), frozenset({("seen", "robbie", "ann")})])
+
+
+def test_an_event_after_which_no_recovery_exists_is_said_at_the_event():
+    """The compiler's recovery checks look at restoration points; the bow needs an audience the event sends
+    away for good, and only playing the event shows it."""
+    path = Path(__file__).resolve().parent / "models" / "dead-end-after-event.xml"
+    checked = subprocess.run([sys.executable, "-m", "pelea_py.cli", "check", str(path)],
+                             capture_output=True, text=True, timeout=300)
+    assert checked.returncode == 0, checked.stderr
+    assert checked.stderr == (
+        f"{path}:{_line_of(path, '<event name=')}: warning: problem 'evening': after 'lights-off' at step 1 "
+        "(start-show), no recovery exists: (bowed robbie) can never be reached: bow adds it, but needs "
+        "(audience-present), which never holds: no action adds it, and the initial state does not have it\n")

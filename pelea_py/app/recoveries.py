@@ -5,9 +5,10 @@ phase, the planner may open the session again mid-quiz to greet someone there. `
 therefore plays each event of the model, with each binding of its parameters to the problem's
 objects, after each step of the plan, asks the in-process planner for the recovery, and walks the
 steps done followed by that recovery (:mod:`compiler.drawn_flow`). The first departure found is a
-warning; a recovery with no plan is not judged here (the counters and the compiler's recovery
-checks speak of those). The sweep stops at a time budget and then says nothing more: only what
-was seen is reported.
+warning, and so is an event after which the planner proves that no recovery exists (a silent dead
+end otherwise: the session would end in "no plan" mid-activity), said at the event with the counter
+that ran out, if one did, before the planner's reason. The sweep stops at a time budget and then
+says nothing more: only what was seen is reported.
 """
 
 from __future__ import annotations
@@ -17,8 +18,9 @@ import time
 from collections.abc import Iterator
 
 from compiler.drawn_flow import leaves_drawn_flow
-from compiler.errors import ModelWarning
+from compiler.errors import ModelWarning, SourceRef
 from compiler.model import Problem, UseCase
+from pelea_py.core.counters import ran_out
 from pelea_py.core.payloads import Step
 from pelea_py.core.usecase import EventSpec, UseCaseInfo, interrupt_nominal_flow
 
@@ -44,10 +46,15 @@ def recovery_leaving_flow(model: UseCase, domain: str, problem_text: str, proble
         if time.monotonic() > deadline:
             return None
         interrupted = interrupt_nominal_flow(info.apply_event(state, event.name, args))
-        recovery, _ = first_plan(domain, planner.problem_text(interrupted), RECOVERY_PLAN_SECONDS)  # no anytime
+        recovery, why = first_plan(domain, planner.problem_text(interrupted), RECOVERY_PLAN_SECONDS)  # no anytime
+        happened = f"after '{' '.join([event.name, *args])}' at step {number} ({_step(plan[number - 1])})"
+        if why is not None:
+            reason = "; ".join(part for part in (ran_out(interrupted), why) if part)
+            return ModelWarning(_event_where(model, event.name),
+                                f"problem '{problem.name}': {happened}, no recovery exists: {reason}")
         if recovery is None:
-            continue
-        said = f"after '{' '.join([event.name, *args])}' at step {number} ({_step(plan[number - 1])}), the plan"
+            continue  # out of time: nothing proven
+        said = f"{happened}, the plan"
         steps = [(s.name, s.args) for s in (*plan[:number], *recovery)]
         if leaves_drawn_flow(model, steps, problem.name, said) is not None:  # passing over nothing, then facts
             before = [task.initial_state(), *states[: number - 1], interrupted]
@@ -75,6 +82,10 @@ def _bindings(model: UseCase, info: UseCaseInfo, problem: Problem) -> Iterator[t
         slots = [[o.name for o in problem.objects if model.is_subtype(o.type, kind)] for _, kind in event.params]
         for args in itertools.product(*slots):
             yield event, list(args)
+
+
+def _event_where(model: UseCase, name: str) -> SourceRef:
+    return next((e.where for e in model.events if e.name == name), model.where)
 
 
 def _step(step: Step) -> str:
