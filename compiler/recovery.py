@@ -75,6 +75,17 @@ def _check_persistent_needs_survive(model: UseCase, island: Island) -> None:
         )
 
 
+def after_an_event(model: UseCase, island: Island) -> str:
+    """How the island recovers, in the expert's words: ``restarts``, or ``resumes turn, questions-asked``
+    when the restorer leaves persistent facts or counters the island changes as the event found them."""
+    changed = {f.predicate for a in model.actions_in(island.number) for f in (*a.effects.add, *a.effects.delete)}
+    kept = sorted(p for p in changed if model.predicates[p].persistent)
+    states = {s.id for s in model.states.values() if s.island == island.number}
+    kept += sorted({loop.counter for loop in model.for_loops
+                    if loop.state in states and model.functions[loop.counter].persistent})
+    return f"resumes {', '.join(kept)}" if kept else "restarts"
+
+
 def _needed_types(model: UseCase, island: Island, fact: Fact, parameter_types) -> list[str | None]:
     """The most specific type of each argument, as the actions leaving the restoration point type it."""
     signature = model.predicates[fact.predicate]

@@ -69,3 +69,16 @@ def test_the_documentation_pictures_are_current(tmp_path):
         assert f"images/{picture.name}" in (docs / "model-format.md").read_text()
         drawn += 1
     assert drawn >= 4
+
+
+def test_each_island_says_how_it_recovers_and_holds_its_self_loops(tmp_path):
+    out = tmp_path / "quiz.svg"
+    assert _draw("group-quiz", "-o", str(out)).returncode == 0
+    picture = etree.parse(str(out)).getroot()
+    titles = {t.text: float(t.get("y")) for t in picture.iter(f"{SVG}text") if (t.text or "").startswith("island ")}
+    assert set(titles) == {"island welcome · restarts", "island quiz · resumes turn, questions-asked"}
+    loop = next(p for p in picture.iter(f"{SVG}polyline") if p.get("data-key", "").startswith("greet-resident"))
+    ys = [float(v) for v in loop.get("points").replace(",", " ").split()[1::2]]
+    welcome = next(r for r in picture.iter(f"{SVG}rect") if r.get("data-key") == "island welcome · restarts")
+    assert titles["island welcome · restarts"] < min(ys)  # the loop is below its box, clear of the title
+    assert max(ys) < float(welcome.get("y")) + float(welcome.get("height"))  # and inside its island

@@ -155,6 +155,22 @@ def test_the_rehabilitation_model_is_all_on_the_diagram(editor):
     page.shot("rehabilitation-patient-left-tab")
 
 
+def test_each_island_says_how_it_recovers_and_a_persistent_fact_changes_it(editor, tmp_path):
+    page = editor(scenario="group-quiz")
+    labels = lambda: dict(page.js("return cy.nodes('.island').map(n => [n.id(), n.data('label')])"))  # noqa: E731
+    assert labels() == {"island:welcome": "island welcome · restarts",
+                        "island:quiz": "island quiz · resumes turn, questions-asked"}
+    page.shot("group-quiz-islands")
+    for loop in ("action:greet-resident", "action:say-goodbye"):  # self-loops drawn, clear of their box
+        edge, box = page.js("const e = cy.getElementById(arguments[0]); return [e.boundingBox({includeLabels: false}),"
+                            " e.source().boundingBox()]", loop)
+        assert edge["y2"] > box["y2"] + 20, (loop, edge, box)
+    cards = page.panel("predicates")
+    page.css('input[data-attr="persistent"]', page.css('[data-key="predicate:greeted"]', cards)).click()  # ticked
+    page.settle()
+    page.wait_for(lambda d: labels()["island:welcome"] == "island welcome · resumes greeted")
+
+
 def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor):
     """The rehabilitation flow fitted whole is drawn at a third of its size: it opens at a zoom that
     reads, from its start, saying the rest is out of view; Fit shows it all and the hint goes."""

@@ -302,3 +302,29 @@ def test_a_file_that_is_no_model_is_refused_in_one_line(name):
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and "Traceback" not in done.stderr and done.stderr.count("\n") == 1
     assert f"{name}.xml:" in done.stderr
+
+
+def test_the_page_is_told_where_the_plan_leaves_the_drawn_flow(tmp_path):
+    """As pelea check does, on the element the therapist drew: the second invitation of free play before
+    its robot-free fact is a warning on 'invite-child'."""
+    trap = Path(__file__).resolve().parent / "models" / "flow_traps" / "two-invitations-at-once.xml"
+    shutil.copy(trap, tmp_path / "model.xml")
+    state = EditorState.open(tmp_path / "model.xml")
+    client = TestClient(create_app(state), base_url="http://127.0.0.1")
+    assert client.get(f"/?token={state.token}", follow_redirects=False).status_code == 303
+    opened = client.get("/api/model").json()
+    flow = [m for m in opened["analysis"]["messages"] if "leaves the drawn flow" in m["text"]]
+    assert len(flow) == 1 and flow[0]["severity"] == "warning", opened["analysis"]["messages"]
+    tree = opened["tree"]
+    element = tree
+    for index in flow[0]["path"]:
+        element = element["children"][index]
+    assert (element["tag"], element["attrs"]["name"]) == ("action", "invite-child")
+
+
+def test_the_page_is_told_how_each_island_recovers(tmp_path):
+    """The island's title says restarts, or what a restore leaves as it is (the persistent facts and
+    counters the island changes): the group quiz's welcome restarts, its quiz resumes."""
+    client, _ = _open(tmp_path, "group-quiz")
+    assert client.get("/api/model").json()["analysis"]["islands"] == {
+        "welcome": "restarts", "quiz": "resumes turn, questions-asked"}

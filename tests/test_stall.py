@@ -95,3 +95,15 @@ def test_what_the_nodes_rightly_ignore_owes_nothing():
     watch.heard(topics.STATUS, _status(1, 0), 0.0, sender="pelea_inject.9")
     watch.heard(topics.ACTION_DISPATCH, {"dispatch_id": "1:0"}, 0.0, sender="stranger.1")
     assert watch.check(100.0) is None
+
+
+def test_an_answer_heard_before_its_cause_settles_it():
+    """Topics reach the watch each on its own reader: under load a dispatch can be heard before the status
+    that authorized it, a robot command before its dispatch. Neither owes anything then."""
+    watch = Watch(stall_after=5.0)
+    watch.heard(topics.PLAN, PLAN, 0.0)
+    watch.heard(topics.ACTION_DISPATCH, {"dispatch_id": "1:0"}, 0.1)
+    watch.heard(topics.ROBOT_COMMAND, {"dispatch_id": "1:0"}, 0.2)
+    watch.heard(topics.STATUS, _status(1, 0), 0.3)  # its authorization, heard last
+    watch.heard(topics.ACTION_DISPATCH, {"dispatch_id": "1:0"}, 0.4)  # the dispatch announced again
+    assert watch.check(100.0) is None

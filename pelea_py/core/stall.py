@@ -61,12 +61,20 @@ class StallWatch:
     status: tuple[str, int, int] | None = None  # monitoring's last (phase, plan id, next index)
     excused: dict[str, float] = field(default_factory=dict)  # node -> until when it is starting again
     requests: set[int] = field(default_factory=set)  # the plan requests monitoring sent
+    # Answers heard before their cause (each topic has its own reader: under load a dispatch can come in
+    # before the status that authorized it): a cause already answered owes nothing.
+    dispatched: set[str] = field(default_factory=set)  # dispatch ids execution sent
+    taken: set[str] = field(default_factory=set)  # dispatch ids the robot was commanded for
 
     def heard(self, topic: str, body: dict, now: float, sender: str = "") -> None:
         """One of the session's messages (``sender``: its envelope's sender, ``node.id``)."""
         for key in [k for k, p in self.pending.items() if p.answered(topic, body)]:
             del self.pending[key]
         role = sender.split(".", 1)[0]
+        if topic == topics.ACTION_DISPATCH and role == "execution":
+            self.dispatched.add(str(body["dispatch_id"]))
+        elif topic == topics.ROBOT_COMMAND or topic == topics.ACTION_RESULT and body.get("status") != "timeout":
+            self.taken.add(str(body.get("dispatch_id")))
         if topic == topics.REPLAN_REQUEST and role == "monitoring":
             self.requests.add(int(body["request_id"]))
         cause = _CAUSES.get(topic)
@@ -113,6 +121,8 @@ class StallWatch:
         if phase != "executing" or index >= self.steps.get(plan, 0):
             return
         ident = f"{plan}:{index}"
+        if ident in self.dispatched:
+            return  # its dispatch was heard first
 
         def dispatched(topic: str, body: dict) -> bool:
             if topic == topics.STATUS:  # authorized no more (an event, a replan)
@@ -124,6 +134,8 @@ class StallWatch:
 
     def _dispatch(self, dispatch: dict, now: float) -> None:
         ident = dispatch["dispatch_id"]
+        if str(ident) in self.taken:
+            return  # the robot's command (or the step's result) was heard first
 
         def taken(topic: str, body: dict) -> bool:  # execution's time-out result says nobody took it
             return topic == topics.ROBOT_COMMAND and body["dispatch_id"] == ident or \

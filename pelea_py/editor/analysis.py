@@ -19,6 +19,7 @@ from compiler import ModelError
 from compiler.document import ModelDocument, element_at
 from compiler.formalize import Formalizer
 from compiler.pipeline import TARGETS
+from compiler.recovery import after_an_event
 from compiler.yaml_text import dump
 from pelea_py.app.preflight import HIGH, LOW, Catalogues, PreflightError, check_goals_reachable, check_model
 
@@ -47,10 +48,11 @@ class Analysis:
     parameters: dict[str, list[list[str]]] = field(default_factory=dict)  # action -> [[name, type], ...]
     pddl: dict[str, dict[str, str]] = field(default_factory=dict)  # target -> file -> text
     problems: list[str] = field(default_factory=list)
+    islands: dict[str, str] = field(default_factory=dict)  # island -> how it recovers (restarts, resumes ...)
 
     def as_json(self) -> dict[str, Any]:
         return {"messages": [m.as_json() for m in self.messages], "parameters": self.parameters,
-                "pddl": self.pddl, "problems": self.problems}
+                "pddl": self.pddl, "problems": self.problems, "islands": self.islands}
 
 
 def catalogue_texts(catalogues: dict[str, Any]) -> dict[str, str]:
@@ -103,6 +105,8 @@ def _check(analysis: Analysis, model: Path, target: str, catalogues: Catalogues,
         domain = Formalizer(checked.compiled.model).domain()
         analysis.parameters = {a.name: [[name.lstrip("?"), kind or "object"] for name, kind in a.parameters]
                                for a in domain.actions}
+        model_ = checked.compiled.model
+        analysis.islands = {i.name: after_an_event(model_, i) for i in model_.islands} if model_.events else {}
         try:  # as pelea check does, on the problem's card as the therapist draws (a proof only, in 1 s)
             found += [_located("warning", w, None, root)
                       for w in check_goals_reachable(checked.compiled, GOAL_PROOF_IN_EDITOR)]

@@ -20,6 +20,7 @@ from compiler import checks
 from compiler.document import ModelDocument, Tree
 from compiler.formalize import Formalizer
 from compiler.reader import read_model
+from compiler.recovery import after_an_event
 from pelea_py.core.files import write_atomically
 from pelea_py.errors import PeleaError
 from pelea_py.report.raster import png
@@ -28,6 +29,7 @@ from pelea_py.report.shapes import Shape
 CHAR_W, LINE_H, PAD = 6.6, 15.0, 10.0
 GAP_X, GAP_Y = 110.0, 40.0
 STUB = 100.0  # an action with no next state: an arrow this long, to the right
+SELF_LOOP = 50.0  # how far a self-loop and its label reach below its box
 EFFECTS = ("add", "delete", "increase", "decrease", "assign")
 
 
@@ -70,7 +72,9 @@ class Panel:
 
     def bounds(self) -> tuple[float, float, float, float]:
         xs = [b.x - b.w / 2 for b in self.boxes.values()] + [b.x + b.w / 2 for b in self.boxes.values()]
-        ys = [b.y - b.h / 2 for b in self.boxes.values()] + [b.y + b.h / 2 for b in self.boxes.values()]
+        looped = {a.source for a in self.arrows if a.source == a.target}
+        ys = [b.y - b.h / 2 for b in self.boxes.values()]
+        ys += [b.y + b.h / 2 + (SELF_LOOP if b.key in looped else 0) for b in self.boxes.values()]
         return (min(xs, default=0), min(ys, default=0), max(xs, default=100), max(ys, default=40))
 
 
@@ -110,7 +114,8 @@ def panels(model: Path) -> list[Panel]:
     checks.check(use_case)
     parameters = {a.name: " ".join(p for p, _ in a.parameters) for a in Formalizer(use_case).domain().actions}
     tree = ModelDocument.parse(model.read_bytes(), str(model)).page_tree()
-    result = [_nominal_flow(tree, parameters)]
+    styles = {i.name: after_an_event(use_case, i) for i in use_case.islands} if use_case.events else {}
+    result = [_nominal_flow(tree, parameters, styles)]
     events = _child(tree, "events")
     for event in _kids(events, "event") if events else []:
         result.append(_event_panel(event, parameters))
@@ -122,7 +127,8 @@ def panels(model: Path) -> list[Panel]:
     return result
 
 
-def _nominal_flow(tree: Tree, parameters: dict[str, str]) -> Panel:
+def _nominal_flow(tree: Tree, parameters: dict[str, str], styles: dict[str, str]) -> Panel:
+    """``styles``: each island's way of recovering after an event (restarts, resumes ...), in its title."""
     workflow = _child(tree, "workflow") or {"children": [], "attrs": {}}
     panel = Panel("nominal flow")
     items = list(_flow(workflow))
@@ -146,8 +152,9 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str]) -> Panel:
             members.setdefault(id(group), []).append(box.key)
     for node, groups in items:
         if node["tag"] == "island":
-            panel.groups.append((f"island {node['attrs'].get('name', '')}".strip(), members.get(id(node), []),
-                                 len(groups)))
+            name = node["attrs"].get("name", "")
+            title = " · ".join(part for part in (f"island {name}".strip(), styles.get(name, "")) if part)
+            panel.groups.append((title, members.get(id(node), []), len(groups)))
         elif node["tag"] == "enabling":
             fact = f"{node['attrs'].get('predicate', '')} {node['attrs'].get('args', '')}".strip()
             panel.groups.append((f"enabled by {fact}", members.get(id(node), []), len(groups)))
@@ -267,6 +274,7 @@ def _panel_shapes(panel: Panel) -> list[Shape]:
     out = [Shape("text", (x0 + x1 - 20, y0 + y1 - 44), text=panel.title, bold=True, size=14, css="panel-title",
                  start=True)]
     deepest = max((depth for *_, depth in panel.groups), default=0)
+    looped = {a.source for a in panel.arrows if a.source == a.target}  # a group holds their loop too
     for title, members, depth in sorted(panel.groups, key=lambda g: g[2]):  # the outer group first, larger
         boxes = [panel.boxes[k] for k in members if k in panel.boxes]
         if boxes:
@@ -275,7 +283,10 @@ def _panel_shapes(panel: Panel) -> list[Shape]:
             left = min(b.x - b.w / 2 for b in boxes) - margin + x0
             top = min(b.y - b.h / 2 for b in boxes) - margin - 8 + y0
             right = max(b.x + b.w / 2 for b in boxes) + margin + x0
-            bottom = max(b.y + b.h / 2 for b in boxes) + margin + y0
+            bottom = max(b.y + b.h / 2 + (SELF_LOOP if b.key in looped else 0) for b in boxes) + margin + y0
+            short = len(title) * CHAR_W + 24 - (right - left)  # the title never wider than its group
+            if short > 0:
+                left, right = left - short / 2, right + short / 2
             fill, stroke = ("#e4f1fe", "#6d9bd1") if island else ("#f6f0df", "#a08a4a")
             out.append(Shape("rect", (left, top, right - left, bottom - top), fill, stroke, dashed=True,
                              css="island" if island else "enabling", key=title))
@@ -298,10 +309,10 @@ def _arrow_shapes(panel: Panel, arrow: Arrow, x0: float, y0: float) -> list[Shap
     if source is None:
         return []
     points: tuple[float, ...]
-    if target is source:  # a self-loop above the box
-        top = source.y - source.h / 2 + y0
-        points = (source.x + x0 - 15, top, source.x + x0 - 25, top - 35, source.x + x0 + 25, top - 35,
-                  source.x + x0 + 15, top)
+    if target is source:  # a self-loop below the box, as the editor draws it (the group titles are above)
+        bottom = source.y + source.h / 2 + y0
+        points = (source.x + x0 - 15, bottom, source.x + x0 - 25, bottom + SELF_LOOP - 8, source.x + x0 + 25,
+                  bottom + SELF_LOOP - 8, source.x + x0 + 15, bottom)
     elif target is None:  # an open end: a short stub to the right, one below the other
         ends = [a for a in panel.arrows if a.source == arrow.source and a.target not in panel.boxes]
         y = source.y + y0 + (ends.index(arrow) - (len(ends) - 1) / 2) * 16
@@ -310,6 +321,10 @@ def _arrow_shapes(panel: Panel, arrow: Arrow, x0: float, y0: float) -> list[Shap
         (x1, y1), (x2, y2) = _edge_point(source, target.x, target.y), _edge_point(target, source.x, source.y)
         nx, ny = _offset(panel, arrow)
         points = (x1 + x0 + nx, y1 + y0 + ny, x2 + x0 + nx, y2 + y0 + ny)
+    if target is source:  # the label below the loop, not on its line
+        return [Shape("line", points, stroke=_LINE[arrow.kind], width=1.6, dashed=arrow.kind in ("loop-back", "then"),
+                      css=f"arrow {arrow.kind}", key=arrow.label, arrow=True),
+                Shape("text", (source.x + x0, points[3] + 12), fill="#1d2430", text=arrow.label, size=10)]
     middle = len(points) // 4 * 2
     mid_x = (points[middle - 2] + points[middle]) / 2 if len(points) > 4 else (points[0] + points[2]) / 2
     mid_y = (points[middle - 1] + points[middle + 1]) / 2 if len(points) > 4 else (points[1] + points[3]) / 2

@@ -63,7 +63,7 @@
         <state id="welcome" x="240" y="200">
           <fact predicate="resident-present" args="?res"/>
         </state>
-        <action name="greet-resident" from="welcome" to="welcome" x="240" y="100">
+        <action name="greet-resident" from="welcome" to="welcome" x="240" y="290">
           <add predicate="greeted" args="?r ?res"/>
         </action>
       </enabling>
@@ -83,7 +83,7 @@
         <action name="ask-question" from="quiz" to="asked" x="520" y="120">
           <add predicate="question-open" args="?r ?res"/>
         </action>
-        <state id="asked" x="600" y="120">
+        <state id="asked" x="580" y="60">
           <fact predicate="resident-present" args="?res"/>
           <fact predicate="turn" args="?res"/>
           <fact predicate="question-open" args="?r ?res"/>
@@ -92,7 +92,7 @@
           <delete predicate="question-open" args="?r ?res"/>
           <add predicate="answered" args="?r ?res"/>
         </action>
-        <state id="answered" x="680" y="40">
+        <state id="answered" x="760" y="150">
           <fact predicate="turn" args="?res"/>
           <fact predicate="answered" args="?r ?res"/>
           <fact predicate="next-seat" args="?res ?next"/>
@@ -111,11 +111,11 @@
     <for-loop state="quiz" counter="questions-asked" bound="questions" last="pass-turn" exit="end-quiz"/>
 
     <!-- The closing phase, outside every island: an event here is handled where it happens. -->
-    <state id="closing" x="680" y="280">
+    <state id="closing" x="700" y="360">
       <fact predicate="quiz-closed"/>
       <fact predicate="resident-present" args="?res"/>
     </state>
-    <action name="say-goodbye" from="closing" to="closing" x="760" y="280">
+    <action name="say-goodbye" from="closing" to="closing" x="780" y="360">
       <add predicate="said-goodbye" args="?r ?res"/>
     </action>
   </workflow>

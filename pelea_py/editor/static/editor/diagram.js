@@ -40,7 +40,8 @@ function flowElements() {
   const points = new Set(islands().map(i => i.node.attrs['restoration-point']));
   flow().forEach(({node, group}, index) => {
     if (node.tag === 'island') {
-      out.push({group: 'nodes', data: {id: `island:${islandKey(node)}`, label: `island ${islandKey(node)}`},
+      const style = (S.analysis.islands || {})[node.attrs.name];  // restarts, or resumes what is persistent
+      out.push({group: 'nodes', data: {id: `island:${islandKey(node)}`, label: `island ${islandKey(node)}${style ? ` · ${style}` : ''}`},
         classes: `island${flagClass(f, `island:${islandKey(node)}`)}`});
     } else if (node.tag === 'enabling') {
       out.push({group: 'nodes', data: {id: `enabling:${index}`, label: `enabled by ${node.attrs.predicate} ${node.attrs.args || ''}`,
@@ -133,6 +134,10 @@ export const STYLE = [
   {selector: 'edge', style: {'curve-style': 'bezier', 'target-arrow-shape': 'triangle', width: 1.6, 'line-color': '#5b6b80',
     'target-arrow-color': '#5b6b80', label: 'data(label)', 'font-size': 10, 'text-background-color': '#fff',
     'text-background-opacity': 0.9, 'text-background-padding': 2, 'font-family': 'ui-monospace, monospace'}},
+  // A self-loop (a while-loop's action, a greeting for each person) below its box, clear of it (by default
+  // cytoscape draws it smaller than a wide box, hidden under it) and of the group titles above.
+  {selector: 'edge:loop', style: {'loop-direction': '180deg', 'loop-sweep': '-50deg', 'control-point-step-size': 70,
+    'text-margin-y': 6}},
   {selector: 'edge.loop-back', style: {'line-style': 'dashed', 'line-color': '#6a3fb5', 'target-arrow-color': '#6a3fb5'}},
   {selector: 'edge.loop-exit', style: {'line-color': '#1d6b3a', 'target-arrow-color': '#1d6b3a'}},
   {selector: 'edge.then', style: {'line-style': 'dotted', 'line-color': '#b35c00', 'target-arrow-color': '#b35c00'}},
