@@ -171,6 +171,36 @@ def test_each_island_says_how_it_recovers_and_a_persistent_fact_changes_it(edito
     page.wait_for(lambda d: labels()["island:welcome"] == "island welcome · resumes greeted")
 
 
+def test_an_action_to_a_new_state_is_one_gesture_and_escape_cancels_the_mode(editor, tmp_path):
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    page = editor()
+    checked = page.css("#status").text
+    page.css("#new-action").click()
+    assert "new action" in page.css("#status").text
+    page.driver.find_element(By.TAG_NAME, "body").send_keys(Keys.ESCAPE)
+    assert page.js("return S.connectFrom") is None and page.css("#status").text == checked  # the check again
+    page.tap("state:exercise-done")
+    page.driver.find_element(By.XPATH, "//*[@id='inspector']//button[text()='+ action from here']").click()
+    assert page.js("return S.connectFrom") == "exercise-done"
+    # a click on empty canvas, below every box: the new state is made there, the action leads to it
+    spot = page.js("const b = cy.elements().renderedBoundingBox(), c = cy.container();"
+                   "return [(b.x1 + b.x2) / 2, Math.min(b.y2 + 60, c.clientHeight - 20), c.clientWidth, c.clientHeight]")
+    canvas = page.css("#cy")
+    ActionChains(page.driver).move_to_element_with_offset(canvas, spot[0] - spot[2] / 2, spot[1] - spot[3] / 2).click().perform()
+    page.settle()
+    page.shot("action-to-a-new-state")
+    made = page.js("const a = cy.edges().filter(e => e.source().id() === 'state:exercise-done');"
+                   "return a.map(e => [e.id(), e.target().id(), e.target().renderedPosition()])")
+    assert len(made) == 1, made
+    (action, state, where), = made
+    assert action.startswith("action:action-") and state.startswith("state:state-")
+    assert abs(where["x"] - spot[0]) < 5 and abs(where["y"] - spot[1]) < 5  # where the click was
+    assert page.js("return S.connectFrom") is None and page.js("return S.selected") == state
+    assert page.js("return cy.getElementById(arguments[0]).parent().length", state) == 0  # below every island
+    page.shot("action-to-a-new-state")
+
+
 def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor):
     """The rehabilitation flow fitted whole is drawn at a third of its size: it opens at a zoom that
     reads, from its start, saying the rest is out of view; Fit shows it all and the hint goes."""

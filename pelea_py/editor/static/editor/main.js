@@ -10,7 +10,7 @@ import {nodeFor} from './placement.js';
 import {refreshRuns, replayLoad, replayMove, runAttach, runStart, runStop} from './session.js';
 import {dropped, fitView, keepLayout, READABLE_ZOOM, runLayout, showViewHint, STYLE} from './diagram.js';
 import {render, renderPddl, select, showPanel} from './panels.js';
-import {connect, deleteSelected, exportPddl, newEvent, newIsland, newState, plan, save} from './toolbar.js';
+import {cancelMode, connect, connectToNewState, deleteSelected, exportPddl, newEvent, newIsland, newState, plan, save} from './toolbar.js';
 
 // The page's introspection surface, for the browser tests (driver.execute_script) and the console: a
 // module makes no globals, so what they read is put on window here, and only that.
@@ -33,7 +33,13 @@ async function start() {
     }
     if (/^(state|action|island|event|corrective):/.test(id)) select(id);
   });
-  S.cy.on('tap', e => { if (e.target === S.cy) { S.selected = null; S.connectFrom = null; render(); } });
+  S.cy.on('tap', e => {
+    if (e.target !== S.cy) return;
+    if (S.connectFrom) { connectToNewState(S.connectFrom, e.position); return; }  // from a state: a new one here
+    cancelMode();
+    S.selected = null;
+    render();
+  });
   S.cy.on('dragfree', 'node.state', e => dropped(e.target));
   S.cy.on('dragfree', 'node.corrective', e => edit(() => {
     const node = nodeFor(e.target.id());
@@ -64,6 +70,7 @@ async function start() {
     if ((e.ctrlKey || e.metaKey) && e.key === 'z' && !typing) { e.preventDefault(); undo(); }
     if ((e.ctrlKey || e.metaKey) && (e.key === 'y' || (e.shiftKey && e.key === 'Z')) && !typing) { e.preventDefault(); redo(); }
     if ((e.key === 'Delete' || e.key === 'Backspace') && !typing) deleteSelected();
+    if (e.key === 'Escape') cancelMode();
   });
   window.addEventListener('beforeunload', e => { if (snapshot() !== S.saved) e.preventDefault(); });
   const answer = await api('/api/model');

@@ -32,6 +32,36 @@ export function connect(fromId, toId) {
   S.connectFrom = null;
   select(`action:${name}`);
 }
+// "+ action from here", then a click on empty canvas: the action and the state it leads to in one
+// gesture. The new state is where the click was, in the island whose box the click is in (else in no
+// island); the diagram as drawn (spread out, perhaps) becomes the layout, as when a box is dragged.
+export function connectToNewState(fromId, position) {
+  const id = uniqueName('state', states().map(s => s.node.attrs.id));
+  const name = uniqueName('action', allActionNames());
+  const inside = islands().find(({node}) => {
+    const bb = S.cy.getElementById(`island:${islandKey(node)}`).boundingBox();
+    return position.x > bb.x1 && position.x < bb.x2 && position.y > bb.y1 && position.y < bb.y2;
+  });
+  edit(() => {
+    S.cy.nodes('.state').forEach(n => {
+      const drawn = nodeFor(n.id());
+      if (drawn) { drawn.attrs.x = String(Math.round(n.position('x'))); drawn.attrs.y = String(Math.round(n.position('y'))); }
+    });
+    findState(fromId).parent.children.push(el('action', {name, from: fromId, to: id}));
+    const state = el('state', {id, x: String(Math.round(position.x)), y: String(Math.round(position.y))});
+    (inside ? inside.node : section('workflow')).children.push(state);
+  });
+  S.connectFrom = null;
+  select(`state:${id}`);
+}
+// Escape, or a click on empty canvas before the action's first state: no mode is left on, and the
+// status line says the check again (the mode's message had replaced it).
+export function cancelMode() {
+  if (S.connectFrom === null) return false;
+  S.connectFrom = null;
+  summarize();
+  return true;
+}
 export function newIsland() {
   const state = S.selected && S.selected.startsWith('state:') ? findState(S.selected.slice(6)) : null;
   if (!state) { setStatus('select the state that will be the island\'s restoration point first', true); return; }
