@@ -28,7 +28,7 @@ APART = ("skill_robot",)
 CORE = "pelea_py.core"
 #: The rooms from the bottom up: a module may import its own room and the rooms before it.
 LAYERS = ("pelea_py.errors", "compiler", "pelea_py.core", "pelea_py.ports", "pelea_py.planners", "sim_robot",
-          "pelea_py.ros", "pelea_py.report", "pelea_py.app", "pelea_py.editor", "pelea_py.cli")
+          "pelea_py.ros", "pelea_py.layout", "pelea_py.report", "pelea_py.app", "pelea_py.editor", "pelea_py.cli")
 #: Top-level modules that are ROS: the client library and the interface packages.
 ROS_PREFIXES = ("rclpy", "rcl_", "rosidl", "rmw", "rpyutils")
 

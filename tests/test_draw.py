@@ -11,6 +11,8 @@ from lxml import etree
 
 from compiler.reader import read_model
 from pelea_py.app.preflight import SCENARIOS
+from pelea_py.report.drawing import panels
+from tests.geometry import untangled
 
 SHIPPED = sorted(p.parent.name for p in SCENARIOS.glob("*/model.xml"))
 SVG = "{http://www.w3.org/2000/svg}"
@@ -82,3 +84,30 @@ def test_each_island_says_how_it_recovers_and_holds_its_self_loops(tmp_path):
     welcome = next(r for r in picture.iter(f"{SVG}rect") if r.get("data-key") == "island welcome · restarts")
     assert titles["island welcome · restarts"] < min(ys)  # the loop is below its box, clear of the title
     assert max(ys) < float(welcome.get("y")) + float(welcome.get("height"))  # and inside its island
+
+
+@pytest.mark.parametrize("scenario", SHIPPED)
+def test_a_flow_without_positions_is_drawn_untangled(scenario):
+    """The shipped flows carry no positions: the layout engine draws each island and enabling group
+    as a frame holding exactly its boxes, frames apart unless nested, every arrow from its box's
+    outline to the other's and through no other box (what the editor shows, see test_editor_browser)."""
+    flow = panels(SCENARIOS / scenario / "model.xml")[0]
+    assert flow.frames and flow.routes or not flow.groups  # laid out by the engine, not by hand
+    boxes = [{"id": key, "bb": {"x1": b.x - b.w / 2, "y1": b.y - b.h / 2, "x2": b.x + b.w / 2, "y2": b.y + b.h / 2},
+              "groups": [g.key for g in flow.groups if key in g.members]} for key, b in flow.boxes.items()]
+    keys = [g.key for g in flow.groups]
+
+    def around(number: int | None) -> list[str]:
+        out = []
+        while number is not None:
+            out.append(keys[number])
+            number = flow.groups[number].parent
+        return out
+
+    groups = [{"id": g.key, "bb": {"x1": x, "y1": y, "x2": x + w, "y2": y + h}, "holds": around(g.parent)}
+              for (x, y, w, h), g in ((flow.frames[n], g) for n, g in enumerate(flow.groups))]
+    arrows = [{"id": a.label, "source": a.source, "target": a.target,
+               "points": [] if a.source == a.target else [{"x": x, "y": y} for x, y in flow.routes[n][0]]}
+              for n, a in enumerate(flow.arrows)]
+    assert len(arrows) == len(read_model(SCENARIOS / scenario / "model.xml").actions)
+    assert untangled(boxes, groups, arrows) == []

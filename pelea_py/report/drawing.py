@@ -5,8 +5,9 @@ their facts, actions as arrows labelled with their inferred parameters, islands
 as shaded groups with the restoration point marked (↺), loops noted on their
 state and drawn dashed; then one panel per exogenous event with what it changes
 and its corrective actions. Positions are the model's own ``x``/``y`` when every
-state has them (spread out until no boxes overlap), else a layered layout from
-the start state.
+state has them (spread out until no boxes overlap), else the editor's own
+layout (``pelea_py.layout``: ELK's layered algorithm on nested groups, the long
+flow wrapped into rows), with its routes for the arrows, so both draw the same.
 """
 
 from __future__ import annotations
@@ -23,13 +24,17 @@ from compiler.reader import read_model
 from compiler.recovery import after_an_event
 from pelea_py.core.files import write_atomically
 from pelea_py.errors import PeleaError
+from pelea_py.layout.engine import lay_out
 from pelea_py.report.raster import png
 from pelea_py.report.shapes import Shape
 
 CHAR_W, LINE_H, PAD = 6.6, 15.0, 10.0
-GAP_X, GAP_Y = 110.0, 40.0
+GAP_X = 110.0  # between an event panel's boxes
+SPREAD_X, SPREAD_Y = 30.0, 20.0  # the least room between boxes placed by hand (an arrow's label: more)
 STUB = 100.0  # an action with no next state: an arrow this long, to the right
 SELF_LOOP = 50.0  # how far a self-loop and its label reach below its box
+END = 14.0  # the dot at an arrow's open end
+LABEL_CHAR_W = CHAR_W  # an arrow's label is as large as a box's text (11 px)
 EFFECTS = ("add", "delete", "increase", "decrease", "assign")
 
 
@@ -43,15 +48,17 @@ class Box:
     lines: list[str]
     x: float = 0.0  # centre
     y: float = 0.0
-    kind: str = "state"  # state | rp | event | corrective
+    kind: str = "state"  # state | rp | event | corrective | end (an arrow's open end, a dot)
 
     @property
     def w(self) -> float:
+        if self.kind == "end":
+            return END
         return max(70.0, max(len(line) for line in self.lines) * CHAR_W + 2 * PAD)
 
     @property
     def h(self) -> float:
-        return len(self.lines) * LINE_H + 2 * PAD
+        return END if self.kind == "end" else len(self.lines) * LINE_H + 2 * PAD
 
 
 @dataclass
@@ -63,18 +70,40 @@ class Arrow:
 
 
 @dataclass
+class Group:
+    """An island or an enabling group: its title, the boxes inside it (nested groups' too), how deep it
+    is nested and the group holding it (an index into the panel's groups)."""
+
+    title: str
+    members: list[str]
+    depth: int
+    parent: int | None = None
+    key: str = ""  # as the editor names it: island:NAME, or enabling:N (its place among the flow's elements)
+
+
+@dataclass
 class Panel:
     title: str
     boxes: dict[str, Box] = field(default_factory=dict)
     arrows: list[Arrow] = field(default_factory=list)
-    groups: list[tuple[str, list[str], int]] = field(default_factory=list)  # (title, member keys, nesting depth)
+    groups: list[Group] = field(default_factory=list)
     top: float = 0.0
+    # Laid out by the engine: each group's frame (left, top, width, height) and each arrow's route
+    # (its points and its label's centre), by index; a layout by hand has neither.
+    frames: dict[int, tuple[float, float, float, float]] = field(default_factory=dict)
+    routes: dict[int, tuple[list[tuple[float, float]], tuple[float, float] | None]] = field(default_factory=dict)
 
     def bounds(self) -> tuple[float, float, float, float]:
         xs = [b.x - b.w / 2 for b in self.boxes.values()] + [b.x + b.w / 2 for b in self.boxes.values()]
-        looped = {a.source for a in self.arrows if a.source == a.target}
+        looped = {a.source for a in self.arrows if a.source == a.target} if not self.routes else set()
         ys = [b.y - b.h / 2 for b in self.boxes.values()]
         ys += [b.y + b.h / 2 + (SELF_LOOP if b.key in looped else 0) for b in self.boxes.values()]
+        for left, top, width, height in self.frames.values():
+            xs += [left, left + width]
+            ys += [top, top + height]
+        for points, label in self.routes.values():
+            xs += [x for x, _ in points]
+            ys += [y for _, y in points] + ([label[1] + 8] if label else [])
         return (min(xs, default=0), min(ys, default=0), max(xs, default=100), max(ys, default=40))
 
 
@@ -135,6 +164,7 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str], styles: dict[str, str]
     points = {n["attrs"].get("restoration-point") for n, _ in items if n["tag"] == "island"}
     loops = [n for n, _ in items if n["tag"] in ("for-loop", "while-loop")]
     members: dict[int, list[str]] = {}
+    index: dict[int, int] = {}  # a group's node -> its place in panel.groups
     for node, groups in items:
         if node["tag"] != "state":
             continue
@@ -150,14 +180,21 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str], styles: dict[str, str]
         panel.boxes[box.key] = box
         for group in groups:
             members.setdefault(id(group), []).append(box.key)
-    for node, groups in items:
+    islands = 0
+    for place, (node, groups) in enumerate(items):
+        if node["tag"] not in ("island", "enabling"):
+            continue
         if node["tag"] == "island":
+            islands += 1
             name = node["attrs"].get("name", "")
             title = " · ".join(part for part in (f"island {name}".strip(), styles.get(name, "")) if part)
-            panel.groups.append((title, members.get(id(node), []), len(groups)))
-        elif node["tag"] == "enabling":
-            fact = f"{node['attrs'].get('predicate', '')} {node['attrs'].get('args', '')}".strip()
-            panel.groups.append((f"enabled by {fact}", members.get(id(node), []), len(groups)))
+            key = f"island:{name or f'#{islands}'}"
+        else:
+            title = f"enabled by {node['attrs'].get('predicate', '')} {node['attrs'].get('args', '')}".strip()
+            key = f"enabling:{place}"
+        index[id(node)] = len(panel.groups)
+        parent = index.get(id(groups[-1])) if groups else None
+        panel.groups.append(Group(title, members.get(id(node), []), len(groups), parent, key))
     last = {loop["attrs"].get("last") for loop in loops if loop["tag"] == "for-loop"}
     exits = {loop["attrs"].get("exit") for loop in loops}
     for node, _ in items:
@@ -167,9 +204,10 @@ def _nominal_flow(tree: Tree, parameters: dict[str, str], styles: dict[str, str]
             target = node["attrs"].get("to")
             panel.arrows.append(Arrow(f"state:{node['attrs']['from']}", f"state:{target}" if target else "",
                                       f"{name}({parameters.get(name, '')})", kind))
-    if not all("x" in n["attrs"] and "y" in n["attrs"] for n, _ in items if n["tag"] == "state"):
-        _layered(panel, workflow["attrs"].get("start"))
-    _spread(panel)
+    if all("x" in n["attrs"] and "y" in n["attrs"] for n, _ in items if n["tag"] == "state"):
+        _spread(panel)  # drawn by hand
+    else:
+        _by_engine(panel)
     return panel
 
 
@@ -204,32 +242,44 @@ def _event_panel(event: Tree, parameters: dict[str, str]) -> Panel:
     return panel
 
 
-def _layered(panel: Panel, start: str | None) -> None:
-    """Columns by distance from the start state along the actions; rows in order of discovery."""
-    keys = list(panel.boxes)
-    first = f"state:{start}" if start and f"state:{start}" in panel.boxes else (keys[0] if keys else None)
-    depth: dict[str, int] = {first: 0} if first else {}
-    frontier = [first] if first else []
-    while frontier:
-        current = frontier.pop(0)
-        for arrow in panel.arrows:
-            if arrow.source == current and arrow.target in panel.boxes and arrow.target not in depth:
-                depth[arrow.target] = depth[current] + 1
-                frontier.append(arrow.target)
-    for key in keys:
-        depth.setdefault(key, max(depth.values(), default=-1) + 1)
-    columns: dict[int, list[str]] = {}
-    for key in keys:
-        columns.setdefault(depth[key], []).append(key)
-    x = 0.0
-    for column in sorted(columns):
-        width = max(panel.boxes[k].w for k in columns[column])
-        y = 0.0
-        for key in columns[column]:
-            box = panel.boxes[key]
-            box.x, box.y = x + width / 2, y + box.h / 2
-            y += box.h + GAP_Y
-        x += width + GAP_X
+def _by_engine(panel: Panel) -> None:
+    """Boxes, group frames and arrow routes from the shared layout (``pelea_py.layout``), described as
+    the editor describes its diagram: boxes in the model's order, then an open end's dot per arrow
+    that has one; groups and arrows in the model's order; the editor's names for all of them."""
+    innermost: dict[str, str] = {}
+    for group in sorted(panel.groups, key=lambda g: g.depth):
+        for key in group.members:
+            innermost[key] = group.key
+    for arrow in panel.arrows:
+        if arrow.target not in panel.boxes:
+            arrow.target = f"end:{_name(arrow)}"
+            panel.boxes[arrow.target] = Box(arrow.target, [], kind="end")
+            if arrow.source in innermost:  # drawn in the groups its arrow is drawn in
+                innermost[arrow.target] = innermost[arrow.source]
+                for group in panel.groups:
+                    if arrow.source in group.members:
+                        group.members.append(arrow.target)
+    arrows = [(n, a) for n, a in enumerate(panel.arrows) if a.source in panel.boxes]
+    parents = [panel.groups[g.parent].key if g.parent is not None else None for g in panel.groups]
+    laid = lay_out({
+        "boxes": [{"id": k, "w": b.w, "h": b.h, "group": innermost.get(k)} for k, b in panel.boxes.items()],
+        "groups": [{"id": g.key, "parent": parent, "titleW": len(g.title) * CHAR_W + 24}
+                   for g, parent in zip(panel.groups, parents)],
+        "arrows": [{"id": f"action:{_name(a)}", "source": a.source, "target": a.target,
+                    "labelW": len(a.label) * LABEL_CHAR_W + 8} for _, a in arrows]})
+    for key, box in panel.boxes.items():
+        box.x, box.y = laid["boxes"][key]["x"], laid["boxes"][key]["y"]
+    for number, group in enumerate(panel.groups):
+        frame = laid["groups"][group.key]
+        panel.frames[number] = (frame["x"], frame["y"], frame["w"], frame["h"])
+    for number, arrow in arrows:
+        route = laid["arrows"][f"action:{_name(arrow)}"]
+        label = route["label"]
+        panel.routes[number] = ([(x, y) for x, y in route["points"]], (label["x"], label["y"]) if label else None)
+
+
+def _name(arrow: Arrow) -> str:
+    return arrow.label.split("(")[0]
 
 
 def _spread(panel: Panel) -> None:
@@ -243,8 +293,8 @@ def _spread(panel: Panel) -> None:
     for i, a in enumerate(boxes):
         for b in boxes[i + 1:]:
             dx, dy = abs(a.x - b.x), abs(a.y - b.y)
-            gap = max(GAP_X, labels.get(frozenset((a.key, b.key)), 0.0))
-            need_x, need_y = (a.w + b.w) / 2 + gap, (a.h + b.h) / 2 + 30
+            gap = max(SPREAD_X, labels.get(frozenset((a.key, b.key)), 0.0))
+            need_x, need_y = (a.w + b.w) / 2 + gap, (a.h + b.h) / 2 + SPREAD_Y
             if dx >= need_x or dy >= need_y:
                 continue
             scale = max(scale, min(need_x / dx if dx else float("inf"), need_y / dy if dy else float("inf")))
@@ -273,29 +323,25 @@ def _panel_shapes(panel: Panel) -> list[Shape]:
     x1, y1 = panel.bounds()[:2]
     out = [Shape("text", (x0 + x1 - 20, y0 + y1 - 44), text=panel.title, bold=True, size=14, css="panel-title",
                  start=True)]
-    deepest = max((depth for *_, depth in panel.groups), default=0)
-    looped = {a.source for a in panel.arrows if a.source == a.target}  # a group holds their loop too
-    for title, members, depth in sorted(panel.groups, key=lambda g: g[2]):  # the outer group first, larger
-        boxes = [panel.boxes[k] for k in members if k in panel.boxes]
-        if boxes:
-            island = title.startswith("island")
-            margin = 18 + 24 * (deepest - depth)
-            left = min(b.x - b.w / 2 for b in boxes) - margin + x0
-            top = min(b.y - b.h / 2 for b in boxes) - margin - 8 + y0
-            right = max(b.x + b.w / 2 for b in boxes) + margin + x0
-            bottom = max(b.y + b.h / 2 + (SELF_LOOP if b.key in looped else 0) for b in boxes) + margin + y0
-            short = len(title) * CHAR_W + 24 - (right - left)  # the title never wider than its group
-            if short > 0:
-                left, right = left - short / 2, right + short / 2
-            fill, stroke = ("#e4f1fe", "#6d9bd1") if island else ("#f6f0df", "#a08a4a")
-            out.append(Shape("rect", (left, top, right - left, bottom - top), fill, stroke, dashed=True,
-                             css="island" if island else "enabling", key=title))
-            out.append(Shape("text", ((left + right) / 2, top + 15), fill="#1f4f8a" if island else "#6b5a22",
-                             text=title, bold=True))
+    for number, group in sorted(enumerate(panel.groups), key=lambda g: g[1].depth):  # the outer group first
+        frame = panel.frames.get(number) or _frame_by_hand(panel, group)
+        if frame is None:
+            continue
+        left, top, width, height = frame
+        island = group.title.startswith("island")
+        fill, stroke = ("#e4f1fe", "#6d9bd1") if island else ("#f6f0df", "#a08a4a")
+        out.append(Shape("rect", (left + x0, top + y0, width, height), fill, stroke, dashed=True,
+                         css="island" if island else "enabling", key=group.title))
+        out.append(Shape("text", (left + x0 + width / 2, top + y0 + 15), fill="#1f4f8a" if island else "#6b5a22",
+                         text=group.title, bold=True))
     for arrow in panel.arrows:
         out += _arrow_shapes(panel, arrow, x0, y0)
     for box in panel.boxes.values():
         left, top = box.x - box.w / 2 + x0, box.y - box.h / 2 + y0
+        if box.kind == "end":
+            out.append(Shape("rect", (left, top, box.w, box.h), "#5b6b80", "#5b6b80", 1, css="end", key=box.key,
+                             rounded=box.w / 2))
+            continue
         out.append(Shape("rect", (left, top, box.w, box.h), _FILL[box.kind], _STROKE[box.kind],
                          3 if box.kind == "rp" else 1.5, css=box.kind, key=box.key))
         for i, line in enumerate(box.lines):
@@ -304,11 +350,38 @@ def _panel_shapes(panel: Panel) -> list[Shape]:
     return out
 
 
+def _frame_by_hand(panel: Panel, group: Group) -> tuple[float, float, float, float] | None:
+    """A group's frame around its boxes as placed by hand: outer groups wider, titles never cut."""
+    boxes = [panel.boxes[k] for k in group.members if k in panel.boxes]
+    if not boxes:
+        return None
+    deepest = max((g.depth for g in panel.groups), default=0)
+    looped = {a.source for a in panel.arrows if a.source == a.target}  # a group holds their loop too
+    margin = 18 + 24 * (deepest - group.depth)
+    left = min(b.x - b.w / 2 for b in boxes) - margin
+    top = min(b.y - b.h / 2 for b in boxes) - margin - 8
+    right = max(b.x + b.w / 2 for b in boxes) + margin
+    bottom = max(b.y + b.h / 2 + (SELF_LOOP if b.key in looped else 0) for b in boxes) + margin
+    short = len(group.title) * CHAR_W + 24 - (right - left)  # the title never wider than its group
+    if short > 0:
+        left, right = left - short / 2, right + short / 2
+    return left, top, right - left, bottom - top
+
+
 def _arrow_shapes(panel: Panel, arrow: Arrow, x0: float, y0: float) -> list[Shape]:
     source, target = panel.boxes.get(arrow.source), panel.boxes.get(arrow.target)
     if source is None:
         return []
     points: tuple[float, ...]
+    route = panel.routes.get(panel.arrows.index(arrow))
+    if route is not None:  # the engine's route, its label where the engine left room for it
+        line, label = route
+        points = tuple(v for x, y in line for v in (x + x0, y + y0))
+        shapes_ = [Shape("line", points, stroke=_LINE[arrow.kind], width=1.6, css=f"arrow {arrow.kind}",
+                         dashed=arrow.kind in ("loop-back", "then"), key=arrow.label, arrow=True)]
+        if label is not None:
+            shapes_.append(Shape("text", (label[0] + x0, label[1] + y0 + 4), fill="#1d2430", text=arrow.label))
+        return shapes_
     if target is source:  # a self-loop below the box, as the editor draws it (the group titles are above)
         bottom = source.y + source.h / 2 + y0
         points = (source.x + x0 - 15, bottom, source.x + x0 - 25, bottom + SELF_LOOP - 8, source.x + x0 + 25,
@@ -371,8 +444,8 @@ def _svg_shape(shape: Shape) -> str:
     dash = ' stroke-dasharray="6 4"' if shape.dashed else ""
     if shape.kind == "rect":
         x, y, w, h = shape.points
-        return (f'<rect{named} x="{x:.1f}" y="{y:.1f}" width="{w:.1f}" height="{h:.1f}" rx="6" fill="{shape.fill}" '
-                f'stroke="{shape.stroke}" stroke-width="{shape.width}"{dash}/>')
+        return (f'<rect{named} x="{x:.1f}" y="{y:.1f}" width="{w:.1f}" height="{h:.1f}" rx="{shape.rounded:g}" '
+                f'fill="{shape.fill}" stroke="{shape.stroke}" stroke-width="{shape.width}"{dash}/>')
     if shape.kind == "line":
         points = " ".join(f"{shape.points[i]:.1f},{shape.points[i + 1]:.1f}" for i in range(0, len(shape.points), 2))
         marker = ' marker-end="url(#arrow)"' if shape.arrow else ""

@@ -30,7 +30,7 @@ def png(width: float, height: float, painted: list[Shape]) -> bytes:
     for shape in painted:
         if shape.kind == "rect":
             x, y, w, h = shape.points
-            pen.rounded_rectangle((x, y, x + w, y + h), radius=6, fill=shape.fill if shape.fill != "none" else None,
+            pen.rounded_rectangle((x, y, x + w, y + h), radius=shape.rounded, fill=shape.fill if shape.fill != "none" else None,
                                   outline=shape.stroke, width=max(1, round(shape.width)))
         elif shape.kind == "line":
             points = list(zip(shape.points[::2], shape.points[1::2]))

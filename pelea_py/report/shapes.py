@@ -22,3 +22,4 @@ class Shape:
     key: str = ""
     arrow: bool = False
     start: bool = False  # text anchored at its left end (else centred)
+    rounded: float = 6.0  # a rect's corner radius

@@ -29,39 +29,39 @@
     <predicate name="exercise-finished" kind="internal"/>
   </predicates>
   <workflow>
-    <state id="welcome" x="40" y="200">
+    <state id="welcome">
       <fact predicate="exercise-finished" negated="true"/>
     </state>
-    <action name="start-game" from="welcome" x="120" y="200">
+    <action name="start-game" from="welcome">
       <add predicate="play-time"/>
     </action>
 
     <enabling predicate="play-time">
-      <state id="free-block-on-table" x="240" y="80">
+      <state id="free-block-on-table">
         <fact predicate="clear" args="?b"/><fact predicate="on-table" args="?b"/>
         <fact predicate="arm-empty" args="?pl"/><fact predicate="turn" args="?pl"/>
       </state>
-      <action name="pick-up" from="free-block-on-table" to="holding-block" x="360" y="80">
+      <action name="pick-up" from="free-block-on-table" to="holding-block">
         <add predicate="holding-by" args="?b ?pl"/>
         <delete predicate="on-table" args="?b"/>
         <delete predicate="clear" args="?b"/>
         <delete predicate="arm-empty" args="?pl"/>
       </action>
-      <state id="free-block-on-block" x="240" y="320">
+      <state id="free-block-on-block">
         <fact predicate="on" args="?b ?u"/><fact predicate="clear" args="?b"/>
         <fact predicate="arm-empty" args="?pl"/><fact predicate="turn" args="?pl"/>
       </state>
-      <action name="unstack" from="free-block-on-block" to="holding-block" x="360" y="320">
+      <action name="unstack" from="free-block-on-block" to="holding-block">
         <add predicate="holding-by" args="?b ?pl"/>
         <add predicate="clear" args="?u"/>
         <delete predicate="on" args="?b ?u"/>
         <delete predicate="clear" args="?b"/>
         <delete predicate="arm-empty" args="?pl"/>
       </action>
-      <state id="holding-block" x="480" y="200">
+      <state id="holding-block">
         <fact predicate="holding-by" args="?b ?pl"/>
       </state>
-      <action name="put-down" from="holding-block" to="player-moved" x="600" y="120">
+      <action name="put-down" from="holding-block" to="player-moved">
         <add predicate="on-table" args="?b"/>
         <add predicate="clear" args="?b"/>
         <add predicate="arm-empty" args="?pl"/>
@@ -69,10 +69,10 @@
         <delete predicate="holding-by" args="?b ?pl"/>
         <delete predicate="turn" args="?pl"/>
       </action>
-      <state id="holding-above-free-block" x="480" y="320">
+      <state id="holding-above-free-block">
         <fact predicate="holding-by" args="?b ?pl"/><fact predicate="clear" args="?u"/>
       </state>
-      <action name="stack" from="holding-above-free-block" to="player-moved" x="600" y="320">
+      <action name="stack" from="holding-above-free-block" to="player-moved">
         <add predicate="on" args="?b ?u"/>
         <add predicate="clear" args="?b"/>
         <add predicate="arm-empty" args="?pl"/>
@@ -81,19 +81,19 @@
         <delete predicate="clear" args="?u"/>
         <delete predicate="turn" args="?pl"/>
       </action>
-      <state id="player-moved" x="720" y="200">
+      <state id="player-moved">
         <fact predicate="moved" args="?pl"/><fact predicate="next-player" args="?pl ?other"/>
       </state>
-      <action name="change-player" from="player-moved" x="840" y="200">
+      <action name="change-player" from="player-moved">
         <add predicate="turn" args="?other"/>
         <delete predicate="moved" args="?pl"/>
       </action>
     </enabling>
 
-    <state id="game-on" x="480" y="440">
+    <state id="game-on">
       <fact predicate="play-time"/>
     </state>
-    <action name="finish-exercise" from="game-on" x="600" y="440">
+    <action name="finish-exercise" from="game-on">
       <delete predicate="play-time"/>
       <add predicate="exercise-finished"/>
     </action>

@@ -11,43 +11,43 @@
     <predicate name="holding" kind="sensed"><param name="x"/></predicate>
   </predicates>
   <workflow>
-    <state id="free-block-on-table" x="40" y="40">
+    <state id="free-block-on-table">
       <fact predicate="clear" args="?x"/>
       <fact predicate="ontable" args="?x"/>
       <fact predicate="handempty"/>
     </state>
-    <action name="pick-up" from="free-block-on-table" to="holding-block" x="160" y="40">
+    <action name="pick-up" from="free-block-on-table" to="holding-block">
       <delete predicate="ontable" args="?x"/>
       <delete predicate="clear" args="?x"/>
       <delete predicate="handempty"/>
       <add predicate="holding" args="?x"/>
     </action>
-    <state id="holding-block" x="280" y="40">
+    <state id="holding-block">
       <fact predicate="holding" args="?x"/>
     </state>
-    <action name="put-down" from="holding-block" to="free-block-on-table" x="160" y="120">
+    <action name="put-down" from="holding-block" to="free-block-on-table">
       <delete predicate="holding" args="?x"/>
       <add predicate="clear" args="?x"/>
       <add predicate="handempty"/>
       <add predicate="ontable" args="?x"/>
     </action>
-    <state id="holding-above-free-block" x="280" y="200">
+    <state id="holding-above-free-block">
       <fact predicate="holding" args="?x"/>
       <fact predicate="clear" args="?y"/>
     </state>
-    <action name="stack" from="holding-above-free-block" to="free-block-on-block" x="400" y="200">
+    <action name="stack" from="holding-above-free-block" to="free-block-on-block">
       <delete predicate="holding" args="?x"/>
       <delete predicate="clear" args="?y"/>
       <add predicate="clear" args="?x"/>
       <add predicate="handempty"/>
       <add predicate="on" args="?x ?y"/>
     </action>
-    <state id="free-block-on-block" x="520" y="200">
+    <state id="free-block-on-block">
       <fact predicate="on" args="?x ?y"/>
       <fact predicate="clear" args="?x"/>
       <fact predicate="handempty"/>
     </state>
-    <action name="unstack" from="free-block-on-block" to="holding-block" x="400" y="120">
+    <action name="unstack" from="free-block-on-block" to="holding-block">
       <add predicate="holding" args="?x"/>
       <add predicate="clear" args="?y"/>
       <delete predicate="clear" args="?x"/>

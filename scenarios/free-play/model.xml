@@ -36,36 +36,36 @@
   </functions>
 
   <workflow start="waiting">
-    <state id="waiting" x="40" y="200"/>
-    <action name="open-play" from="waiting" to="free-play" x="120" y="200">
+    <state id="waiting"/>
+    <action name="open-play" from="waiting" to="free-play">
       <add predicate="play-time"/>
       <add predicate="robot-free" args="?r"/>
     </action>
 
     <island name="play" restoration-point="free-play">
       <enabling predicate="play-time">
-        <state id="free-play" x="240" y="200">
+        <state id="free-play">
           <fact predicate="child-present" args="?c"/>
           <fact predicate="choice-open" args="?c"/>
           <fact predicate="robot-free" args="?r"/>
         </state>
-        <action name="invite-child" from="free-play" to="invited" x="320" y="120">
+        <action name="invite-child" from="free-play" to="invited">
           <delete predicate="choice-open" args="?c"/>
           <delete predicate="robot-free" args="?r"/>
           <add predicate="invited" args="?r ?c ?a"/>
         </action>
-        <state id="invited" x="400" y="120">
+        <state id="invited">
           <fact predicate="child-present" args="?c"/>
           <fact predicate="invited" args="?r ?c ?a"/>
         </state>
-        <action name="lead-activity" from="invited" to="free-play" x="320" y="40">
+        <action name="lead-activity" from="invited" to="free-play">
           <delete predicate="invited" args="?r ?c ?a"/>
           <add predicate="activity-done" args="?c ?a"/>
           <add predicate="choice-open" args="?c"/>
           <add predicate="robot-free" args="?r"/>
         </action>
       </enabling>
-      <action name="end-play" from="free-play" to="closing" x="400" y="280">
+      <action name="end-play" from="free-play" to="closing">
         <delete predicate="play-time"/>
         <add predicate="play-closed"/>
       </action>
@@ -73,11 +73,11 @@
     <for-loop state="free-play" counter="rounds-played" bound="rounds" last="lead-activity" exit="end-play"/>
 
     <!-- The closing phase, outside every island: an event here is handled where it happens. -->
-    <state id="closing" x="520" y="280">
+    <state id="closing">
       <fact predicate="play-closed"/>
       <fact predicate="child-present" args="?c"/>
     </state>
-    <action name="say-goodbye" from="closing" to="closing" x="600" y="280">
+    <action name="say-goodbye" from="closing" to="closing">
       <add predicate="said-goodbye" args="?r ?c"/>
     </action>
   </workflow>

@@ -49,10 +49,10 @@
   <workflow start="waiting">
     <!-- Waiting means the session is not open yet: else the planner could open it again mid-quiz
          (after a restart of the welcome) to greet someone there. -->
-    <state id="waiting" x="40" y="200">
+    <state id="waiting">
       <fact predicate="session-open" negated="true"/>
     </state>
-    <action name="open-session" from="waiting" to="welcome" x="120" y="200">
+    <action name="open-session" from="waiting" to="welcome">
       <add predicate="session-open"/>
       <add predicate="welcome-time"/>
     </action>
@@ -60,14 +60,14 @@
     <!-- Restart style: nothing here is persistent, so an event undoes every greeting. -->
     <island name="welcome" restoration-point="welcome">
       <enabling predicate="welcome-time">
-        <state id="welcome" x="240" y="200">
+        <state id="welcome">
           <fact predicate="resident-present" args="?res"/>
         </state>
-        <action name="greet-resident" from="welcome" to="welcome" x="240" y="290">
+        <action name="greet-resident" from="welcome" to="welcome">
           <add predicate="greeted" args="?r ?res"/>
         </action>
       </enabling>
-      <action name="start-quiz" from="welcome" to="quiz" x="340" y="200">
+      <action name="start-quiz" from="welcome" to="quiz">
         <delete predicate="welcome-time"/>
         <add predicate="quiz-time"/>
       </action>
@@ -76,34 +76,34 @@
     <!-- Resume style: the turn and the questions asked survive a restore. -->
     <island name="quiz" restoration-point="quiz">
       <enabling predicate="quiz-time">
-        <state id="quiz" x="440" y="200">
+        <state id="quiz">
           <fact predicate="resident-present" args="?res"/>
           <fact predicate="turn" args="?res"/>
         </state>
-        <action name="ask-question" from="quiz" to="asked" x="520" y="120">
+        <action name="ask-question" from="quiz" to="asked">
           <add predicate="question-open" args="?r ?res"/>
         </action>
-        <state id="asked" x="580" y="60">
+        <state id="asked">
           <fact predicate="resident-present" args="?res"/>
           <fact predicate="turn" args="?res"/>
           <fact predicate="question-open" args="?r ?res"/>
         </state>
-        <action name="give-feedback" from="asked" to="answered" x="680" y="120">
+        <action name="give-feedback" from="asked" to="answered">
           <delete predicate="question-open" args="?r ?res"/>
           <add predicate="answered" args="?r ?res"/>
         </action>
-        <state id="answered" x="760" y="150">
+        <state id="answered">
           <fact predicate="turn" args="?res"/>
           <fact predicate="answered" args="?r ?res"/>
           <fact predicate="next-seat" args="?res ?next"/>
         </state>
-        <action name="pass-turn" from="answered" to="quiz" x="520" y="40">
+        <action name="pass-turn" from="answered" to="quiz">
           <delete predicate="answered" args="?r ?res"/>
           <delete predicate="turn" args="?res"/>
           <add predicate="turn" args="?next"/>
         </action>
       </enabling>
-      <action name="end-quiz" from="quiz" to="closing" x="560" y="280">
+      <action name="end-quiz" from="quiz" to="closing">
         <delete predicate="quiz-time"/>
         <add predicate="quiz-closed"/>
       </action>
@@ -111,11 +111,11 @@
     <for-loop state="quiz" counter="questions-asked" bound="questions" last="pass-turn" exit="end-quiz"/>
 
     <!-- The closing phase, outside every island: an event here is handled where it happens. -->
-    <state id="closing" x="700" y="360">
+    <state id="closing">
       <fact predicate="quiz-closed"/>
       <fact predicate="resident-present" args="?res"/>
     </state>
-    <action name="say-goodbye" from="closing" to="closing" x="780" y="360">
+    <action name="say-goodbye" from="closing" to="closing">
       <add predicate="said-goodbye" args="?r ?res"/>
     </action>
   </workflow>

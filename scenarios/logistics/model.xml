@@ -15,57 +15,57 @@
     <predicate name="in" kind="sensed"><param name="obj"/><param name="vehicle"/></predicate>
   </predicates>
   <workflow>
-    <state id="package-beside-truck" x="40" y="40">
+    <state id="package-beside-truck">
       <fact predicate="package" args="?obj"/><fact predicate="truck" args="?truck"/>
       <fact predicate="location" args="?loc"/>
       <fact predicate="at" args="?truck ?loc"/><fact predicate="at" args="?obj ?loc"/>
     </state>
-    <action name="load-truck" from="package-beside-truck" to="package-in-truck" x="160" y="40">
+    <action name="load-truck" from="package-beside-truck" to="package-in-truck">
       <delete predicate="at" args="?obj ?loc"/>
       <add predicate="in" args="?obj ?truck"/>
     </action>
-    <state id="package-in-truck" x="280" y="40">
+    <state id="package-in-truck">
       <fact predicate="package" args="?obj"/><fact predicate="truck" args="?truck"/>
       <fact predicate="location" args="?loc"/>
       <fact predicate="at" args="?truck ?loc"/><fact predicate="in" args="?obj ?truck"/>
     </state>
-    <action name="unload-truck" from="package-in-truck" to="package-beside-truck" x="160" y="120">
+    <action name="unload-truck" from="package-in-truck" to="package-beside-truck">
       <delete predicate="in" args="?obj ?truck"/>
       <add predicate="at" args="?obj ?loc"/>
     </action>
-    <state id="package-beside-airplane" x="40" y="240">
+    <state id="package-beside-airplane">
       <fact predicate="package" args="?obj"/><fact predicate="airplane" args="?airplane"/>
       <fact predicate="location" args="?loc"/>
       <fact predicate="at" args="?obj ?loc"/><fact predicate="at" args="?airplane ?loc"/>
     </state>
-    <action name="load-airplane" from="package-beside-airplane" to="package-in-airplane" x="160" y="240">
+    <action name="load-airplane" from="package-beside-airplane" to="package-in-airplane">
       <delete predicate="at" args="?obj ?loc"/>
       <add predicate="in" args="?obj ?airplane"/>
     </action>
-    <state id="package-in-airplane" x="280" y="240">
+    <state id="package-in-airplane">
       <fact predicate="package" args="?obj"/><fact predicate="airplane" args="?airplane"/>
       <fact predicate="location" args="?loc"/>
       <fact predicate="in" args="?obj ?airplane"/><fact predicate="at" args="?airplane ?loc"/>
     </state>
-    <action name="unload-airplane" from="package-in-airplane" to="package-beside-airplane" x="160" y="320">
+    <action name="unload-airplane" from="package-in-airplane" to="package-beside-airplane">
       <delete predicate="in" args="?obj ?airplane"/>
       <add predicate="at" args="?obj ?loc"/>
     </action>
-    <state id="truck-in-city" x="400" y="40">
+    <state id="truck-in-city">
       <fact predicate="truck" args="?truck"/><fact predicate="location" args="?loc-from"/>
       <fact predicate="location" args="?loc-to"/><fact predicate="city" args="?city"/>
       <fact predicate="at" args="?truck ?loc-from"/>
       <fact predicate="in-city" args="?loc-from ?city"/><fact predicate="in-city" args="?loc-to ?city"/>
     </state>
-    <action name="drive-truck" from="truck-in-city" to="truck-in-city" x="520" y="40">
+    <action name="drive-truck" from="truck-in-city" to="truck-in-city">
       <delete predicate="at" args="?truck ?loc-from"/>
       <add predicate="at" args="?truck ?loc-to"/>
     </action>
-    <state id="airplane-at-airport" x="400" y="240">
+    <state id="airplane-at-airport">
       <fact predicate="airplane" args="?airplane"/><fact predicate="airport" args="?loc-from"/>
       <fact predicate="airport" args="?loc-to"/><fact predicate="at" args="?airplane ?loc-from"/>
     </state>
-    <action name="fly-airplane" from="airplane-at-airport" to="airplane-at-airport" x="520" y="240">
+    <action name="fly-airplane" from="airplane-at-airport" to="airplane-at-airport">
       <delete predicate="at" args="?airplane ?loc-from"/>
       <add predicate="at" args="?airplane ?loc-to"/>
     </action>

@@ -51,73 +51,73 @@
   </functions>
 
   <workflow start="waiting">
-    <state id="waiting" label="robot waits for a patient" x="40" y="200"/>
-    <action name="detect-patient" from="waiting" to="detected" x="120" y="200">
+    <state id="waiting" label="robot waits for a patient"/>
+    <action name="detect-patient" from="waiting" to="detected">
       <add predicate="detected-patient" args="?r ?p"/>
     </action>
-    <state id="detected" x="200" y="200">
+    <state id="detected">
       <fact predicate="detected-patient" args="?r ?p"/>
     </state>
-    <action name="identify-patient" from="detected" to="patient-known" x="280" y="200">
+    <action name="identify-patient" from="detected" to="patient-known">
       <add predicate="identified-patient" args="?r ?p"/>
     </action>
 
     <island name="greeting" restoration-point="patient-known">
-      <state id="patient-known" x="360" y="200">
+      <state id="patient-known">
         <fact predicate="detected-patient" args="?r ?p"/>
         <fact predicate="identified-patient" args="?r ?p"/>
       </state>
-      <action name="greet-patient" from="patient-known" to="greeted" x="440" y="200">
+      <action name="greet-patient" from="patient-known" to="greeted">
         <add predicate="greeted-patient" args="?r ?p"/>
       </action>
-      <state id="greeted" x="520" y="200">
+      <state id="greeted">
         <fact predicate="detected-patient" args="?r ?p"/>
         <fact predicate="identified-patient" args="?r ?p"/>
         <fact predicate="greeted-patient" args="?r ?p"/>
       </state>
-      <action name="go-to-training-area" from="greeted" to="ready-to-train" x="600" y="200">
+      <action name="go-to-training-area" from="greeted" to="ready-to-train">
         <add predicate="at-training-area" args="?r ?tr"/>
         <add predicate="at-training-area" args="?p ?tr"/>
       </action>
       <!-- Figure 3: the patient detected, identified and greeted; both at the training area. -->
-      <state id="ready-to-train" x="680" y="200">
+      <state id="ready-to-train">
         <fact predicate="detected-patient" args="?r ?p"/>
         <fact predicate="identified-patient" args="?r ?p"/>
         <fact predicate="greeted-patient" args="?r ?p"/>
         <fact predicate="at-training-area" args="?r ?tr"/>
         <fact predicate="at-training-area" args="?p ?tr"/>
       </state>
-      <action name="start-training" from="ready-to-train" to="exercise-ready" x="760" y="200">
+      <action name="start-training" from="ready-to-train" to="exercise-ready">
         <add predicate="started-session" args="?r ?p ?s"/>
       </action>
     </island>
 
     <island name="exercise" restoration-point="exercise-ready">
       <!-- Figure 7, state 1: below the number of poses the loop goes on; at it, the exercise ends. -->
-      <state id="exercise-ready" x="840" y="200">
+      <state id="exercise-ready">
         <fact predicate="started-session" args="?r ?p ?s"/>
       </state>
-      <action name="execute-pose" from="exercise-ready" to="pose-shown" x="920" y="120">
+      <action name="execute-pose" from="exercise-ready" to="pose-shown">
         <add predicate="pose-executed" args="?r ?e"/>
       </action>
-      <state id="pose-shown" x="1000" y="120">
+      <state id="pose-shown">
         <fact predicate="pose-executed" args="?r ?e"/>
       </state>
-      <action name="correct-pose" from="pose-shown" to="pose-checked" x="1080" y="120">
+      <action name="correct-pose" from="pose-shown" to="pose-checked">
         <add predicate="pose-corrected" args="?r ?p ?e"/>
       </action>
-      <state id="pose-checked" x="1160" y="120">
+      <state id="pose-checked">
         <fact predicate="pose-executed" args="?r ?e"/>
         <fact predicate="pose-corrected" args="?r ?p ?e"/>
       </state>
-      <action name="finish-pose" from="pose-checked" to="exercise-ready" x="1000" y="40">
+      <action name="finish-pose" from="pose-checked" to="exercise-ready">
         <delete predicate="pose-executed" args="?r ?e"/>
         <delete predicate="pose-corrected" args="?r ?p ?e"/>
       </action>
-      <action name="finish-exercise" from="exercise-ready" to="exercise-done" x="920" y="280">
+      <action name="finish-exercise" from="exercise-ready" to="exercise-done">
         <add predicate="exercise-finished" args="?r ?p ?e"/>
       </action>
-      <state id="exercise-done" x="1000" y="280">
+      <state id="exercise-done">
         <fact predicate="exercise-finished" args="?r ?p ?e"/>
       </state>
     </island>

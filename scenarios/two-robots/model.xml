@@ -43,46 +43,46 @@
   </predicates>
 
   <workflow start="waiting">
-    <state id="waiting" label="the child arrives" x="40" y="200"/>
-    <action name="detect-child" from="waiting" to="child-seen" x="130" y="200">
+    <state id="waiting" label="the child arrives"/>
+    <action name="detect-child" from="waiting" to="child-seen">
       <add predicate="detected" args="?s ?c"/>
     </action>
-    <state id="child-seen" x="220" y="200">
+    <state id="child-seen">
       <fact predicate="detected" args="?s ?c"/>
     </state>
-    <action name="greet-child" from="child-seen" to="child-greeted" x="310" y="200">
+    <action name="greet-child" from="child-seen" to="child-greeted">
       <add predicate="greeted" args="?s ?c"/>
     </action>
-    <state id="child-greeted" label="the carrier sets off" x="400" y="200">
+    <state id="child-greeted" label="the carrier sets off">
       <fact predicate="greeted" args="?s ?c"/>
       <fact predicate="kept-in" args="?i ?st"/>
       <fact predicate="robot-at" args="?k ?home"/>
     </state>
-    <action name="fetch-item" from="child-greeted" to="item-fetched" x="490" y="200">
+    <action name="fetch-item" from="child-greeted" to="item-fetched">
       <delete predicate="robot-at" args="?k ?home"/>
       <add predicate="robot-at" args="?k ?st"/>
       <add predicate="carrying" args="?k ?i"/>
     </action>
-    <state id="item-fetched" x="580" y="200">
+    <state id="item-fetched">
       <fact predicate="carrying" args="?k ?i"/>
       <fact predicate="robot-at" args="?k ?st"/>
       <fact predicate="greeted" args="?s ?c"/>
     </state>
-    <action name="bring-item" from="item-fetched" to="item-here" x="670" y="200">
+    <action name="bring-item" from="item-fetched" to="item-here">
       <delete predicate="robot-at" args="?k ?st"/>
       <delete predicate="carrying" args="?k ?i"/>
       <add predicate="robot-at" args="?k ?pr"/>
       <add predicate="delivered" args="?i ?pr"/>
     </action>
     <island name="game" restoration-point="item-here">
-      <state id="item-here" label="the ball is here" x="760" y="200">
+      <state id="item-here" label="the ball is here">
         <fact predicate="delivered" args="?i ?pr"/>
         <fact predicate="detected" args="?s ?c"/>
       </state>
-      <action name="play-game" from="item-here" to="played" x="850" y="200">
+      <action name="play-game" from="item-here" to="played">
         <add predicate="played" args="?s ?c ?i"/>
       </action>
-      <state id="played" x="940" y="200">
+      <state id="played">
         <fact predicate="played" args="?s ?c ?i"/>
       </state>
     </island>
