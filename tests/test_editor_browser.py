@@ -26,6 +26,7 @@ from selenium.webdriver.support.ui import Select, WebDriverWait
 from compiler import compile_file
 from compiler.reader import read_model
 from pelea_py.app.preflight import CATALOGUES, SCENARIOS
+from tests.geometry import inside, untangled
 
 ROOT = Path(__file__).resolve().parents[1]
 SHOTS = ROOT / "test-output" / "editor"
@@ -84,9 +85,10 @@ class Editor:
         return WebDriverWait(self.driver, WAIT, poll_frequency=0.1).until(condition)
 
     def settle(self) -> None:
-        """Wait until the last edit has been checked by the server."""
+        """Wait until the last edit has been checked by the server and the diagram laid out."""
         self.wait_for(lambda d: d.execute_script(
-            "return !document.getElementById('status').textContent.startsWith('checking')"))
+            "return !document.getElementById('status').textContent.startsWith('checking')"
+            " && (!S.byEngine || document.getElementById('cy').dataset.laidOut !== undefined)"))
 
     def js(self, script: str, *args):
         return self.driver.execute_script(script, *args)
@@ -201,24 +203,91 @@ def test_an_action_to_a_new_state_is_one_gesture_and_escape_cancels_the_mode(edi
     page.shot("action-to-a-new-state")
 
 
-def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor):
-    """The rehabilitation flow fitted whole is drawn at a third of its size: it opens at a zoom that
-    reads, from its start, saying the rest is out of view; Fit shows it all and the hint goes."""
-    page = editor()
+def _chain_model(length: int) -> str:
+    """A flow of ``length`` states one after the other: longer than any screen, whichever way it reads."""
+    states = "".join(f'    <state id="s{k}"><fact predicate="at" args="?r p{k}"/></state>\n'
+                     f'    <action name="step-{k}" from="s{k}" to="s{k + 1}"><delete predicate="at" args="?r p{k}"/>'
+                     f'<add predicate="at" args="?r p{k + 1}"/></action>\n' for k in range(length))
+    places = "".join(f'<object name="p{k}" type="place"/>' for k in range(length + 1))
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<use-case name="long" format="1">\n'
+            f'  <types><type name="robot"/><type name="place"/></types>\n'
+            f'  <predicates><predicate name="at" kind="sensed"><param name="r" type="robot"/>'
+            f'<param name="p" type="place"/></predicate></predicates>\n  <workflow start="s0">\n{states}'
+            f'    <state id="s{length}"><fact predicate="at" args="?r p{length}"/></state>\n  </workflow>\n'
+            f'  <problems><problem name="walk"><objects><object name="r" type="robot"/>{places}</objects>'
+            f'<init><fact predicate="at" args="r p0"/></init><goal><fact predicate="at" args="r p{length}"/></goal>'
+            f'</problem></problems>\n</use-case>\n')
+
+
+def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor, tmp_path):
+    """A flow too long for the screen fitted whole would be drawn at a third of its size: it opens at a
+    zoom that reads, from its start, saying the rest is out of view; Fit shows it all and the hint goes."""
+    (tmp_path / "long.xml").write_text(_chain_model(30))
+    page = editor(model="long.xml", scenario=None)
     noise = [e for e in page.driver.get_log("browser") if "mappings" in e["message"]]
     assert noise == []  # cytoscape warned of a size by data on every island and group, hundreds a session
     readable = page.js("return READABLE_ZOOM")
     assert page.js("return cy.zoom()") >= readable
     inside = "const v = cy.extent(), p = cy.getElementById(arguments[0]).position(); " \
              "return p.x >= v.x1 && p.x <= v.x2 && p.y >= v.y1 && p.y <= v.y2"
-    assert page.js(inside, "state:waiting")  # the start state, where the session begins
+    assert page.js(inside, "state:s0")  # the start state, where the session begins
+    assert not page.js(inside, "state:s30")
     assert page.css("#view-hint").is_displayed()
-    page.shot("rehabilitation-opened-readable")
+    page.shot("long-flow-opened-readable")
     page.css("#fit").click()
     assert page.js("return cy.zoom()") < readable  # all of it, on request
     assert all(page.js(inside, node) for node in page.js("return cy.nodes('.state').map(n => n.id())"))
     assert not page.css("#view-hint").is_displayed()
-    page.shot("rehabilitation-fit-all")
+    page.shot("long-flow-fit-all")
+
+
+# What the laid-out diagram looks like, read from cytoscape: boxes (states and open ends) and groups
+# (islands, enabling groups) by their drawn outline, arrows by the points they are drawn through.
+_GEOMETRY = """
+const bb = n => n.boundingBox({includeLabels: false, includeOverlays: false});
+return {
+  zoom: cy.zoom(),
+  boxes: cy.nodes('.state, .end').map(n => ({id: n.id(), bb: bb(n), x: n.position('x'), y: n.position('y'),
+    groups: n.ancestors().map(a => a.id())})),
+  groups: cy.nodes('.island, .enabling').map(n => ({id: n.id(), bb: bb(n), holds: n.ancestors().map(a => a.id())})),
+  arrows: cy.edges().map(e => ({id: e.id(), source: e.source().id(), target: e.target().id(), loop: e.isLoop(),
+    shown: e.visible() && parseFloat(e.style('width')) > 0 && e.style('opacity') !== '0',
+    points: e.isLoop() ? [] : [e.sourceEndpoint(), ...(e.segmentPoints() || []), e.targetEndpoint()],
+    loopBottom: bb(e).y2, extent: e.boundingBox({includeOverlays: false})})),
+  fonts: cy.elements().filter(e => e.data('label')).map(e => [e.id(), parseFloat(e.style('font-size'))]),
+};
+"""
+
+
+@pytest.mark.parametrize("scenario", sorted(p.parent.name for p in SCENARIOS.glob("*/model.xml")))
+def test_a_shipped_flow_is_laid_out_whole_readable_and_untangled(editor, scenario):
+    """Each shipped flow, laid out by the engine: Fit shows all of it with every label at least 9 pixels
+    high; a state is inside an island's shading exactly when it belongs to it; islands never overlap
+    unless one holds the other; every action is drawn, and no arrow passes through a box it does not
+    join; the boxes are where ``pelea draw`` puts them (the same engine)."""
+    from pelea_py.report.drawing import panels
+
+    page = editor(scenario=scenario)
+    page.css("#fit").click()
+    page.shot(f"laid-out-{scenario}")
+    seen = page.js(_GEOMETRY)
+    small = [(element, size * seen["zoom"]) for element, size in seen["fonts"] if size * seen["zoom"] < 9]
+    assert small == [], f"labels under 9 px at Fit: {small}"
+    assert untangled(seen["boxes"], seen["groups"], seen["arrows"]) == []
+    model = read_model(SCENARIOS / scenario / "model.xml")
+    assert sorted(a["id"] for a in seen["arrows"]) == sorted(f"action:{a.name}" for a in model.actions)
+    for arrow in seen["arrows"]:
+        assert arrow["shown"], arrow["id"]
+        if arrow["loop"]:
+            box = next(b for b in seen["boxes"] if b["id"] == arrow["source"])
+            assert arrow["loopBottom"] > box["bb"]["y2"] + 20, arrow["id"]  # below its box, not hidden under it
+            for group in seen["groups"]:  # with its label, inside the groups its box is in
+                assert group["id"] not in box["groups"] or inside(arrow["extent"], group["bb"]), (arrow["id"], group["id"])
+    drawn = {key: (b.x, b.y) for key, b in panels(SCENARIOS / scenario / "model.xml")[0].boxes.items()}
+    shown = {b["id"]: (b["x"], b["y"]) for b in seen["boxes"]}
+    assert shown.keys() == drawn.keys()
+    for key, (x, y) in shown.items():
+        assert abs(x - drawn[key][0]) < 1 and abs(y - drawn[key][1]) < 1, (key, (x, y), drawn[key])
 
 
 def test_a_smaller_window_gives_the_diagram_less_room_never_the_side_panel(editor, browser):

@@ -49,6 +49,7 @@ MAX_BODY = 2 * 1024 * 1024  # a model of 10 000 states is ~1.5 MB as a page tree
 MAX_MODEL = 16 * 1024 * 1024
 _FILE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,100}\.xml$")
 STATIC = Path(str(resources.files("pelea_py.editor").joinpath("static")))
+LAYOUT = Path(str(resources.files("pelea_py.layout")))  # the layout engine pelea draw runs too
 # The page's scripts are ES modules, which a browser runs only if they come as JavaScript: said here, not
 # left to the system's table of types (a mime.types file, or the Windows registry, can say text/plain).
 mimetypes.add_type("text/javascript", ".js")
@@ -409,6 +410,7 @@ def create_app(state: EditorState) -> Starlette:
         Route("/api/export", export, methods=["POST"]),
         Route("/api/plan", plan, methods=["POST"]),
         Mount("/static", _Revalidated(directory=STATIC), name="static"),
+        Mount("/layout", _Revalidated(directory=LAYOUT), name="layout"),
     ]
 
     async def bad_request(request: Request, error: Exception) -> Response:

@@ -6,7 +6,7 @@ import {
   actions, child, EFFECTS, events, findState, flow, islandKey, islandOf, islands, kids, loops, moveInto,
   states
 } from './tree.js';
-import {edit} from './edits.js';
+import {edit, setStatus} from './edits.js';
 import {flagClass, flags, nodeFor} from './placement.js';
 import {paintLive} from './session.js';
 
@@ -25,9 +25,10 @@ function effectLine(e) {
   if (e.tag === 'delete') return `− ${named(e.attrs.predicate, 'predicate')} ${e.attrs.args || ''}`.trim();
   return `${e.tag} ${named(e.attrs.function, 'function')} ${e.attrs.args || ''} ${e.attrs.value ?? ''}`.replace(/\s+/g, ' ').trim();
 }
+// A box's size from its text, as pelea draw sizes it (the layout engine is given the same sizes).
 function box(id, lines, extra = {}) {
-  const width = Math.max(...lines.map(l => l.length)) * 6.6 + 22;
-  return {group: 'nodes', data: {id, label: lines.join('\n'), w: Math.max(70, width), h: lines.length * 15 + 14, ...extra}};
+  const width = Math.max(...lines.map(l => l.length)) * 6.6 + 20;
+  return {group: 'nodes', data: {id, label: lines.join('\n'), w: Math.max(70, width), h: lines.length * 15 + 20, ...extra}};
 }
 function loopNote(stateId) {
   return loops().filter(l => l.node.attrs.state === stateId).map(({node}) => (node.tag === 'for-loop'
@@ -44,7 +45,7 @@ function flowElements() {
       out.push({group: 'nodes', data: {id: `island:${islandKey(node)}`, label: `island ${islandKey(node)}${style ? ` · ${style}` : ''}`},
         classes: `island${flagClass(f, `island:${islandKey(node)}`)}`});
     } else if (node.tag === 'enabling') {
-      out.push({group: 'nodes', data: {id: `enabling:${index}`, label: `enabled by ${node.attrs.predicate} ${node.attrs.args || ''}`,
+      out.push({group: 'nodes', data: {id: `enabling:${index}`, label: `enabled by ${node.attrs.predicate} ${node.attrs.args || ''}`.trim(),
         parent: group ? groupId(group) : undefined}, classes: 'enabling'});
     }
   });
@@ -68,8 +69,9 @@ function flowElements() {
     let target = node.attrs.to;
     if (!target || !known.has(target)) {  // an open end: a dot to the right of the state it leaves
       target = `end:${name}`;
-      const end = {group: 'nodes', data: {id: target, label: node.attrs.to ? `? ${node.attrs.to}` : '', w: 14, h: 14}, classes: 'end'};
-      const from = byId[`state:${node.attrs.from}`];
+      const from = byId[`state:${node.attrs.from}`];  // in the group the arrow is drawn in
+      const end = {group: 'nodes', data: {id: target, label: node.attrs.to ? `? ${node.attrs.to}` : '', w: 14, h: 14,
+        parent: from ? from.data.parent : undefined}, classes: 'end'};
       if (from && from.position) end.position = {x: from.position.x + from.data.w / 2 + 150, y: from.position.y};
       out.push(end);
     } else target = `state:${target}`;
@@ -128,16 +130,28 @@ export const STYLE = [
     'border-color': '#6d9bd1', 'border-style': 'dashed', 'text-valign': 'top', 'text-halign': 'center', 'font-weight': 'bold',
     'font-family': 'system-ui, sans-serif', padding: 18, 'font-size': 12, color: '#1f4f8a'}},
   {selector: 'node.enabling', style: {'background-color': '#f4efe1', 'border-style': 'dotted', 'text-valign': 'top', padding: 12}},
+  // A group framed by the layout engine (see frame): its title inside the frame's top strip.
+  {selector: 'node[fw]', style: {padding: 0, 'compound-sizing-wrt-labels': 'exclude',
+    'min-width': e => e.data('fw'), 'min-height': e => e.data('fh'),
+    'min-width-bias-left': e => `${e.data('fl')}%`, 'min-width-bias-right': e => `${100 - e.data('fl')}%`,
+    'min-height-bias-top': e => `${e.data('ft')}%`, 'min-height-bias-bottom': e => `${100 - e.data('ft')}%`,
+    'text-margin-y': 21}},
   {selector: 'node.end', style: {shape: 'ellipse', 'background-color': '#5b6b80', 'font-size': 9, 'text-valign': 'bottom'}},
   {selector: 'node.event', style: {'background-color': '#fff1e6', 'border-color': '#b35c00'}},
   {selector: 'node.corrective', style: {'background-color': '#fff8ec', 'border-color': '#b35c00'}},
   {selector: 'edge', style: {'curve-style': 'bezier', 'target-arrow-shape': 'triangle', width: 1.6, 'line-color': '#5b6b80',
-    'target-arrow-color': '#5b6b80', label: 'data(label)', 'font-size': 10, 'text-background-color': '#fff',
+    'target-arrow-color': '#5b6b80', label: 'data(label)', 'font-size': 11, 'text-background-color': '#fff',
     'text-background-opacity': 0.9, 'text-background-padding': 2, 'font-family': 'ui-monospace, monospace'}},
   // A self-loop (a while-loop's action, a greeting for each person) below its box, clear of it (by default
   // cytoscape draws it smaller than a wide box, hidden under it) and of the group titles above.
-  {selector: 'edge:loop', style: {'loop-direction': '180deg', 'loop-sweep': '-50deg', 'control-point-step-size': 70,
-    'text-margin-y': 6}},
+  // An arrow laid out by the engine follows its route, its label where the engine put it.
+  {selector: 'edge[sd]', style: {'curve-style': 'segments', 'edge-distances': 'node-position',
+    'segment-distances': e => e.data('sd'), 'segment-weights': e => e.data('sw'),
+    'source-endpoint': e => e.data('se'), 'target-endpoint': e => e.data('te')}},
+  {selector: 'edge[lmx]', style: {'text-margin-x': 'data(lmx)', 'text-margin-y': 'data(lmy)'}},
+  // (its size counted from the box's centre: past the bottom of a tall box too)
+  {selector: 'edge:loop', style: {'loop-direction': '180deg', 'loop-sweep': '-50deg',
+    'control-point-step-size': e => e.source().height() / 2 + 40, 'text-margin-y': 2}},
   {selector: 'edge.loop-back', style: {'line-style': 'dashed', 'line-color': '#6a3fb5', 'target-arrow-color': '#6a3fb5'}},
   {selector: 'edge.loop-exit', style: {'line-color': '#1d6b3a', 'target-arrow-color': '#1d6b3a'}},
   {selector: 'edge.then', style: {'line-style': 'dotted', 'line-color': '#b35c00', 'target-arrow-color': '#b35c00'}},
@@ -157,20 +171,112 @@ export const STYLE = [
   {selector: ':selected', style: {'overlay-color': '#2f6fbd', 'overlay-opacity': 0.18, 'overlay-padding': 4}},
 ];
 
+// The nominal flow is laid out by the layout engine (pelea_py/layout: ELK, as pelea draw) unless every
+// state has a place drawn by hand in the model; an event's tab is always drawn by hand (a row).
 export function drawCanvas(fit = false) {
   const event = S.tab.startsWith('event:') ? events().find(e => `event:${e.attrs.name}` === S.tab) : null;
   const elements = event ? eventElements(event) : flowElements();
-  const positioned = elements.filter(e => e.group === 'nodes' && e.position).length;
-  const layoutAll = elements.some(e => e.group === 'nodes' && e.classes && /state|corrective/.test(e.classes) && !e.position);
-  spread(elements);
+  const byEngine = !event && elements.some(e => e.group === 'nodes' && /\bstate\b/.test(e.classes || '') && !e.position);
+  // (a layout that becomes hand-drawn, when a box is moved or made, stays where it is on the screen)
+  const first = S.cy.elements().empty() || S.drawnTab !== S.tab;
+  if (byEngine) {  // where each box was: a redraw waiting for the engine does not jump (a group is where
+    // its boxes are)
+    for (const e of elements) {
+      const drawn = S.cy.getElementById(e.data.id);
+      if (e.group === 'nodes' && /\b(state|end)\b/.test(e.classes || '') && drawn.nonempty()) e.position = {...drawn.position()};
+    }
+  } else spread(elements);
   const pan = S.cy.pan(), zoom = S.cy.zoom();
   S.cy.batch(() => { S.cy.elements().remove(); S.cy.add(elements); });
-  if (layoutAll || positioned === 0) runLayout(); else if (fit) readableView(); else { S.cy.zoom(zoom); S.cy.pan(pan); }
+  S.drawnTab = S.tab; S.byEngine = byEngine;
+  if (byEngine) layOut(elements, fit || first);
+  else if (fit || first) readableView(); else { S.cy.zoom(zoom); S.cy.pan(pan); }
   if (S.selected) S.cy.getElementById(S.selected).select();
   paintLive();
 }
+// What the engine is given: the boxes (states, open ends) in the model's order, the groups and the
+// arrows as pelea draw gives them, so both draw the same picture.
+function diagramOf(elements) {
+  const nodes = elements.filter(e => e.group === 'nodes');
+  const boxes = nodes.filter(e => /\b(state|end)\b/.test(e.classes || ''));
+  const groups = nodes.filter(e => /\b(island|enabling)\b/.test(e.classes || ''));
+  return {
+    boxes: boxes.map(e => ({id: e.data.id, w: e.data.w, h: e.data.h, group: e.data.parent || null})),
+    groups: groups.map(e => ({id: e.data.id, parent: e.data.parent || null, titleW: e.data.label.length * 6.6 + 24})),
+    arrows: elements.filter(e => e.group === 'edges').map(e => ({id: e.data.id, source: e.data.source,
+      target: e.data.target, labelW: e.data.label.length * 6.6 + 8})),
+  };
+}
+const laidOut = new Map();  // a diagram (as the engine is given it) -> the engine's answer
+function layOut(elements, fit) {
+  const diagram = diagramOf(elements), key = JSON.stringify(diagram);
+  const seq = (S.layoutSeq = (S.layoutSeq || 0) + 1);
+  const area = document.getElementById('cy');
+  const done = laid => {
+    if (seq !== S.layoutSeq) return;  // a later drawing asked for its own
+    place(laid);
+    if (fit) readableView();
+    area.dataset.laidOut = String(seq);
+    paintLive();
+    showViewHint();
+  };
+  if (laidOut.has(key)) { done(laidOut.get(key)); return; }
+  delete area.dataset.laidOut;
+  window.peleaFlowLayout(window.ELK, diagram).then(laid => { laidOut.set(key, laid); done(laid); })
+    .catch(error => {
+      setStatus(`the diagram could not be laid out: ${error}`, true);
+      area.dataset.laidOut = 'failed';
+    });
+}
+// The engine's places and routes on the diagram: an arrow follows its route (cytoscape's segments,
+// given relative to the line between the two boxes' centres), its label where the engine left room.
+function place(laid) {
+  // one by one and outside a batch: else a group's title stayed where the group was first drawn
+  for (const [id, p] of Object.entries(laid.boxes)) S.cy.getElementById(id).position(p);
+  frame(laid.groups);
+  S.cy.batch(() => {
+    S.cy.edges().forEach(edge => {
+      const route = laid.arrows[edge.id()];
+      if (!route || edge.isLoop() || route.points.length < 2) return;
+      edge.data(segments(edge.source().position(), edge.target().position(), route.points));
+    });
+  });
+  S.cy.edges('[sd]').forEach(edge => {
+    const route = laid.arrows[edge.id()];
+    if (!route.label) return;
+    const middle = edge.midpoint();
+    edge.data({lmx: route.label.x - middle.x, lmy: route.label.y - middle.y});
+  });
+}
+// Each island and enabling group as the engine framed it (its title inside, room for its self-loops
+// and the arrows routed in it): cytoscape sizes a group by what it holds, so the frame is given as a
+// least size with the extra room on the sides where the frame has it. Innermost first: a group's
+// frame is part of what the group around it holds.
+function frame(frames) {
+  const groups = S.cy.nodes('.island, .enabling').toArray().sort((a, b) => b.ancestors().length - a.ancestors().length);
+  for (const group of groups) {
+    const f = frames[group.id()];
+    if (!f) continue;
+    group.removeData('fw fh fl ft');
+    const held = group.children().boundingBox({includeLabels: false, includeOverlays: false});
+    const extraW = f.w - held.w, extraH = f.h - held.h;
+    if (extraW < 0 || extraH < 0 || !Number.isFinite(held.w)) continue;  // the frame cannot hold it: as cytoscape draws it
+    group.data({fw: f.w, fh: f.h, fl: extraW ? (100 * (held.x1 - f.x)) / extraW : 50,
+      ft: extraH ? (100 * (held.y1 - f.y)) / extraH : 50});
+  }
+}
+function segments(s, t, points) {
+  const dx = t.x - s.x, dy = t.y - s.y, length2 = dx * dx + dy * dy || 1, length = Math.sqrt(length2);
+  const bends = points.slice(1, -1);
+  const weights = bends.map(([x, y]) => ((x - s.x) * dx + (y - s.y) * dy) / length2);
+  const distances = bends.map(([x, y]) => ((y - s.y) * dx - (x - s.x) * dy) / length);
+  const [x0, y0] = points[0], [x1, y1] = points[points.length - 1];
+  return {sd: distances.join(' ') || '0', sw: weights.join(' ') || '0.5',
+    se: `${x0 - s.x}px ${y0 - s.y}px`, te: `${x1 - t.x}px ${y1 - t.y}px`};
+}
 // A layout written by hand for small boxes is spread out (same arrangement, larger scale) until no
-// two boxes overlap; moving a box then keeps every box's position as drawn.
+// two boxes overlap (an arrow's label fits between the boxes it joins); moving a box then keeps every
+// box's position as drawn. A layout the engine made and a hand then moved is left as it is.
 function spread(elements) {
   const boxes = elements.filter(e => e.group === 'nodes' && e.position);
   const labels = {};  // two boxes an arrow joins: room for its label between them
@@ -183,8 +289,8 @@ function spread(elements) {
     for (let j = i + 1; j < boxes.length; j += 1) {
       const a = boxes[i], b = boxes[j];
       const dx = Math.abs(a.position.x - b.position.x), dy = Math.abs(a.position.y - b.position.y);
-      const gap = Math.max(110, labels[[a.data.id, b.data.id].sort().join('|')] || 0);
-      const needX = (a.data.w + b.data.w) / 2 + gap, needY = (a.data.h + b.data.h) / 2 + 30;
+      const gap = Math.max(30, labels[[a.data.id, b.data.id].sort().join('|')] || 0);
+      const needX = (a.data.w + b.data.w) / 2 + gap, needY = (a.data.h + b.data.h) / 2 + 20;
       if (dx >= needX || dy >= needY) continue;
       scale = Math.max(scale, Math.min(dx ? needX / dx : Infinity, dy ? needY / dy : Infinity));
     }
@@ -193,23 +299,27 @@ function spread(elements) {
     for (const b of boxes) b.position = {x: b.position.x * Math.min(scale, 8), y: b.position.y * Math.min(scale, 8)};
   }
 }
-export function fitView() {
-  S.cy.fit(undefined, 30);
+export function fitView() {  // a narrow margin: the whole of a session's flow reads at Fit
+  S.cy.fit(undefined, 16);
   if (S.cy.zoom() > 1.2) { S.cy.zoom(1.2); S.cy.center(); }
 }
 // Below this zoom a box's text is a few pixels high: drawn, but not read.
 export const READABLE_ZOOM = 0.7;
 // How a diagram opens (and after Layout): all of it when its text still reads at that size; else
-// its beginning — the start state's side — at a size that reads, the rest a drag away (Fit shows
-// all of it, on request). A long nominal flow fitted whole was drawn at a third of its size.
+// its beginning at a size that reads, the rest a drag away (Fit shows all of it, on request): the
+// start state in the middle of the view as far as the diagram's edges allow (no start: the top left
+// corner), whichever way the flow reads. A long flow fitted whole was drawn at a third of its size.
 function readableView() {
   fitView();
   if (S.cy.zoom() >= READABLE_ZOOM || S.cy.elements().empty()) return;
-  const box = S.cy.elements().boundingBox();
-  const start = S.cy.nodes('.start');
-  const middle = start.nonempty() ? start.position('y') : (box.y1 + box.y2) / 2;
+  const box = S.cy.elements().boundingBox(), start = S.cy.nodes('.start'), margin = 30 / READABLE_ZOOM;
+  const width = S.cy.width() / READABLE_ZOOM, height = S.cy.height() / READABLE_ZOOM;
+  // the view's left (top) edge: centred on the start, but not past the diagram's own edges
+  const edge = (centre, size, low, high) => Math.max(low - margin, Math.min(centre - size / 2, high + margin - size));
+  const left = edge(start.nonempty() ? start.position('x') : -Infinity, width, box.x1, box.x2);
+  const top = edge(start.nonempty() ? start.position('y') : -Infinity, height, box.y1, box.y2);
   S.cy.zoom(READABLE_ZOOM);
-  S.cy.pan({x: 30 - box.x1 * READABLE_ZOOM, y: S.cy.height() / 2 - middle * READABLE_ZOOM});
+  S.cy.pan({x: -left * READABLE_ZOOM, y: -top * READABLE_ZOOM});
 }
 // Says so when part of the diagram is out of view, so nothing drawn is missed.
 export function showViewHint() {
@@ -218,18 +328,13 @@ export function showViewHint() {
                                               box.y2 > view.y2 + 1);
   document.getElementById('view-hint').hidden = !hidden;
 }
+// Layout: the places drawn by hand are forgotten (the tab's states, or its corrective actions) and the
+// engine lays the flow out again (an event's tab: its row).
 export function runLayout() {
-  S.cy.layout({name: 'dagre', rankDir: 'LR', nodeSep: 30, rankSep: 110, fit: false}).run();
-  readableView();
-}
-// Keep the diagram's layout in the model (x/y of states and corrective actions).
-export function keepLayout() {
-  edit(() => {
-    S.cy.nodes('.state, .corrective').forEach(n => {
-      const node = nodeFor(n.id());
-      if (node) { node.attrs.x = String(Math.round(n.position('x'))); node.attrs.y = String(Math.round(n.position('y'))); }
-    });
-  });
+  const event = S.tab.startsWith('event:') ? events().find(e => `event:${e.attrs.name}` === S.tab) : null;
+  const drawn = event ? kids(event, 'corrective-action') : states().map(s => s.node);
+  S.drawnTab = null;  // the new drawing is fitted
+  edit(() => drawn.forEach(node => { delete node.attrs.x; delete node.attrs.y; }));
 }
 
 // A state dropped inside an island's box joins it; dropped outside every island, it leaves its own.

@@ -1,6 +1,6 @@
 // The use-case editor: the model is the XML tree the server sends ({tag, attrs, text, children});
 // every edit changes that tree, is kept for undo, and is checked by the server (pelea check's checks).
-// This is its entry (index.html loads it as a module, after the vendored cytoscape and dagre scripts):
+// This is its entry (index.html loads it as a module, after the vendored cytoscape and the layout engine's scripts):
 // it makes the diagram, wires the toolbar, the panels' buttons and the keys to their handlers, loads
 // the model from the server, and says the page is ready (document.body.dataset.ready).
 
@@ -8,7 +8,7 @@ import {S} from './state.js';
 import {api, drawWith, edit, redo, setStatus, snapshot, summarize, undo} from './edits.js';
 import {nodeFor} from './placement.js';
 import {refreshRuns, replayLoad, replayMove, runAttach, runStart, runStop} from './session.js';
-import {dropped, fitView, keepLayout, READABLE_ZOOM, runLayout, showViewHint, STYLE} from './diagram.js';
+import {dropped, fitView, READABLE_ZOOM, runLayout, showViewHint, STYLE} from './diagram.js';
 import {render, renderPddl, select, showPanel} from './panels.js';
 import {cancelMode, connect, connectToNewState, deleteSelected, exportPddl, newEvent, newIsland, newState, plan, save} from './toolbar.js';
 
@@ -53,7 +53,7 @@ async function start() {
   document.getElementById('new-event').onclick = newEvent;
   document.getElementById('delete').onclick = deleteSelected;
   document.getElementById('fit').onclick = fitView;
-  document.getElementById('layout').onclick = () => { runLayout(); keepLayout(); };
+  document.getElementById('layout').onclick = runLayout;
   document.getElementById('save').onclick = save;
   document.getElementById('plan').onclick = plan;
   document.getElementById('export').onclick = exportPddl;
