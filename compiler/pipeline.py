@@ -12,7 +12,7 @@ from compiler.formalize import RESUME_NOMINAL_FLOW, Formalizer, restorer_name
 from compiler.model import FactKind, UseCase
 from compiler.problems import numeric_problem
 from compiler.reader import read_model
-from compiler.recovery import check_recovery
+from compiler.recovery import after_an_event, check_recovery
 from compiler.syntax import Domain, Not
 from compiler.writer import render_domain, render_problem
 from compiler.yaml_text import dump
@@ -114,8 +114,10 @@ def _manifest(model: UseCase, target: str, domain: Domain, robot_actions: dict[s
             {
                 "number": i.number,
                 "name": i.name,
+                "restoration_point": i.restoration_point,
                 "restoration_point_actions": [a.name for a in model.actions_from(i.restoration_point)],
                 "restorer": restorer_name(i),
+                "after_an_event": after_an_event(model, i),  # restarts, or resumes the facts it keeps
             }
             for i in model.islands
         ],

@@ -511,7 +511,8 @@ def _draw(args: argparse.Namespace) -> int:
 def _report(args: argparse.Namespace) -> int:
     """A finished (or running) session as a self-contained page or a timeline picture."""
     from pelea_py.core.files import write_atomically
-    from pelea_py.report.story import read_trace, report_html, tell, timeline_svg
+    from pelea_py.report.page import report_html
+    from pelea_py.report.story import read_trace, tell, timeline_svg
 
     run_dir, output = Path(args.run_dir), Path(args.output)
     if output.suffix.lower() not in (".html", ".svg"):

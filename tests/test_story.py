@@ -48,7 +48,7 @@ def test_a_run_stopped_before_its_first_status_tells_its_own_messages_as_its_own
 
 def test_a_node_that_died_and_was_restarted_is_in_the_timeline_and_the_report(tmp_path):
     """The console said NODE monitoring killed by signal 9: restarted (1); the report said nothing."""
-    from pelea_py.report.story import report_html
+    from pelea_py.report.page import report_html
 
     ours = SessionWire("run-a", OURS, "execution")
     reader = SessionWire("run-a", OURS, "pelea_observer")

@@ -153,6 +153,10 @@ def check_robot_script(settings: dict[str, dict], info: UseCaseInfo) -> None:
                                   f"{did_you_mean(name, actions)} (actions: {', '.join(actions)})")
 
 
+#: The model's copy in a run folder's ``compiled/``.
+MODEL_COPY = "model.xml"
+
+
 def scenario_config(checked: CheckedModel, runs_root: Path, settings: dict[str, dict] | None = None) -> RunConfig:
     """A checked model's files (compiled PDDL, use case, catalogues) in a fresh run folder, with the
     nodes' ``settings`` (checked first: nothing is made for a run that cannot be)."""
@@ -161,6 +165,8 @@ def scenario_config(checked: CheckedModel, runs_root: Path, settings: dict[str, 
     run_dir = new_run_dir(runs_root, name)
     out = run_dir / "compiled"
     write_outputs(out, checked.compiled.files)
+    # the model as it was run, beside its PDDL: the report draws its flow and tells its recoveries from it
+    (out / MODEL_COPY).write_bytes(Path(checked.compiled.model.file).read_bytes())
     (problem,) = checked.compiled.problem_files()
     catalogues = checked.catalogues
     return RunConfig(

@@ -90,6 +90,17 @@ class ActionSpec:
 
 
 @dataclass(frozen=True)
+class IslandSpec:
+    """An island as the run knows it: its restorer, where it restores to and how it goes on."""
+
+    number: int
+    name: str
+    restorer: str
+    restoration_point: str = ""
+    after_an_event: str = "restarts"  # or "resumes turn, questions-asked": what the restorer leaves as it was
+
+
+@dataclass(frozen=True)
 class UseCaseInfo:
     """Sensed predicates, islands, events and robot-facing actions of the use case being run.
 
@@ -104,6 +115,7 @@ class UseCaseInfo:
     actions: dict[str, ActionSpec] = field(default_factory=dict)
     bookkeeping: frozenset[str] = frozenset()
     predicates: dict[str, int] = field(default_factory=dict)
+    islands: tuple[IslandSpec, ...] = ()
 
     @classmethod
     def plain(cls, name: str) -> UseCaseInfo:
@@ -163,6 +175,9 @@ class UseCaseInfo:
             },
             bookkeeping=frozenset(data.get("bookkeeping") or ()),
             predicates=dict(data.get("predicates") or {}),
+            islands=tuple(IslandSpec(int(i["number"]), str(i["name"]), str(i["restorer"]),
+                                     str(i.get("restoration_point", "")), str(i.get("after_an_event", "restarts")))
+                          for i in data.get("islands") or ()),
         )
 
     def robot_args(self, name: str, args: list[str]) -> list[str]:

@@ -18,7 +18,9 @@ from typing import Any
 
 from compiler.vocabulary import is_bookkeeping
 from pelea_py.core import topics
+from pelea_py.core.recovery_words import told_recovery
 from pelea_py.core.trace import is_real, refused, told_once
+from pelea_py.core.usecase import UseCaseInfo
 
 #: Refused records a report keeps as they are; the others of a flood are only counted.
 KEPT_REFUSED = 5000
@@ -204,6 +206,21 @@ def _note(story: Story, spans: dict[str, Span], topic: str, body: dict, t: float
     return last_reason
 
 
+def recoveries_told(story: Story, info: UseCaseInfo) -> list[tuple[float, str, str]]:
+    """Each event's recovery in the therapist's words (see ``core/recovery_words``), with the planner's
+    reason for the replan beside it: (time, sentence, reason). The recovery is the first plan made after
+    the event; none, when the session ended first."""
+    told = []
+    for t, event in story.events:
+        plan = next((steps for at, _, steps, _ in story.plans if at >= t), None)
+        reason = next((why for at, why in story.replans if at >= t), "")
+        if plan is None and story.outcome is None:
+            continue  # still planning: nothing to tell yet
+        steps = None if plan is None else [(step.split()[0], step.split()[1:]) for step in plan if step.split()]
+        told.append((t, told_recovery(info, event, steps), reason))
+    return told
+
+
 _COLOURS = {"succeeded": "#4f8f4f", "running": "#f9a825", "failed": "#c62828", "timeout": "#c62828",
             "rejected": "#c62828"}
 
@@ -267,43 +284,3 @@ def timeline_svg(story: Story, width: int = 1100) -> str:
                    f'{escape(outcome)}<title>{escape(message)}</title></text></g>')
     out.append("</svg>")
     return "\n".join(out) + "\n"
-
-
-def report_html(run_dir: Path, story: Story) -> str:
-    """One self-contained page: the timeline, the plans, events and replans, the outcome."""
-    rows = "".join(f"<tr><td>{s.start - (story.start or 0):.2f} s</td><td><code>{escape(s.text)}</code></td>"
-                   f"<td>{escape(s.status)}</td><td>{'' if s.end is None else f'{s.end - s.start:.2f} s'}</td></tr>"
-                   for s in story.spans)
-    events = "".join(f"<li>{t - (story.start or 0):.2f} s: ⚡ {escape(e)}</li>" for t, e in story.events) or "<li>none</li>"
-    replans = "".join(f"<li>{t - (story.start or 0):.2f} s: {escape(r)}</li>" for t, r in story.replans) or "<li>none</li>"
-    restarts = "".join(f"<li>{t - (story.start or 0):.2f} s: {escape(r)}</li>" for t, r in story.restarts) or "<li>none</li>"
-    plans = "".join(f"<li>plan {pid} ({escape(engine)}): {len(steps)} steps<br><code>"
-                    f"{escape(' · '.join(steps))}</code></li>" for _, pid, steps, engine in story.plans)
-    by_reason: dict[tuple[str, str], int] = {}
-    for _, topic, why in story.rejected:
-        by_reason[(topic, why)] = by_reason.get((topic, why), 0) + 1
-    rejected = "".join(f"<li>{count} on <code>{escape(topic)}</code>: {escape(why)}</li>"
-                       for (topic, why), count in sorted(by_reason.items(), key=lambda item: -item[1])[:50]) or "<li>none</li>"
-    if story.rejected_more:
-        rejected += f"<li>{story.rejected_more} more, not listed (a flood)</li>"
-    outcome = (f"{escape(story.outcome[1])}: {escape(story.outcome[2])}" if story.outcome
-               else "no outcome in the trace (the run was stopped or is still going)")
-    return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>pelea-py session {escape(run_dir.name)}</title>
-<style>body{{font:14px/1.45 system-ui,sans-serif;margin:24px;color:#1d2430}}table{{border-collapse:collapse}}
-td,th{{padding:2px 10px;border-bottom:1px solid #e6e9ee;text-align:left}}code{{font-size:12px}}
-.outcome{{font-weight:bold}}</style></head><body>
-<h1>Session {escape(run_dir.name)}</h1>
-<p class="outcome">Outcome: {outcome}</p>
-<h2>Timeline</h2>
-{timeline_svg(story)}
-<h2>Exogenous events</h2><ul>{events}</ul>
-<h2>Replans and why</h2><ul>{replans}</ul>
-<h2>Nodes that died and were restarted</h2><ul>{restarts}</ul>
-<h2>Plans</h2><ul>{plans}</ul>
-<h2>Rejected messages (not the session's: a stranger's, forged, replayed or unreadable)</h2><ul>{rejected}</ul>
-<p>Messages of other runs on the same ROS domain, ignored: {story.other_runs}.</p>
-<h2>Every step</h2>
-<table><tr><th>at</th><th>step</th><th>result</th><th>took</th></tr>{rows}</table>
-</body></html>
-"""
