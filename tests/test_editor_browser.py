@@ -17,7 +17,6 @@ from pathlib import Path
 import pytest
 import yaml
 from selenium import webdriver
-from selenium.common.exceptions import NoAlertPresentException, WebDriverException
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
@@ -204,19 +203,19 @@ def test_an_action_to_a_new_state_is_one_gesture_and_escape_cancels_the_mode(edi
 
 
 def _chain_model(length: int) -> str:
-    """A flow of ``length`` states one after the other: longer than any screen, whichever way it reads."""
-    states = "".join(f'    <state id="s{k}"><fact predicate="at" args="?r p{k}"/></state>\n'
-                     f'    <action name="step-{k}" from="s{k}" to="s{k + 1}"><delete predicate="at" args="?r p{k}"/>'
-                     f'<add predicate="at" args="?r p{k + 1}"/></action>\n' for k in range(length))
-    places = "".join(f'<object name="p{k}" type="place"/>' for k in range(length + 1))
+    """A flow of ``length`` steps one after the other: longer than any screen, whichever way it reads."""
+    predicates = "".join(f'<predicate name="done-{k}" kind="internal"><param name="r" type="robot"/></predicate>'
+                         for k in range(length + 1))
+    flow = "".join(f'    <state id="s{k}"><fact predicate="done-{k}" args="?r"/></state>\n'
+                   f'    <action name="step-{k}" from="s{k}" to="s{k + 1}"><add predicate="done-{k + 1}" args="?r"/>'
+                   '</action>\n' for k in range(length))
     return (f'<?xml version="1.0" encoding="UTF-8"?>\n<use-case name="long" format="1">\n'
-            f'  <types><type name="robot"/><type name="place"/></types>\n'
-            f'  <predicates><predicate name="at" kind="sensed"><param name="r" type="robot"/>'
-            f'<param name="p" type="place"/></predicate></predicates>\n  <workflow start="s0">\n{states}'
-            f'    <state id="s{length}"><fact predicate="at" args="?r p{length}"/></state>\n  </workflow>\n'
-            f'  <problems><problem name="walk"><objects><object name="r" type="robot"/>{places}</objects>'
-            f'<init><fact predicate="at" args="r p0"/></init><goal><fact predicate="at" args="r p{length}"/></goal>'
-            f'</problem></problems>\n</use-case>\n')
+            f'  <types><type name="robot"/></types>\n  <predicates>{predicates}</predicates>\n'
+            f'  <workflow start="s0">\n{flow}    <state id="s{length}"><fact predicate="done-{length}" args="?r"/>'
+            '</state>\n  </workflow>\n'
+            '  <problems><problem name="walk"><objects><object name="r" type="robot"/></objects>'
+            f'<init><fact predicate="done-0" args="r"/></init><goal><fact predicate="done-{length}" args="r"/></goal>'
+            '</problem></problems>\n</use-case>\n')
 
 
 def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor, tmp_path):
@@ -239,6 +238,27 @@ def test_a_long_flow_opens_at_a_size_that_reads_and_fit_shows_all_of_it(editor, 
     assert all(page.js(inside, node) for node in page.js("return cy.nodes('.state').map(n => n.id())"))
     assert not page.css("#view-hint").is_displayed()
     page.shot("long-flow-fit-all")
+
+
+def test_a_new_state_appears_in_view(editor, tmp_path):
+    """New state on a flow longer than the screen, looked at near its end: the engine puts the new state
+    (joined to nothing yet) with the flow's first states, out of view; the view moves to it (same zoom),
+    selected, ready to be named."""
+    (tmp_path / "long.xml").write_text(_chain_model(30))
+    page = editor(model="long.xml", scenario=None)
+    page.js("cy.center(cy.getElementById('state:s30'))")
+    zoom = page.js("return cy.zoom()")
+    page.css("#new-state").click()
+    page.settle()
+    page.shot("new-state-in-view")
+    shown = "const b = cy.getElementById(arguments[0]).renderedBoundingBox(), c = cy.container(); " \
+            "return b.x1 >= 0 && b.y1 >= 0 && b.x2 <= c.clientWidth && b.y2 <= c.clientHeight"
+    assert page.js("return S.selected") == "state:state-1"
+    assert page.js(shown, "state:state-1")
+    assert page.js("return cy.zoom()") == zoom
+    attrs = page.js("const find = n => n.tag === 'state' && n.attrs.id === 'state-1' ? n"
+                    " : (n.children || []).map(find).find(Boolean); return find(S.tree).attrs")
+    assert "x" not in attrs and "y" not in attrs  # the engine places it: no position written for it
 
 
 # What the laid-out diagram looks like, read from cytoscape: boxes (states and open ends) and groups
@@ -520,11 +540,7 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
     _fill_last(page, "problems", "args", "nao ana")
     page.wait_for(lambda d: page.css("#status").text.startswith("no errors"))
     page.shot("new-use-case-flow-and-problem")
-    page.css("#save").click()
-    alert = page.wait_for(lambda d: _alert(d))
-    alert.send_keys("greeting.xml")
-    alert.accept()
-    page.wait_for(lambda d: "saved" in page.css("#status").text)
+    _save_as(page, "greeting.xml", button="#save")  # a new use case: Save asks for its name in the page
     model = tmp_path / "greeting.xml"
     use_case = read_model(model)
     assert [s for s in use_case.states] == ["waiting", "child-arrived", "child-greeted"]
@@ -540,11 +556,75 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
     assert outcome.solved and [a for a, _ in outcome.steps] == ["see-child", "greet-child"]
 
 
-def _alert(driver):
-    try:
-        return driver.switch_to.alert
-    except (NoAlertPresentException, WebDriverException):
-        return False
+def test_new_effects_and_loops_start_without_an_error(editor, tmp_path):
+    """A new effect comes with its predicate's arguments as variables; a new for-loop takes the one action
+    that leaves its state for good as its exit and the one that comes back from the round as its last;
+    a while-loop is offered sensed predicates only (what it may wait for)."""
+    page = editor()
+    text = (tmp_path / "model.xml").read_text()
+    (tmp_path / "model.xml").write_text(re.sub(r"\s*<for-loop .*?/>", "", text, flags=re.S))
+    page.driver.refresh()
+    page.wait_for(lambda d: d.execute_script("return document.body.dataset.ready === 'true'"))
+    page.settle()
+    page.tap("action:greet-patient")
+    before = len(page.driver.find_elements(By.CSS_SELECTOR, '#inspector input[data-attr="args"]'))
+    page.css('#inspector button[data-add="add"]').click()
+    page.settle()
+    args = page.driver.find_elements(By.CSS_SELECTOR, '#inspector input[data-attr="args"]')
+    assert len(args) == before + 1 and args[-1].get_attribute("value") == "?r ?p"  # detected-patient (robot, patient)
+    page.tap("state:exercise-ready")
+    page.css('#inspector button[data-add="for-loop"]').click()
+    page.settle()
+    loop = page.js("return S.tree.children.find(c => c.tag === 'workflow').children.find(c => c.tag === 'for-loop').attrs")
+    assert (loop["exit"], loop["last"]) == ("finish-exercise", "finish-pose")
+    messages = page.js("return S.analysis.messages.map(m => m.text)")
+    assert not [m for m in messages if "last=" in m or "exit" in m], messages
+    page.shot("new-for-loop")
+    page.tap("state:ready-to-train")
+    page.css('#inspector button[data-add="while-loop"]').click()
+    page.settle()
+    offered = page.js("return [...document.querySelectorAll('#inspector select[data-attr=until] option')].map(o => o.value)")
+    assert offered and set(offered) <= {"detected-patient", "at-training-area", "patient-left"}, offered
+
+
+def _save_as(page: Editor, name: str, button: str = "#save-as") -> None:
+    page.css(button).click()
+    page.wait_for(lambda d: page.css("#save-dialog").is_displayed())
+    assert str(page.folder.resolve()) in page.css("#save-folder").text  # where it goes, said before it goes
+    field = page.css("#save-name")
+    field.send_keys(Keys.CONTROL, "a")
+    field.send_keys(name)
+    page.css("#save-confirm").click()
+    page.wait_for(lambda d: page.css("#status").text.startswith("saved"))
+
+
+def test_save_as_writes_a_new_file_and_cancel_says_nothing_was_saved(editor, tmp_path):
+    page = editor()
+    original = (tmp_path / "model.xml").read_text()
+    page.css("#save-as").click()
+    page.wait_for(lambda d: page.css("#save-dialog").is_displayed())
+    page.shot("save-as-dialog")
+    page.css("#save-dialog button[value=cancel]").click()
+    page.wait_for(lambda d: page.css("#status").text == "not saved: no file name given")
+    assert sorted(p.name for p in tmp_path.glob("*.xml")) == ["model.xml"]
+    page.tap("state:greeted")
+    page.type_into(page.css('#inspector input[data-attr="label"]'), "the child is greeted")
+    _save_as(page, "my-session.xml")
+    assert "my-session.xml" in page.css("#status").text and "unsaved" not in page.css("#status").text
+    assert 'label="the child is greeted"' in (tmp_path / "my-session.xml").read_text()
+    assert (tmp_path / "model.xml").read_text() == original  # the file it was opened from is left as it was
+    page.type_into(page.css('#inspector input[data-attr="label"]'), "greeted, ready")  # Save now goes to the new file
+    page.css("#save").click()
+    page.wait_for(lambda d: page.css("#status").text.startswith("saved my-session.xml"))
+    assert 'label="greeted, ready"' in (tmp_path / "my-session.xml").read_text()
+    page.css("#save-as").click()  # a name that is taken is refused, in words
+    page.wait_for(lambda d: page.css("#save-dialog").is_displayed())
+    field = page.css("#save-name")
+    field.send_keys(Keys.CONTROL, "a")
+    field.send_keys("model.xml")
+    page.css("#save-confirm").click()
+    page.wait_for(lambda d: "already exists" in page.css("#status").text)
+    assert (tmp_path / "model.xml").read_text() == original
 
 
 def _drag(page: Editor, node_id: str, x: float, y: float) -> None:

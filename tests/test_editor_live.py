@@ -10,6 +10,7 @@ restoration point of the island a restorer restarted.
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -197,12 +198,26 @@ def test_a_finished_run_replayed_to_its_middle_shows_that_moment(editor, tmp_pat
     page.wait_for(lambda d: run_dir.name in page.css("#replay-run").get_attribute("innerHTML"))
     page.css("#replay-load").click()
     page.wait_for(lambda d: page.js("return S.live.replay && S.live.replay.records.length") == len(trace))
-    results = [i for i, r in enumerate(trace) if r["topic"] == "/pelea/action_result"]
-    middle = results[len(results) // 2] + 1  # just after the middle step's result
+    # the recovery in the therapist's words, from the run's own model; the planner's names never in it
+    told = page.wait_for(lambda d: "patient-left p1:" in page.css("#run-told").text and page.css("#run-told").text)
+    assert "the robot does search-patient p1" in told and "then island exercise starts again at exercise-ready" in told
+    assert "restore-island" not in told and "can-continue" not in told
+    assert "can-continue" in page.css("#run-told li").get_attribute("title")  # the planner's reason, on hover
+    plan = page.js("return [...document.querySelectorAll('#run-plan .plan-step')].map(s => [s.textContent, s.title])")
+    assert any(text.endswith("island exercise starts again at exercise-ready") and "restore-island-2" in title
+            for text, title in plan), plan  # the bookkeeping step in words, its PDDL name on hover
+    page.shot("replay-told-in-words")
+    # the slider moves by the session's steps (each action done, the event, the end), not by records
+    steps = page.js("return S.live.replay.steps.map(s => s.said)")
+    assert len(steps) < len(trace) / 3 and steps[-1] == "the end: goal reached" and "⚡ patient-left p1" in steps
+    assert sum(s.endswith(" succeeded") for s in steps) == len({r["message"]["body"]["dispatch_id"] for r in trace
+                                                               if r["topic"] == "/pelea/action_result"})
+    middle = next(k for k in range(len(steps) // 2, len(steps)) if steps[k].endswith(" succeeded")) + 1
     page.js("const s = document.getElementById('replay-slider'); s.value = arguments[0];"
             "s.dispatchEvent(new Event('input'))", middle)
     page.settle()
-    expected = expected_state(trace[:middle], session)
+    assert f"step {middle} of {len(steps)} — {steps[middle - 1]}" in page.css("#run-status").text
+    expected = expected_state(trace[:page.js("return S.live.replay.at")], session)
     assert expected not in (REHAB.start, "exercise-done")
     assert page.js("return S.live.view.state") == expected
     assert page.js(f"return cy.getElementById('state:{expected}').hasClass('live-state')")
@@ -216,6 +231,12 @@ def test_a_finished_run_replayed_to_its_middle_shows_that_moment(editor, tmp_pat
     assert made.returncode == 0, made.stderr
     html = report.read_text()
     assert "goal-reached" in html and "⚡ patient-left p1" in html and "search-patient" in html
+    assert "The session reached its goal." in html
+    assert html.index("The flow, and the path the session took") < html.index("What happened") < html.index("For engineers")
+    assert 'data-key="state:exercise-ready"' in html  # the flow drawn, its states outlined where the session went
+    assert "waiting → detected → patient-known" in html  # the path, and the event where it came: the pose
+    assert re.search(r"⚡ patient-left p1 → (pose-checked → )?exercise-ready", html)  # in flight may end first
+    assert "then island exercise starts again at exercise-ready" in html
     assert "<script" not in html and "http" not in html.replace('xmlns="http://www.w3.org/2000/svg"', "")
     picture = tmp_path / "timeline.svg"
     assert subprocess.run([sys.executable, "-m", "pelea_py.cli", "report", str(run_dir), "-o", str(picture)],

@@ -100,6 +100,10 @@ def test_nothing_outside_the_model_folder_is_read_or_written(tmp_path):
     assert not (tmp_path / "escaped.xml").exists() and list(folder.iterdir()) == []
     assert client.post("/api/save", json={"tree": tree, "file_name": "play.xml"}).status_code == 200
     assert [p.name for p in folder.iterdir()] == ["play.xml"]
+    for name in ("../escaped.xml", "sub/dir.xml", "play.xml"):  # Save as: the same rule, and no overwriting
+        answer = client.post("/api/save", json={"tree": tree, "file_name": name, "save_as": True})
+        assert answer.status_code == 400, name
+    assert not (tmp_path / "escaped.xml").exists() and [p.name for p in folder.iterdir()] == ["play.xml"]
 
 
 def test_malformed_requests_get_an_error_and_the_server_goes_on(tmp_path):
@@ -115,6 +119,9 @@ def test_malformed_requests_get_an_error_and_the_server_goes_on(tmp_path):
         client.post("/api/check", json={"tree": client.get("/api/model").json()["tree"], "catalogues": {"x": 1}}),
         client.post("/api/check", content=b"{" + b" " * (MAX_BODY + 10) + b"}",
                     headers={"content-type": "application/json"}),
+        client.post("/api/run/attach", json={"namespace": "/_room"}),  # pelea run --namespace refuses it too
+        client.post("/api/run/attach", json={"namespace": 7}),
+        client.get("/api/told?run=../elsewhere"),
     ]
     for answer in bad:
         assert answer.status_code == 400 and answer.json()["error"], answer.text

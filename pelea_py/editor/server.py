@@ -37,11 +37,12 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 from compiler.document import EditError, ModelDocument
 from compiler.output import write_outputs
 from pelea_py.app.preflight import find_catalogues
-from pelea_py.app.runs import current_run
+from pelea_py.app.runs import as_namespace, current_run
 from pelea_py.core.files import write_atomically
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
 from pelea_py.editor.live import LiveError, RunControl
 from pelea_py.errors import PeleaError
+from pelea_py.report.page import told_in_words
 from pelea_py.report.story import read_trace, tell, timeline_svg
 
 COOKIE = "pelea-editor-token"
@@ -274,7 +275,7 @@ def create_app(state: EditorState) -> Starlette:
 
     async def save(request: Request) -> Response:
         body = await _body(request)
-        if state.changed_on_disk() and body.get("force") is not True:
+        if state.changed_on_disk() and body.get("force") is not True and body.get("save_as") is not True:
             return JSONResponse({"error": f"{state.file_name} was changed outside the editor since it was opened: "
                                  "reload to see those changes (your edits here are then lost), or save anyway "
                                  "(the changes on disk are then lost)", "conflict": True}, status_code=409)
@@ -315,8 +316,10 @@ def create_app(state: EditorState) -> Starlette:
     async def run_attach(request: Request) -> Response:
         body = await _body(request) if await request.body() else {}
         namespace = body.get("namespace") or ""
-        if not isinstance(namespace, str) or not re.fullmatch(r"(/[A-Za-z_][A-Za-z0-9_]*)*", namespace):
+        wanted = (as_namespace(namespace) if namespace else "") if isinstance(namespace, str) else None
+        if wanted is None:  # the rule pelea run --namespace has (app/runs.as_namespace)
             raise BadRequest("namespace must be a ROS namespace such as /room1")
+        namespace = wanted
         run = await run_in_threadpool(state.control.attach, None, namespace)
         return JSONResponse({"session": run["session"], "run_dir": run["run_dir"], "model": run.get("model")})
 
@@ -354,6 +357,20 @@ def create_app(state: EditorState) -> Starlette:
         width_px = min(4000, max(400, _count(request, "width", 1000) or 1000))
         return Response(timeline_svg(tell(records), width=width_px), media_type="image/svg+xml",
                         headers={"Cache-Control": "no-store"})
+
+    async def told(request: Request) -> Response:
+        """Each event's recovery in words, from the run's own model (a replayed run, or the attached one)."""
+        name = request.query_params.get("run")
+        records = records_of(name)
+        upto = _count(request, "upto", None)
+        if upto is not None:
+            records = records[:upto]
+        link = state.control.link
+        run_dir = state.runs_root / name if name else Path(link.run["run_dir"]) if link else None
+        story = tell(records)
+        start = story.start or 0.0
+        return JSONResponse({"told": [{"at": round(t - start, 2), "text": text, "why": why}
+                                      for t, text, why in told_in_words(story, run_dir)]})
 
     async def live(socket: WebSocket) -> None:
         """Every record of the attached session, first those already seen, then as they come."""
@@ -403,6 +420,7 @@ def create_app(state: EditorState) -> Starlette:
         Route("/api/run/inject", run_inject, methods=["POST"]),
         Route("/api/trace", trace),
         Route("/api/timeline", timeline),
+        Route("/api/told", told),
         WebSocketRoute("/ws", live),
         Route("/api/model", model),
         Route("/api/check", check, methods=["POST"]),
@@ -428,7 +446,7 @@ def _save(state: EditorState, body: dict[str, Any]) -> dict[str, Any]:
     """Write the model (and each catalogue the page changed) next to where it was read."""
     document, catalogues = _edited(state, body)
     file_name = state.file_name
-    if file_name is None:
+    if file_name is None or body.get("save_as") is True:  # a new use case, or Save as: a new file
         file_name = str(body.get("file_name", ""))
         if not _FILE_NAME.match(file_name):
             raise BadRequest(f"'{file_name}' is not a file name for the model: letters, digits, - _ . and .xml")

@@ -192,7 +192,16 @@ export function drawCanvas(fit = false) {
   if (byEngine) layOut(elements, fit || first);
   else if (fit || first) readableView(); else { S.cy.zoom(zoom); S.cy.pan(pan); }
   if (S.selected) S.cy.getElementById(S.selected).select();
+  if (!byEngine) selectedInView();
   paintLive();
+}
+// What was just made or chosen is in view: when its middle is out of view, the view moves to it, at
+// the same zoom (one a few pixels over the edge, put there by the hand, stays where it is).
+function selectedInView() {
+  const chosen = S.selected ? S.cy.getElementById(S.selected) : S.cy.collection();
+  if (chosen.empty()) return;
+  const v = S.cy.extent(), b = chosen.boundingBox(), x = (b.x1 + b.x2) / 2, y = (b.y1 + b.y2) / 2;
+  if (x < v.x1 || x > v.x2 || y < v.y1 || y > v.y2) S.cy.center(chosen);
 }
 // What the engine is given: the boxes (states, open ends) in the model's order, the groups and the
 // arrows as pelea draw gives them, so both draw the same picture.
@@ -216,6 +225,7 @@ function layOut(elements, fit) {
     if (seq !== S.layoutSeq) return;  // a later drawing asked for its own
     place(laid);
     if (fit) readableView();
+    selectedInView();
     area.dataset.laidOut = String(seq);
     paintLive();
     showViewHint();

@@ -54,7 +54,8 @@ async function start() {
   document.getElementById('delete').onclick = deleteSelected;
   document.getElementById('fit').onclick = fitView;
   document.getElementById('layout').onclick = runLayout;
-  document.getElementById('save').onclick = save;
+  document.getElementById('save').onclick = () => save();
+  document.getElementById('save-as').onclick = () => save(true);
   document.getElementById('plan').onclick = plan;
   document.getElementById('export').onclick = exportPddl;
   document.getElementById('run-start').onclick = runStart;
@@ -76,6 +77,7 @@ async function start() {
   const answer = await api('/api/model');
   if (!answer) return;
   S.tree = answer.tree; S.catalogues = answer.catalogues || {}; S.analysis = answer.analysis; S.file = answer.file;
+  S.folder = answer.folder;
   S.saved = snapshot();
   render(true);
   summarize();

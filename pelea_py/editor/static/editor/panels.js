@@ -76,16 +76,62 @@ function stateForm(node) {
         h('button', {class: 'small', 'data-add': 'while-loop', onclick: () => addLoop(node, 'while-loop')}, '+ while-loop')),
     h('div', {class: 'row'}, h('button', {class: 'small', onclick: () => { S.connectFrom = node.attrs.id; setStatus(`new action from ${node.attrs.id}: click the state it leads to`); }}, '+ action from here'))];
 }
+// A new loop at a state: its exit is the one action leaving the state that never comes back to it, its
+// last action the one that comes back from the round (a state the loop state reaches); when the
+// drawing has no such one action, the field is left for the therapist to choose. A while-loop waits
+// for a sensed fact: only those are offered.
 function addLoop(state, tag) {
+  const id = state.attrs.id, all = actions().map(a => a.node);
+  const reach = from => {
+    const seen = new Set([from]), todo = [from];
+    while (todo.length) {
+      const here = todo.pop();
+      for (const a of all) if (a.attrs.from === here && a.attrs.to && !seen.has(a.attrs.to)) { seen.add(a.attrs.to); todo.push(a.attrs.to); }
+    }
+    return seen;
+  };
+  const round = reach(id);
+  const only = list => (list.length === 1 ? list[0].attrs.name : '');
+  const exit = only(all.filter(a => a.attrs.from === id && a.attrs.to !== id && !reach(a.attrs.to || '').has(id)));
+  const last = only(all.filter(a => a.attrs.to === id && round.has(a.attrs.from)));
   edit(() => {
-    const out = actions().filter(a => a.node.attrs.from === state.attrs.id).map(a => a.node.attrs.name);
-    const into = actions().filter(a => a.node.attrs.to === state.attrs.id).map(a => a.node.attrs.name);
     const attrs = tag === 'for-loop'
-      ? {state: state.attrs.id, counter: functionNames()[0] || 'counter', bound: functionNames()[1] || 'bound', last: into[0] || '', exit: out[0] || ''}
-      : {state: state.attrs.id, until: predicateNames()[0] || '', exit: out[0] || ''};
+      ? {state: id, counter: functionNames()[0] || 'counter', bound: functionNames()[1] || 'bound', last, exit}
+      : {state: id, until: sensedPredicateNames()[0] || '', exit};
     child(S.tree, 'workflow').children.push(el(tag, attrs));
   });
-  select(`loop:${state.attrs.id}`);
+  select(`loop:${id}`);
+}
+// A new effect of an action names a predicate and its arguments (an effect with none was an error at
+// once): for each of the predicate's parameters, the action's own variable of that type when it has
+// exactly one, else a variable named after the parameter, as a state's new fact has.
+function freshEffect(action) {
+  const predicate = predicateNames()[0] || '';
+  const signature = kids(child(S.tree, 'predicates'), 'predicate').find(p => p.attrs.name === predicate);
+  // [[variable, type], ...]: as compiled, else (a model that does not compile yet) as the facts of the
+  // state the action leaves type them
+  const own = S.analysis.parameters[action.attrs.name] || variablesOf(action.attrs.from);
+  const args = (signature ? kids(signature, 'param') : []).map(param => {
+    const same = own.filter(([, type]) => type === param.attrs.type);
+    return same.length === 1 ? `?${same[0][0].replace(/^\?/, '')}` : `?${param.attrs.name}`;
+  });
+  const effect = el('add', {predicate});
+  if (args.length) effect.attrs.args = args.join(' ');
+  return effect;
+}
+function variablesOf(stateId) {
+  const found = findState(stateId), seen = new Map();
+  const signatures = kids(child(S.tree, 'predicates'), 'predicate');
+  for (const fact of found ? kids(found.node, 'fact') : []) {
+    const params = kids(signatures.find(p => p.attrs.name === fact.attrs.predicate) || {children: []}, 'param');
+    (fact.attrs.args || '').split(/\s+/).forEach((arg, i) => {
+      if (arg.startsWith('?') && params[i] && !seen.has(arg)) seen.set(arg, params[i].attrs.type);
+    });
+  }
+  return [...seen].map(([variable, type]) => [variable.slice(1), type]);
+}
+function sensedPredicateNames() {
+  return kids(child(S.tree, 'predicates'), 'predicate').filter(p => p.attrs.kind === 'sensed').map(p => p.attrs.name);
 }
 function actionForm(node) {
   const ids = states().map(s => s.node.attrs.id);
@@ -108,7 +154,7 @@ function actionForm(node) {
     rows(node, EFFECTS, [{attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate (add, delete)'},
       {attr: 'function', options: () => ['', ...functionNames()], label: 'function (increase, decrease, assign)'},
       {attr: 'args', label: 'args'}, {attr: 'value', label: 'value', class: 'narrow'}],
-    {fresh: () => el('add', {predicate: predicateNames()[0] || '', args: ''}), title: 'effect'})];
+    {fresh: () => freshEffect(node), title: 'effect'})];
 }
 function islandForm(node) {
   const members = flow().filter(f => f.group === node && f.node.tag === 'state').map(f => f.node.attrs.id);
@@ -130,7 +176,7 @@ function loopForm(node) {
       field('last action', attrSelect(node, 'last', names))];
   }
   return [h('h3', {}, 'While-loop'), ...common,
-    field('until (sensed)', attrSelect(node, 'until', predicateNames())),
+    field('until (sensed)', attrSelect(node, 'until', sensedPredicateNames())),
     field('until args', attrInput(node, 'until-args'))];
 }
 function eventForm(node) {

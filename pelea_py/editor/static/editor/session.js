@@ -117,7 +117,19 @@ function scheduleTimeline() {
     box.innerHTML = await response.text();
     box.hidden = false;
     S.cy.resize();
+    await refreshTold(query);
   }, 300);
+}
+// Each event's recovery in the therapist's words (the server tells it from the run's own model, as
+// pelea report does); the planner's reason one hover away.
+async function refreshTold(query) {
+  const answer = await fetch(`/api/told?${query}`).then(r => (r.ok ? r.json() : null)).catch(() => null);
+  if (!answer) return;
+  S.live.told = answer.told;
+  document.getElementById('run-told').replaceChildren(...(answer.told.length ? answer.told.map(t =>
+    h('li', {title: t.why ? `planner: ${t.why}` : ''}, `${t.at.toFixed(1)} s: ${t.text}`))
+    : [h('li', {class: 'hint'}, 'no event yet')]));
+  renderRun();
 }
 function connectLive() {
   if (S.live.socket) return;
@@ -142,18 +154,32 @@ export function renderRun() {
   const v = S.live.view;
   const status = document.getElementById('run-status');
   if (S.live.replay) {
-    status.textContent = `replaying ${S.live.replay.run}: record ${S.live.replay.at} of ${S.live.replay.records.length}`;
+    const {run, step, steps} = S.live.replay, here = steps[step - 1];
+    status.textContent = `replaying ${run}: step ${step} of ${steps.length}${here ? ` — ${here.said}` : ' — the start'}`;
     status.className = 'live';
   } else if (S.live.session) {
     const outcome = v && v.outcome ? ` — ${v.outcome}` : '';
     status.textContent = `session ${S.live.session}: ${v ? v.phase || 'starting' : 'starting'}${outcome}` +
-      (v && v.replan ? `\nlast replan: ${v.replan}` : '') + (v && v.failed ? `\nlast failure: ${v.failed}` : '');
+      (v && v.replan && !(S.live.told && S.live.told.length) ? '\nreplanning after an event' : '') +
+      (v && v.failed ? `\nlast failure: ${v.failed}` : '');
     status.className = v && v.outcome ? (v.outcome === 'goal-reached' ? 'goal' : 'failed') : 'live';
   }
   const planBox = document.getElementById('run-plan');
   if (!v || !v.plan.length) { planBox.replaceChildren(h('p', {class: 'hint'}, 'no plan yet')); return; }
-  planBox.replaceChildren(...v.plan.map((step, i) => h('div', {class: `plan-step${v.doneSteps.has(i) ? ' done' : ''}${v.running === step.name && v.runningIndex === i ? ' running' : ''}`},
-    `${i + 1}. (${[step.name, ...(step.args || [])].join(' ')})`)));
+  planBox.replaceChildren(...v.plan.map((step, i) => h('div', {class: `plan-step${v.doneSteps.has(i) ? ' done' : ''}${v.running === step.name && v.runningIndex === i ? ' running' : ''}`,
+    title: `(${[step.name, ...(step.args || [])].join(' ')})`}, `${i + 1}. ${stepInWords(step)}`)));
+}
+// A plan step as the Run panel says it: the model's actions as they are, the architecture's own
+// bookkeeping in words (its PDDL name on hover).
+function stepInWords(step) {
+  const restorer = /^restore-island-(\d+)$/.exec(step.name), island = restorer && islands()[+restorer[1] - 1];
+  if (island) {
+    const name = islandKey(island.node), style = (S.analysis.islands || {})[name] || 'restarts';
+    const how = style.startsWith('resumes') ? `goes on, with ${style.slice('resumes '.length)} as they were` : 'starts again';
+    return `island ${name} ${how} at ${island.node.attrs['restoration-point']}`;
+  }
+  if (step.name === 'resume-nominal-flow') return 'back to the flow';
+  return `(${[step.name, ...(step.args || [])].join(' ')})`;
 }
 // The event buttons change with the model, not with each message: a button pressed while the
 // session talks stays the same button, with the objects chosen for it.
@@ -206,16 +232,39 @@ export async function replayLoad() {
   const answer = await api(`/api/trace?run=${encodeURIComponent(run)}`);
   if (!answer) return;
   const slider = document.getElementById('replay-slider');
-  S.live.replay = {run, records: answer.records, at: answer.records.length};
+  const steps = stepsOf(answer.records);
+  S.live.replay = {run, records: answer.records, steps, step: steps.length, at: answer.records.length};
   S.live.session = null;
-  slider.max = String(answer.records.length); slider.value = slider.max; slider.disabled = false;
-  liveChanged();
+  slider.max = String(steps.length); slider.value = slider.max; slider.disabled = false;
+  replayMove();
+}
+// A replay moves by the session's steps, as a therapist counts them: each action done (or failed), each
+// event sensed, the end; not by the trace's records (hundreds of messages between the nodes).
+function stepsOf(records) {
+  const session = (records.find(r => r.topic === '/pelea/status' && r.message && !r.rejected) || {message: {}}).message.session;
+  const steps = [];
+  records.forEach((r, index) => {
+    const b = r.message && !r.rejected && r.message.session === session && !r.message.again ? r.message.body : null;
+    if (!b) return;
+    let said = null;
+    if (r.topic === '/pelea/action_result') said = `${[b.step.name, ...(b.step.args || [])].join(' ')} ${b.status.replaceAll('-', ' ')}`;
+    else if (r.topic === '/robot/events') said = `⚡ ${[b.name, ...(b.args || [])].join(' ')}`;
+    else if (r.topic === '/pelea/status' && b.phase === 'finished') said = `the end: ${(b.outcome || '').replaceAll('-', ' ')}`;
+    if (said && !(steps.length && steps[steps.length - 1].said === said && steps[steps.length - 1].at === index)) {
+      steps.push({at: index + 1, said, t: r.t});
+    }
+  });
+  return steps;
 }
 export function replayMove() {
-  if (!S.live.replay) return;
-  S.live.replay.at = +document.getElementById('replay-slider').value;
-  const record = S.live.replay.records[S.live.replay.at - 1];
-  const start = S.live.replay.records.length ? S.live.replay.records[0].t : 0;
-  document.getElementById('replay-at').textContent = record ? `${(record.t - start).toFixed(2)} s` : '';
+  const replay = S.live.replay;
+  if (!replay) return;
+  replay.step = +document.getElementById('replay-slider').value;
+  const here = replay.steps[replay.step - 1];
+  // the last step shown takes the records up to the next step's (the plan made after an event comes with it)
+  const next = replay.steps[replay.step];
+  replay.at = replay.step === 0 ? 0 : next ? next.at - 1 : replay.records.length;
+  const start = replay.records.length ? replay.records[0].t : 0;
+  document.getElementById('replay-at').textContent = here ? `${(here.t - start).toFixed(2)} s` : '';
   liveChanged();
 }

@@ -6,7 +6,7 @@
 
 export const S = {
   tree: null, catalogues: {}, analysis: {messages: [], parameters: {}, pddl: {}, problems: []},
-  file: null, selected: null, tab: 'flow', undo: [], redo: [], saved: '', connectFrom: null,
+  file: null, folder: null, selected: null, tab: 'flow', undo: [], redo: [], saved: '', connectFrom: null,
   done: '',  // what the last edit did besides, said once in the status line
   plan: null, planStep: null,
   live: {records: [], session: null, view: null, replay: null, socket: null},

@@ -12,12 +12,14 @@ import {render, select, showPanel} from './panels.js';
 export function newState() {
   const taken = states().map(s => s.node.attrs.id);
   const id = uniqueName('state', taken);
-  const placed = S.cy.nodes('.state');  // right of the rightmost state, so that no two boxes overlap
+  // Laid out by the engine, the new state goes where the engine puts it; drawn by hand, right of the
+  // rightmost state, so that no two boxes overlap. Either way the view moves to it (see drawCanvas).
+  const placed = S.cy.nodes('.state');
   const x = placed.length ? placed.boundingBox().x2 + 160 : 100;
   const y = placed.length ? (placed.boundingBox().y1 + placed.boundingBox().y2) / 2 : 100;
   edit(() => {
     const island = S.selected && S.selected.startsWith('island:') ? nodeFor(S.selected) : null;
-    const node = el('state', {id, x: String(Math.round(x)), y: String(Math.round(y))});
+    const node = el('state', S.byEngine ? {id} : {id, x: String(Math.round(x)), y: String(Math.round(y))});
     (island || section('workflow')).children.push(node);
     if (!section('workflow').attrs.start) section('workflow').attrs.start = id;
   });
@@ -113,23 +115,37 @@ export function deleteSelected() {
   S.selected = null;
   render();
 }
-export async function save() {
+// The file name asked in the page (a new use case's first save, or Save as): null when cancelled.
+function askFileName() {
+  const dialog = document.getElementById('save-dialog'), input = document.getElementById('save-name');
+  document.getElementById('save-folder').textContent = S.folder || 'the editor\'s folder';
+  input.value = S.file ? S.file.replace(/\.xml$/, '-copy.xml') : `${S.tree.attrs.name || 'use-case'}.xml`;
+  return new Promise(resolve => {
+    dialog.onclose = () => resolve(dialog.returnValue === 'save' ? input.value.trim() : null);
+    dialog.returnValue = '';
+    dialog.showModal();
+    input.select();
+  });
+}
+export async function save(asNew = false) {
   let fileName;
-  if (!S.file) {
-    fileName = prompt('File name for the new use case (saved in the folder pelea edit was started in):', `${S.tree.attrs.name || 'use-case'}.xml`);
-    if (!fileName) return;
+  if (!S.file || asNew === true) {
+    fileName = await askFileName();
+    if (!fileName) { setStatus('not saved: no file name given', true); return; }
   }
   const sent = snapshot();  // what is saved: an edit made while the answer comes stays unsaved
-  let answer = await api('/api/save', {tree: S.tree, catalogues: S.catalogues, file_name: fileName});
+  let answer = await api('/api/save', {tree: S.tree, catalogues: S.catalogues, file_name: fileName,
+    save_as: asNew === true});
   if (answer && answer.conflict) {
     if (!confirm(`${answer.error}\n\nOK: save anyway. Cancel: keep the file; reload the page to see it.`)) {
       setStatus(answer.error, true);
       return;
     }
-    answer = await api('/api/save', {tree: JSON.parse(sent).tree, catalogues: S.catalogues, file_name: fileName, force: true});
+    answer = await api('/api/save', {tree: JSON.parse(sent).tree, catalogues: S.catalogues, file_name: fileName,
+      save_as: asNew === true, force: true});
   }
   if (!answer) return;
-  S.file = answer.file; S.analysis = answer.analysis; S.saved = sent;
+  S.file = answer.file; S.folder = answer.folder; S.analysis = answer.analysis; S.saved = sent;
   render();
   summarize();
   setStatus(`saved ${answer.saved.join(', ')} in ${answer.folder}` + (S.analysis.messages.some(m => m.severity === 'error') ? ' (with errors: see Checks)' : ''));
