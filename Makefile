@@ -61,6 +61,7 @@ test-loaded: $(STAMP) $(INTERFACES) browser lint
 bench: $(STAMP) $(INTERFACES)
 	$(PY) -m bench.many_sessions
 	$(PY) -m bench.ros_driver
+	$(PY) -m bench.layout
 	$(PY) -m bench
 
 soak: $(STAMP) $(INTERFACES)

@@ -185,6 +185,7 @@ def report(results: dict) -> str:
         lines.append(f"| {c['states']} | {c['median_s']:.4f} | {c['us_per_state']} |")
     lines += many_sessions_section(ROOT / "bench" / "results")
     lines += ros_driver_section(ROOT / "bench" / "results")
+    lines += layout_section(ROOT / "bench" / "results")
     lines += ["", "## Targets, judged on this run", "", "| target | measured | met |", "|---|---|---|"]
     for label, measured, met in targets(results):
         lines.append(f"| {label} | {measured} | {'yes' if met else '**no**'} |")
@@ -246,6 +247,28 @@ def ros_driver_section(results_dir: Path) -> list[str]:
             f"| sim: event → corrective command | {sim['n']} | {sim.get('median_ms')} | {sim.get('p90_ms')} | "
             f"{sim.get('max_ms')} |", "",
             f"Target: the ros driver's event → corrective goal accepted p50 ≤ 20 ms: {met}."]
+
+
+def layout_section(results_dir: Path) -> list[str]:
+    """The newest ``python -m bench.layout`` run: the layout engine beside positions written in the model."""
+    found = sorted(results_dir.glob("layout-*.json"))
+    if not found:
+        return []
+    run = json.loads(found[-1].read_text())
+    met = all(f["engine"]["median_ms"] <= run["target_ms"] for f in run["flows"])
+    lines = ["", "## The diagram's layout", "",
+             f"Measured by `python -m bench.layout` on {run['date']}, {run['repetitions']} layouts of each shipped "
+             "flow, alternated with the same flow drawn from positions written in the model. The engine (ELK's layered "
+             "layout in an embedded V8, `pelea_py/layout`) is what `pelea draw` and the editor run on a model without "
+             "positions; one layout tries each level (the whole flow, each island) as a row and as a column. Starting "
+             f"the engine: {run['engine_start_ms']} ms, once per process.", "",
+             "| flow | boxes / groups / arrows | engine p50 / worst (ms) | positions written p50 / worst (ms) |",
+             "|---|---|---|---|"]
+    for f in run["flows"]:
+        lines.append(f"| {f['scenario']} | {f['boxes']} / {f['groups']} / {f['arrows']} | {f['engine']['median_ms']} / "
+                     f"{f['engine']['max_ms']} | {f['by_hand']['median_ms']} / {f['by_hand']['max_ms']} |")
+    return lines + ["", f"Target: a layout p50 ≤ {run['target_ms']:g} ms on every shipped flow (an edit's redraw): "
+                    f"{'yes' if met else '**no**'}."]
 
 
 def targets(results: dict) -> list[tuple[str, str, bool]]:
