@@ -429,6 +429,39 @@ def _fill_last(page: Editor, panel_id: str, attr: str, value: str, select: bool 
         page.type_into(target, value)
 
 
+def test_a_new_use_case_from_a_template_checks_clean_saves_with_its_catalogues_and_runs(editor, tmp_path):
+    """New from template: a shipped use case opens as a new one (no name yet, the template never
+    changed), checks clean, is edited, saved under its own name with its catalogues beside it, and
+    runs to its goal, recovering from an event."""
+    template = SCENARIOS / "rehabilitation" / "model.xml"
+    before = template.read_bytes()
+    page = editor(model=None, scenario=None)
+    page.css("#from-template").click()
+    page.wait_for(lambda d: page.css("#template-dialog").is_displayed())
+    Select(page.css("#template-name")).select_by_value("rehabilitation")
+    assert "rehabilitation session" in page.css("#template-description").text
+    page.shot("from-template-dialog")
+    page.css("#template-confirm").click()
+    page.wait_for(lambda d: "from the template rehabilitation" in page.css("#status").text)
+    page.settle()
+    shown = set(page.js("return cy.nodes('.state').map(n => n.id())"))
+    assert shown == {f"state:{s}" for s in read_model(template).states}
+    assert [m for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == []
+    page.tap("state:waiting")
+    page.type_into(page.css('#inspector input[data-attr="label"]'), "the robot waits for the child")
+    page.shot("from-template-opened")
+    _save_as(page, "my-session.xml", button="#save")  # a new use case: Save asks for its name
+    saved = tmp_path / "my-session.xml"
+    assert 'label="the robot waits for the child"' in saved.read_text()
+    assert {p.name for p in tmp_path.glob("*.yaml")} == {"high_to_low.yaml", "low_to_high.yaml"}
+    assert template.read_bytes() == before
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", str(saved), "--set",
+                           "sim_robot.command_duration=0.05", "--inject-after", "correct-pose", "patient-left p1",
+                           "--runs-dir", str(tmp_path / "runs")], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert done.returncode == 0 and "GOAL REACHED" in done.stdout, done.stdout[-2000:]
+    assert f"catalogues (from the model's folder): highToLow {tmp_path.resolve() / 'high_to_low.yaml'}" in done.stdout
+
+
 def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_path):
     page = editor(model=None, scenario=None)
     page.panel("types")

@@ -36,7 +36,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from compiler.document import EditError, ModelDocument
 from compiler.output import write_outputs
-from pelea_py.app.preflight import find_catalogues
+from pelea_py.app.preflight import SCENARIOS, find_catalogues
 from pelea_py.app.runs import as_namespace, current_run
 from pelea_py.core.files import write_atomically
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
@@ -81,6 +81,7 @@ class EditorState:
     document: ModelDocument = field(default_factory=ModelDocument.new)
     catalogues: dict[str, Any] = field(default_factory=dict)
     catalogue_files: dict[str, Path] = field(default_factory=dict)  # where each catalogue was read from
+    template_catalogues: dict[str, Any] = field(default_factory=dict)  # a template's, for the page to edit
     runs_root: Path = field(default_factory=lambda: Path(os.environ.get("PELEA_RUNS_DIR", "runs")).resolve())
     control: RunControl = field(init=False)
 
@@ -107,6 +108,16 @@ class EditorState:
                 state.catalogue_files[key] = path.resolve()
         return state
 
+    def start_from(self, template: Path) -> None:
+        """A new use case, not saved yet, made from a shipped scenario's model and catalogues: its first
+        Save asks for a name and writes the model and the catalogues beside it in this folder."""
+        self.file_name = None
+        self.document = ModelDocument.parse(_read(template, MAX_MODEL), "model.xml")
+        found = find_catalogues(template, self.document.tree.getroot().get("name", ""), None, {})
+        self.catalogues, self.catalogue_files = {}, {}  # the page's copy differs: Save writes them
+        self.template_catalogues = {key: _yaml(path) for key, path in (("high_to_low", found.high_to_low),
+                                                                          ("low_to_high", found.low_to_high)) if path}
+
     def reread(self) -> None:
         """The file as it is on disk now, if it was changed outside the editor."""
         if self.model is not None and self.model.is_file():
@@ -121,6 +132,15 @@ class EditorState:
     @property
     def model(self) -> Path | None:
         return self.folder / self.file_name if self.file_name else None
+
+
+def _templates() -> dict[str, str]:
+    """Each shipped scenario's name and the first line of its description."""
+    found = {}
+    for model in sorted(SCENARIOS.glob("*/model.xml")):
+        described = re.search(r"<description>(.*?)</description>", model.read_text(encoding="utf-8"), re.S)
+        found[model.parent.name] = " ".join(described.group(1).split()) if described else ""
+    return found
 
 
 def _read(path: Path, limit: int) -> bytes:
@@ -268,6 +288,20 @@ def create_app(state: EditorState) -> Starlette:
         return JSONResponse({"file": state.file_name, "folder": str(state.folder),
                              "tree": state.document.page_tree(), "catalogues": state.catalogues,
                              "analysis": analysis.as_json()})
+
+    async def templates(request: Request) -> Response:
+        """The use cases a new one may start from: the shipped scenarios, with their descriptions."""
+        return JSONResponse({"templates": [{"name": name, "description": text} for name, text in _templates().items()]})
+
+    async def from_template(request: Request) -> Response:
+        body = await _body(request)
+        chosen = body.get("name")
+        if not isinstance(chosen, str) or chosen not in _templates():
+            raise BadRequest(f"'{chosen}' is not a template: choose one of {', '.join(_templates())}")
+        await run_in_threadpool(state.start_from, SCENARIOS / chosen / "model.xml")
+        analysis = await run_in_threadpool(analyse, state.document, name(), state.template_catalogues)
+        return JSONResponse({"file": None, "folder": str(state.folder), "tree": state.document.page_tree(),
+                             "catalogues": state.template_catalogues, "analysis": analysis.as_json()})
 
     async def check(request: Request) -> Response:
         document, catalogues = _edited(state, await _body(request))
@@ -423,6 +457,8 @@ def create_app(state: EditorState) -> Starlette:
         Route("/api/told", told),
         WebSocketRoute("/ws", live),
         Route("/api/model", model),
+        Route("/api/templates", templates),
+        Route("/api/template", from_template, methods=["POST"]),
         Route("/api/check", check, methods=["POST"]),
         Route("/api/save", save, methods=["POST"]),
         Route("/api/export", export, methods=["POST"]),

@@ -7,6 +7,7 @@ import {
 } from './tree.js';
 import {api, edit, setStatus, snapshot, summarize} from './edits.js';
 import {nodeFor} from './placement.js';
+import {h} from './forms.js';
 import {render, select, showPanel} from './panels.js';
 
 export function newState() {
@@ -164,4 +165,31 @@ export async function exportPddl() {
   const target = document.getElementById('pddl-target').value;
   const answer = await api('/api/export', {tree: S.tree, catalogues: S.catalogues, target});
   if (answer) document.getElementById('export-status').textContent = `written to ${answer.folder}: ${answer.written.join(', ')}`;
+}
+// New from template: a shipped use case opened as a new one, not saved yet (its first Save asks for a
+// name); unsaved edits of the model open now are not lost without a word.
+export async function fromTemplate() {
+  const answer = await api('/api/templates');
+  if (!answer) return;
+  const dialog = document.getElementById('template-dialog'), select = document.getElementById('template-name');
+  const described = Object.fromEntries(answer.templates.map(t => [t.name, t.description]));
+  select.replaceChildren(...answer.templates.map(t => h('option', {value: t.name}, t.name)));
+  const describe = () => { document.getElementById('template-description').textContent = described[select.value] || ''; };
+  select.onchange = describe;
+  describe();
+  const chosen = await new Promise(resolve => {
+    dialog.onclose = () => resolve(dialog.returnValue === 'start' ? select.value : null);
+    dialog.returnValue = '';
+    dialog.showModal();
+  });
+  if (!chosen) return;
+  if (snapshot() !== S.saved && !confirm('The use case open now has unsaved changes. Start from the template anyway (they are lost)?')) return;
+  const opened = await api('/api/template', {name: chosen});
+  if (!opened) return;
+  S.tree = opened.tree; S.catalogues = opened.catalogues || {}; S.analysis = opened.analysis; S.file = null;
+  S.folder = opened.folder; S.undo = []; S.redo = []; S.selected = null; S.tab = 'flow'; S.drawnTab = null;
+  S.saved = '';  // a new use case: unsaved until it has a name
+  render(true);
+  summarize();
+  setStatus(`a new use case from the template ${chosen}: edit it, then Save to give it a name · unsaved changes`);
 }
