@@ -95,6 +95,9 @@ def test_a_session_run_from_the_page_is_followed_steered_and_recovers(editor, tm
     assert page.js("return S.live.view.outcome") == "goal-reached"
     assert "goal-reached" in page.css("#run-status").text
     page.wait_for(lambda d: "ended: goal reached" in page.css("#status").text)  # not "published …" still
+    page.wait_for(lambda d: "pelea run exited 0: the goals hold" in page.css("#run-status").text)  # how it ended
+    told = page.wait_for(lambda d: "patient-left p1:" in page.css("#run-told").text and page.css("#run-told").text)
+    assert "the robot does search-patient" in told and "island exercise starts again" in told  # live, in words
     assert not page.js("return cy.$('.plan-current').length")
     done = page.js("return [...S.live.view.done]")
     assert {"search-patient", "restore-island-2", "finish-exercise"} <= set(done)

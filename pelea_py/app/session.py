@@ -29,6 +29,21 @@ EXIT_LINK_LOST = 7
 #: How each outcome monitoring announces ends ``pelea run`` (2 is a model, catalogue or usage
 #: error found before any node started).
 EXIT_BY_OUTCOME = {"goal-reached": EXIT_GOAL, "rejected": EXIT_REJECTED}
+#: What each exit code of ``pelea run`` says, in the words the README uses (the editor shows it).
+EXIT_MEANINGS = {
+    EXIT_GOAL: "the goals hold", EXIT_FAILED: "no plan (or it gave up replanning)",
+    EXIT_USAGE: "the model, a catalogue or an argument is wrong: nothing started", EXIT_TIMEOUT: "its time-out",
+    EXIT_NODE_DIED: "a node died too often, or could not start", EXIT_REJECTED: "an action could not be given to the robot",
+    EXIT_DISK_FULL: "the run folder's disk is full", EXIT_LINK_LOST: "the other host was silent too long",
+    EXIT_INTERRUPTED: "stopped (Ctrl-C, or Stop)",
+}
+
+
+def exit_meaning(code: int) -> str:
+    """``pelea run``'s exit code in words (a signal's number as the shell gives it)."""
+    if code < 0:
+        return f"killed by signal {-code}"
+    return EXIT_MEANINGS.get(code, "an unexpected end")
 
 
 def robot_topics(config: RunConfig) -> tuple[tuple[str, str], ...]:

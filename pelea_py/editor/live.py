@@ -212,6 +212,15 @@ class RunControl:
             time.sleep(0.1)
         raise LiveError("the session was not announced within 60 s")
 
+    def ended(self) -> dict | None:
+        """How the session started here ended: its exit code and what it says (None: none ended)."""
+        if self.process is None or self.process.poll() is None:
+            return None
+        from pelea_py.app.session import exit_meaning
+
+        code = self.process.returncode
+        return {"pid": self.process.pid, "code": code, "meaning": exit_meaning(code)}
+
     def attach(self, run: dict | None = None, namespace: str = "") -> dict:
         """Follow a running session of the runs folder: the one without a namespace, or ``namespace``'s."""
         run = run or current_run(self.runs_root, namespace=namespace)

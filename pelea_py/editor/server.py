@@ -328,8 +328,11 @@ def create_app(state: EditorState) -> Starlette:
         folders = sorted((p for p in state.runs_root.glob("*/trace.jsonl")), key=lambda p: p.parent.name, reverse=True)
         namespaced = [run.get("namespace") for path in sorted(state.runs_root.glob("current-run.*.json"))
                       if (run := current_run(state.runs_root, namespace="/" + path.name[len("current-run."):-5]))]
+        ended = state.control.ended()
+        if ended and link is not None and int(link.run.get("pid", -1)) == ended["pid"]:
+            ended["session"] = link.session  # the attached session is the one that ended
         return JSONResponse({"runs_root": str(state.runs_root), "running": running and running.get("session"),
-                             "namespaces": namespaced, "attached": link.session if link else None,
+                             "ended": ended, "namespaces": namespaced, "attached": link.session if link else None,
                              "runs": [p.parent.name for p in folders][:50]})
 
     async def run_start(request: Request) -> Response:

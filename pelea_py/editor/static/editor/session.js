@@ -84,7 +84,7 @@ function liveChanged() {
   const ended = S.live.view && S.live.view.outcome;
   S.live.view = sessionView(records);
   if (S.live.view.outcome && !ended && !S.live.replay) {
-    refreshRuns();  // the finished run can be replayed now
+    awaitExit(S.live.session);  // the finished run can be replayed now, and its exit status said
     setStatus(`session ${S.live.session} ended: ${S.live.view.outcome.replaceAll('-', ' ')}`,
               S.live.view.outcome !== 'goal-reached');  // not "started" still, nor the last event published
   }
@@ -161,7 +161,9 @@ export function renderRun() {
     const outcome = v && v.outcome ? ` — ${v.outcome}` : '';
     status.textContent = `session ${S.live.session}: ${v ? v.phase || 'starting' : 'starting'}${outcome}` +
       (v && v.replan && !(S.live.told && S.live.told.length) ? '\nreplanning after an event' : '') +
-      (v && v.failed ? `\nlast failure: ${v.failed}` : '');
+      (v && v.failed ? `\nlast failure: ${v.failed}` : '') +
+      (S.live.ended && S.live.ended.session === S.live.session
+        ? `\npelea run exited ${S.live.ended.code}: ${S.live.ended.meaning}` : '');
     status.className = v && v.outcome ? (v.outcome === 'goal-reached' ? 'goal' : 'failed') : 'live';
   }
   const planBox = document.getElementById('run-plan');
@@ -213,9 +215,21 @@ export async function runStop() {
   const answer = await api('/api/run/stop', {});
   if (answer) setStatus(answer.message);
 }
+// After the outcome, pelea run stops its nodes and exits: the Run panel says its exit status (a
+// session started here; one only attached to is another process's) once it has.
+async function awaitExit(session) {
+  for (let tries = 0; tries < 60; tries += 1) {
+    const answer = await refreshRuns();
+    if (!answer || S.live.session !== session || (answer.ended && answer.ended.session === session)) return;
+    if (!answer.ended && !answer.running && tries > 2) return;  // not started here: no exit status to wait for
+    await new Promise(resolve => setTimeout(resolve, 1000));
+  }
+}
 export async function refreshRuns() {
   const answer = await api('/api/runs');
-  if (!answer) return;
+  if (!answer) return null;
+  S.live.ended = answer.ended;
+  renderRun();
   const select = document.getElementById('replay-run');
   select.replaceChildren(...answer.runs.map(r => h('option', {value: r}, r)));
   // The running sessions one may attach to: the one without a namespace, and each namespaced one (a room).
@@ -225,6 +239,7 @@ export async function refreshRuns() {
     ...(answer.namespaces || []).map(ns => h('option', {value: ns}, `the session in ${ns}`)));
   rooms.value = [...rooms.options].some(o => o.value === chosen) ? chosen : '';
   if (answer.attached) connectLive();
+  return answer;
 }
 export async function replayLoad() {
   const run = document.getElementById('replay-run').value;
