@@ -295,9 +295,9 @@ def create_app(state: EditorState) -> Starlette:
 
     async def from_template(request: Request) -> Response:
         body = await _body(request)
-        chosen = body.get("name")
-        if not isinstance(chosen, str) or chosen not in _templates():
-            raise BadRequest(f"'{chosen}' is not a template: choose one of {', '.join(_templates())}")
+        chosen, known = body.get("name"), _templates()
+        if not isinstance(chosen, str) or chosen not in known:
+            raise BadRequest(f"'{chosen}' is not a template: choose one of {', '.join(known)}")
         await run_in_threadpool(state.start_from, SCENARIOS / chosen / "model.xml")
         analysis = await run_in_threadpool(analyse, state.document, name(), state.template_catalogues)
         return JSONResponse({"file": None, "folder": str(state.folder), "tree": state.document.page_tree(),

@@ -24,9 +24,13 @@ OUTCOME_WORDS = {"goal-reached": "reached its goal", "no-plan": "stopped: no pla
 
 def report_html(run_dir: Path, story: Story) -> str:
     """The page of the session told by ``story``, with the run folder's model and use case if it has them."""
-    info = _info(run_dir)
+    info = _info(run_dir)  # read once: the words, the path and the flow all come from it
     start = story.start or 0.0
-    told = told_in_words(story, run_dir)
+    told = recoveries_told(story, info or UseCaseInfo.plain(""))
+    try:
+        path = path_taken(run_dir, story, info)
+    except (PeleaError, OSError, ValueError):
+        path = []  # a model that cannot be read: the flow says why below
     words = "".join(f"<li>{t - start:.2f} s: {escape(text)}"
                     + (f'<br><span class="pddl">planner: {escape(why)}</span>' if why else "") + "</li>"
                     for t, text, why in told) or "<li>no event: the session ran as planned</li>"
@@ -35,10 +39,10 @@ def report_html(run_dir: Path, story: Story) -> str:
 <style>body{{font:14px/1.45 system-ui,sans-serif;margin:24px;color:#1d2430}}table{{border-collapse:collapse}}
 td,th{{padding:2px 10px;border-bottom:1px solid #e6e9ee;text-align:left}}code{{font-size:12px}}
 .outcome{{font-weight:bold}} .pddl{{color:#6b7687;font-size:12px}} .flow{{overflow-x:auto}}
-.engineers{{margin-top:32px;border-top:2px solid #e6e9ee}}{_visited_style(run_dir, story)}</style></head><body>
+.engineers{{margin-top:32px;border-top:2px solid #e6e9ee}}{_visited_style(path)}</style></head><body>
 <h1>Session {escape(run_dir.name)}</h1>
 <p class="outcome">{escape(_outcome(story))}</p>
-{_flow(run_dir, story, info)}
+{_flow(run_dir, path)}
 <h2>What happened</h2><ul class="told">{words}</ul>
 <h2>Timeline</h2>
 {timeline_svg(story)}
@@ -91,13 +95,12 @@ def path_taken(run_dir: Path, story: Story, info: UseCaseInfo | None) -> list[st
     return path
 
 
-def _flow(run_dir: Path, story: Story, info: UseCaseInfo | None) -> str:
+def _flow(run_dir: Path, path: list[str]) -> str:
     model = run_dir / "compiled" / "model.xml"
     if not model.is_file():
         return ""
     try:
         picture = drawing.svg(drawing.panels(model)[:1])
-        path = path_taken(run_dir, story, info)
     except (PeleaError, OSError, ValueError) as error:
         return f"<p>The flow cannot be drawn: {escape(str(error))}</p>"
     said = " → ".join(escape(p) for p in path)
@@ -105,12 +108,9 @@ def _flow(run_dir: Path, story: Story, info: UseCaseInfo | None) -> str:
             f'<p class="path">{said}</p>')
 
 
-def _visited_style(run_dir: Path, story: Story) -> str:
+def _visited_style(path: list[str]) -> str:
     """The states the session went through, outlined in green on the flow."""
-    try:
-        states = {p for p in path_taken(run_dir, story, _info(run_dir)) if not p.startswith("⚡")}
-    except (PeleaError, OSError, ValueError):
-        return ""
+    states = {p for p in path if not p.startswith("⚡")}
     return "".join(f' .flow rect[data-key="state:{escape(s)}"]{{stroke:#2e7d32;stroke-width:3;fill:#e8f5e9}}'
                    for s in sorted(states))
 

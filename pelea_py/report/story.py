@@ -216,7 +216,7 @@ def recoveries_told(story: Story, info: UseCaseInfo) -> list[tuple[float, str, s
         reason = next((why for at, why in story.replans if at >= t), "")
         if plan is None and story.outcome is None:
             continue  # still planning: nothing to tell yet
-        steps = None if plan is None else [(step.split()[0], step.split()[1:]) for step in plan if step.split()]
+        steps = None if plan is None else [(words[0], words[1:]) for words in map(str.split, plan) if words]
         told.append((t, told_recovery(info, event, steps), reason))
     return told
 

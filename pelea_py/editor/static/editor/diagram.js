@@ -286,7 +286,7 @@ function segments(s, t, points) {
 }
 // A layout written by hand for small boxes is spread out (same arrangement, larger scale) until no
 // two boxes overlap (an arrow's label fits between the boxes it joins); moving a box then keeps every
-// box's position as drawn. A layout the engine made and a hand then moved is left as it is.
+// box's position as drawn (the engine's own layout already leaves that room, so it is not spread).
 function spread(elements) {
   const boxes = elements.filter(e => e.group === 'nodes' && e.position);
   const labels = {};  // two boxes an arrow joins: room for its label between them
