@@ -24,14 +24,17 @@ LATCHED = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=1,
 )
-#: Actions and outcomes (dispatches, commands, results, feedback): the last few stay with their
+#: Actions and outcomes (dispatches, commands, results, feedback): the last hundred stay with their
 #: writer and reach a restarted reader (readers take a dispatch id once: a restarted highToLow or
-#: robot gets the action in flight again and it is done at most once).
+#: robot gets the action in flight again and it is done at most once). A writer drops its oldest
+#: sample when a newer one would overflow it, acknowledged or not: while a stranger's flood keeps a
+#: reader full, a session's outcomes wait with their writer, so it must keep more of them than a
+#: flood lasts actions (with ten, the run's trace lost results under a flood; see docs/trust-boundary.md).
 REDELIVERED = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
     history=HistoryPolicy.KEEP_LAST,
-    depth=10,
+    depth=100,
 )
 
 
