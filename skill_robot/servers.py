@@ -4,7 +4,8 @@ Each goal runs for its duration, sending feedback, and ends succeeded, aborted
 (``error_code`` 1 and the reason in ``error_msg``), or canceled when its client
 cancels it. ``/humans/persons/tracked`` (``pelea_skills/msg/IdsList``) lists the
 tracked persons and ``/humans/placements`` (``pelea_skills/msg/Placements``) who is
-in which zone, ten times a second. What happens is printed, one line each.
+in which zone, ten times a second; with blocks on its table, ``/scene/table``
+(``pelea_skills/msg/TableScene``) what rests where and what is free, as often. What happens is printed, one line each.
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ import time
 from typing import Any
 
 import rclpy
-from pelea_skills.action import LookAt, LookForHuman, NavigateTo, PlayMotion, Say
-from pelea_skills.msg import IdsList, Placement, Placements
+from pelea_skills.action import LookAt, LookForHuman, Manipulate, NavigateTo, PlayMotion, Say
+from pelea_skills.msg import IdsList, Placement, Placements, TableScene
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
@@ -25,7 +26,7 @@ from rclpy.node import Node
 from skill_robot.world import World
 
 TYPES = {"say": Say, "navigate_to": NavigateTo, "look_at": LookAt, "look_for_human": LookForHuman,
-         "play_motion": PlayMotion}
+         "play_motion": PlayMotion, "manipulate": Manipulate}
 STEP = 0.02  # seconds between a running goal's looks at the clock and at a cancel request
 
 
@@ -52,6 +53,7 @@ class SkillRobot(Node):
             for skill, kind in TYPES.items()]
         self.tracked = self.create_publisher(IdsList, f"{root}/humans/persons/tracked", 10)
         self.placements = self.create_publisher(Placements, f"{root}/humans/placements", 10)
+        self.table = self.create_publisher(TableScene, f"{root}/scene/table", 10) if world.blocks else None
         self.create_timer(0.1, self.publish_sensors, callback_group=group)
 
     def _acceptor_for(self, skill: str):
@@ -119,6 +121,7 @@ class SkillRobot(Node):
                 say(line)
             tracked = sorted(self.world.tracked)
             where = self.world.placements()
+            scene = self.world.scene() if self.table is not None else None
         stamp = self.get_clock().now().to_msg()
         ids = IdsList(ids=tracked)
         ids.header.stamp = stamp
@@ -126,6 +129,12 @@ class SkillRobot(Node):
         placements = Placements(placements=[Placement(id=who, zone=zone) for who, zone in where])
         placements.header.stamp = stamp
         self.placements.publish(placements)
+        if self.table is not None and scene is not None:
+            table = TableScene(on_table=scene["on_table"], clear=scene["clear"], free_hands=scene["free_hands"],
+                               stacked=[Placement(id=b, zone=u) for b, u in scene["stacked"]],
+                               held=[Placement(id=b, zone=h) for b, h in scene["held"]])
+            table.header.stamp = stamp
+            self.table.publish(table)
 
 
 def serve(world: World) -> None:

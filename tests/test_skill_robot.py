@@ -21,18 +21,19 @@ from tests.system import Session, private_domain_id, session_env
 
 ROOT = Path(__file__).resolve().parents[1]
 CATALOGUE = ROOT / "catalogues" / "rehabilitation" / "skill_robot.yaml"
+#: The rehabilitation's world: the robot in the gym, the patient in the waiting room.
+REHABILITATION = ("--name", "nao", "--zone", "gym", "--person", "p1=waiting-room")
 
 
 class SkillRobot:
     """``python -m skill_robot`` in its own process group, stopped by the test (SIGTERM, then SIGKILL)."""
 
-    def __init__(self, tmp_path: Path, domain_id: int, *options: str) -> None:
+    def __init__(self, tmp_path: Path, domain_id: int, *options: str, world: tuple[str, ...] = REHABILITATION) -> None:
         tmp_path.mkdir(parents=True, exist_ok=True)
         self.log_path = tmp_path / "skill-robot.out"
         self._log = open(self.log_path, "wb")
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "skill_robot", "--name", "nao", "--zone", "gym", "--person", "p1=waiting-room",
-             *options],
+            [sys.executable, "-m", "skill_robot", *world, *options],
             env=session_env(tmp_path / "runs", domain_id), stdout=self._log, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL, start_new_session=True)
         deadline = time.monotonic() + 60
@@ -220,3 +221,61 @@ def test_ctrl_c_cancels_the_goal_in_flight_on_the_robots_server(skill_session):
     while "canceled /skill/play_motion #2" not in robot.output() and time.monotonic() < deadline:
         time.sleep(0.05)
     assert "canceled /skill/play_motion #2" in robot.output()
+
+
+#: The blocks game's table (the paper's Figure 11): c on a, b alone; the child plays with the robot.
+BLOCKS = ("--name", "nao", "--person", "child", "--block", "a=table", "--block", "c=a", "--block", "b=table")
+BLOCKS_CATALOGUE = ROOT / "catalogues" / "blocks-game" / "skill_robot.yaml"
+
+
+@pytest.fixture()
+def blocks_session(tmp_path):
+    """The skill robot at its table of blocks with OPTIONS, then ``pelea run blocks-game --robot …``."""
+    started: list = []
+
+    def start(options: list[str]) -> tuple[SkillRobot, Session]:
+        domain = private_domain_id()
+        robot = SkillRobot(tmp_path, domain, *options, world=BLOCKS)
+        started.append(robot)
+        session = Session(tmp_path, ["blocks-game", "--robot", str(BLOCKS_CATALOGUE), "--timeout", "120"],
+                          domain_id=domain)
+        started.append(session)
+        return robot, session
+
+    yield start
+    for each in reversed(started):
+        each.close()
+
+
+def test_the_blocks_game_is_played_through_the_skill_servers_the_child_moving_when_asked(blocks_session):
+    robot, session = blocks_session([])
+    assert session.wait(180) == 0, session.output()
+    said = robot.output()
+    moves = [line.split(": ", 1)[1] for line in said.splitlines() if "goal /skill/manipulate" in line]
+    # the child's moves are asked of the child, the robot's are its own; each one the table allowed
+    assert moves[0] == "{'agent': 'child', 'verb': 'pick', 'object': 'c', 'target': ''}"
+    assert {eval(move)["agent"] for move in moves} == {"child", "nao"}
+    assert "aborted" not in said
+    assert "goal /skill/say #1: {'text': \"Let's build a tower together!\"}" in said
+    assert [name for name, status, _ in results(session) if status == "succeeded"] == session.dispatched()
+    assert "GOAL REACHED (all goals hold after 10 step(s) of plan 1; 0 replan(s))" in session.output()
+    # The table's own topic is in the recording, typed: the last scene is the tower a on b on c.
+    scenes = typed_messages(session, "/scene/table")
+    assert scenes[0][0] == "pelea_skills/msg/TableScene"
+    last = scenes[-1][1]
+    assert sorted((p.id, p.zone) for p in last.stacked) == [("a", "b"), ("b", "c")]
+    assert list(last.on_table) == ["c"] and sorted(last.free_hands) == ["child", "nao"]
+
+
+def test_a_tower_knocked_over_mid_move_is_seen_on_the_table_and_the_game_is_replanned_to_its_goal(blocks_session):
+    """The paper's section 6: the blocks fall; no event, no restorer: the sensed table differs from the
+    prediction, and monitoring plans again from what it sees."""
+    robot, session = blocks_session(["--topple", "c@manipulate#5"])
+    assert session.wait(180) == 0, session.output()
+    assert "c was knocked over: c, b on the table" in robot.output()
+    reasons = [r["reason"] for r in session.bodies("/pelea/replan_request")]
+    assert any("mismatch after (pick-up a child)" in r and "-(on b c)" in r for r in reasons), reasons
+    names = session.dispatched()
+    assert names.count("stack") == 3  # b on c built once more after it fell, then a on b
+    assert names[-1] == "finish-exercise"
+    assert "GOAL REACHED" in session.output()

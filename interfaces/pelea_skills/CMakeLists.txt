@@ -10,11 +10,13 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/IdsList.msg"
   "msg/Placement.msg"
   "msg/Placements.msg"
+  "msg/TableScene.msg"
   "action/Say.action"
   "action/NavigateTo.action"
   "action/LookAt.action"
   "action/LookForHuman.action"
   "action/PlayMotion.action"
+  "action/Manipulate.action"
   DEPENDENCIES action_msgs std_msgs)
 
 # The ROS wheels were built in a manylinux image: their exported Python targets name that image's
