@@ -233,11 +233,11 @@ def blocks_session(tmp_path):
     """The skill robot at its table of blocks with OPTIONS, then ``pelea run blocks-game --robot …``."""
     started: list = []
 
-    def start(options: list[str]) -> tuple[SkillRobot, Session]:
+    def start(options: list[str], args: tuple[str, ...] = ()) -> tuple[SkillRobot, Session]:
         domain = private_domain_id()
         robot = SkillRobot(tmp_path, domain, *options, world=BLOCKS)
         started.append(robot)
-        session = Session(tmp_path, ["blocks-game", "--robot", str(BLOCKS_CATALOGUE), "--timeout", "120"],
+        session = Session(tmp_path, ["blocks-game", "--robot", str(BLOCKS_CATALOGUE), "--timeout", "120", *args],
                           domain_id=domain)
         started.append(session)
         return robot, session
@@ -279,3 +279,15 @@ def test_a_tower_knocked_over_mid_move_is_seen_on_the_table_and_the_game_is_repl
     assert names.count("stack") == 3  # b on c built once more after it fell, then a on b
     assert names[-1] == "finish-exercise"
     assert "GOAL REACHED" in session.output()
+
+
+@pytest.mark.parametrize(("options", "on_robot"), [
+    (["--fail", "manipulate#3"], "aborted /skill/manipulate #3: commanded failure (manipulate#3)"),
+    (["--hang", "manipulate#2"], "canceled /skill/manipulate #2"),
+], ids=["a move fails", "a move never ends"])
+def test_a_move_that_fails_or_never_ends_is_replanned_and_the_game_reaches_its_goal(blocks_session, options, on_robot):
+    robot, session = blocks_session(options, ("--set", "monitoring.action_timeout=3", "--set", "execution.action_timeout=3"))
+    assert session.wait(240) == 0, session.output()
+    assert on_robot in robot.output()
+    assert "GOAL REACHED" in session.output()
+    assert session.dispatched()[-1] == "finish-exercise"
