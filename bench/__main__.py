@@ -244,8 +244,17 @@ def ros_driver_section(results_dir: Path) -> list[str]:
             "| driver | sessions measured | p50 (ms) | p90 (ms) | worst (ms) |", "|---|---|---|---|---|",
             f"| ros: event → corrective goal accepted by its server | {ros['n']} | {ros.get('median_ms')} | "
             f"{ros.get('p90_ms')} | {ros.get('max_ms')} |",
+            *([f"| ros: event → corrective command on /robot/command | {run['ros_command']['n']} | "
+               f"{run['ros_command'].get('median_ms')} | {run['ros_command'].get('p90_ms')} | "
+               f"{run['ros_command'].get('max_ms')} |"] if "ros_command" in run else []),
             f"| sim: event → corrective command | {sim['n']} | {sim.get('median_ms')} | {sim.get('p90_ms')} | "
             f"{sim.get('max_ms')} |", "",
+            *(["The middle row spans what the sim row spans (the event to the corrective command, as the run's trace "
+               "heard the command) on the ros driver's sessions: what the goal's way to its server and its acceptance "
+               "add is the difference of the first two rows. On the ros path the event comes as a typed message from "
+               "the robot's own tracker (one hop more), and the goal of the step in flight is cancelled on its "
+               "server on the way."] if "ros_command" in run else []),
+            "",
             f"Target: the ros driver's event → corrective goal accepted p50 ≤ 20 ms: {met}."]
 
 

@@ -30,7 +30,7 @@ from pathlib import Path
 from bench import hosts
 from bench.replan import summary
 from bench.saved import save
-from bench.sessions import _ours, request_to_plan
+from bench.sessions import ours, request_to_plan
 from pelea_py.core import topics
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,7 +43,7 @@ def event_to_command(records: list[dict]) -> float | None:
     events = [r["t"] for r in records if r["topic"] == topics.ROBOT_EVENTS and "message" in r]
     if not events:
         return None
-    after = [t for t, body in _ours(records, topics.ROBOT_COMMAND)
+    after = [t for t, body in ours(records, topics.ROBOT_COMMAND)
              if body["step"]["name"] == "search-patient" and t > events[0]]
     return after[0] - events[0] if after else None
 
@@ -95,7 +95,7 @@ def concurrent(count: int, folder: Path, domain_id: int, duration: float = 0.3) 
         reaction = event_to_command(records)
         if reaction is not None:
             reactions.append(reaction)
-        statuses = [body for _, body in _ours(records, topics.STATUS)]
+        statuses = [body for _, body in ours(records, topics.STATUS)]
         reached += bool(statuses) and statuses[-1].get("outcome") == "goal-reached"
     return {"sessions": count, "reached_goal": reached, "wall_s": round(wall, 1), "exit": served.returncode,
             "replan_as_seen": summary(replans) if replans else {"n": 0},

@@ -9,7 +9,9 @@ asking for a plan, decision support, execution, highToLow, the robot node, the g
 the server. With the ``sim`` driver, in the same run, the event is ``patient-left p1``
 published on ``/robot/events`` after the same step's dispatch, with ``monitoring.stop_on_event`` as
 ``--robot`` sets it, and the figure is from it to the corrective command on ``/robot/command``
-(the simulated robot has no server).
+(the simulated robot has no server). The ``ros`` runs also give the span the ``sim`` one
+measures — from the tracker's change to the corrective command on ``/robot/command``, as the
+run's trace heard it — so what the goal's way to its server adds is seen apart.
 
 ``python -m bench.ros_driver`` writes ``bench/results/ros-driver-*.json``.
 """
@@ -27,6 +29,8 @@ from pathlib import Path
 from bench.many_sessions import event_to_command
 from bench.replan import summary
 from bench.saved import save
+from bench.sessions import ours
+from pelea_py.core import topics
 
 ROOT = Path(__file__).resolve().parents[1]
 CATALOGUE = ROOT / "catalogues" / "rehabilitation" / "skill_robot.yaml"
@@ -51,8 +55,9 @@ def _records(runs: Path) -> list[dict]:
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
-def ros_once(folder: Path, domain: int) -> float | None:
-    """Seconds from the patient leaving the skill robot's tracker to its accepting the corrective goal."""
+def ros_once(folder: Path, domain: int) -> tuple[float | None, float | None]:
+    """Seconds from the patient leaving the skill robot's tracker to its accepting the corrective goal, and
+    to the corrective command on /robot/command (what the sim driver's figure spans)."""
     env = _env(domain, folder / "runs")
     with open(folder / "robot.out", "wb") as out:
         robot = subprocess.Popen([sys.executable, "-m", "skill_robot", "--name", "nao", "--zone", "gym", "--person",
@@ -64,34 +69,46 @@ def ros_once(folder: Path, domain: int) -> float | None:
                             "--timeout", "120"], env=env, capture_output=True, timeout=180, check=True)
         finally:
             robot.terminate()
-            robot.wait(timeout=10)
+            try:
+                robot.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                robot.kill()
+                robot.wait(timeout=5)
     said = (folder / "robot.out").read_text()
     left, goal = _stamped(said, "p1 left"), _stamped(said, "accepted /skill/say: {'text': 'p1, where are you?'}")
-    return goal - left if left is not None and goal is not None else None
+    if left is None:
+        return None, None
+    commands = [t for t, body in ours(_records(folder / "runs"), topics.ROBOT_COMMAND)
+                if body["step"]["name"] == "search-patient" and t > left]
+    return (goal - left if goal is not None else None), (commands[0] - left if commands else None)
 
 
-def sim_once(folder: Path, domain: int) -> float | None:
+def sim_once(folder: Path, domain: int) -> tuple[float | None, None]:
     """Seconds from ``patient-left p1`` on /robot/events to the corrective command, with the simulated robot."""
     subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", "rehabilitation", "--set",
                     "sim_robot.command_duration=0.3", "--set", "monitoring.stop_on_event=true",  # as --robot sets it
                     "--inject-after", "execute-pose#2", "patient-left p1",
                     "--timeout", "120"], env=_env(domain, folder / "runs"), capture_output=True, timeout=180,
                    check=True)
-    return event_to_command(_records(folder / "runs"))
+    return event_to_command(_records(folder / "runs")), None
 
 
 def run(repetitions: int = 10, domain: int = 61, echo=print) -> dict:
-    seconds: dict[str, list[float]] = {"ros": [], "sim": []}
-    missing = {"ros": 0, "sim": 0}
+    seconds: dict[str, list[float]] = {"ros": [], "ros_command": [], "sim": []}
+    missing = dict.fromkeys(seconds, 0)
     for number in range(repetitions):
         for name, once in (("ros", ros_once), ("sim", sim_once)):  # alternated, so that load falls on both
             with tempfile.TemporaryDirectory(prefix=f"bench-{name}-") as folder:
-                value = once(Path(folder), domain)
-            if value is None:
-                missing[name] += 1
-            else:
-                seconds[name].append(value)
-            echo(f"{name} {number + 1}/{repetitions}: {value if value is None else round(value * 1000, 1)} ms")
+                values = dict(zip((name, f"{name}_command"), once(Path(folder), domain)))
+            for key, value in values.items():
+                if key not in seconds:
+                    continue
+                if value is None:
+                    missing[key] += 1
+                else:
+                    seconds[key].append(value)
+            shown = {key: None if value is None else round(value * 1000, 1) for key, value in values.items() if key in seconds}
+            echo(f"{name} {number + 1}/{repetitions}: {shown} ms")
     return {driver: {**(summary(values) if values else {"n": 0}), "missing": missing[driver]}
             for driver, values in seconds.items()}
 

@@ -46,7 +46,7 @@ def _session(args: list[str], runs: Path, domain_id: int, timeout: float = 180.0
     return code, started, records
 
 
-def _ours(records: list[dict], topic: str) -> list[tuple[float, dict]]:
+def ours(records: list[dict], topic: str) -> list[tuple[float, dict]]:
     session = next((r["message"].get("session") for r in records if r["topic"] == topics.STATUS
                     and "message" in r and "rejected" not in r), None)
     return [(r["t"], r["message"]["body"]) for r in told_once(records, session or "") if r["topic"] == topic]
@@ -55,10 +55,10 @@ def _ours(records: list[dict], topic: str) -> list[tuple[float, dict]]:
 def request_to_plan(records: list[dict]) -> list[tuple[float, str, int]]:
     """(seconds, engine, steps) of every replan: request first seen → its plan first seen."""
     asked: dict[int, float] = {}
-    for t, body in _ours(records, topics.REPLAN_REQUEST):
+    for t, body in ours(records, topics.REPLAN_REQUEST):
         asked.setdefault(body["request_id"], t)
     answered, seen = [], set()
-    for t, body in _ours(records, topics.PLAN):
+    for t, body in ours(records, topics.PLAN):
         ident = body["request_id"]
         if ident in asked and ident not in seen and ident > 1:  # request 1 is the initial plan
             seen.add(ident)
@@ -67,7 +67,7 @@ def request_to_plan(records: list[dict]) -> list[tuple[float, str, int]]:
 
 
 def first_dispatch(records: list[dict], started: float) -> float | None:
-    times = [t for t, _ in _ours(records, topics.ACTION_DISPATCH)]
+    times = [t for t, _ in ours(records, topics.ACTION_DISPATCH)]
     return min(times) - started if times else None
 
 
@@ -80,7 +80,7 @@ def run(domain_id: int = 83, echo=print) -> dict:
             base = ["rehabilitation", "--target", target, "--timeout", "120",
                     "--set", "sim_robot.command_duration=0.05"]
             code, started, records = _session(base, folder / f"nominal-{target}", domain_id)
-            steps = [(s["name"], s["args"]) for _, p in _ours(records, topics.PLAN) for s in p["steps"]]
+            steps = [(s["name"], s["args"]) for _, p in ours(records, topics.PLAN) for s in p["steps"]]
             results["first_dispatch_s"].append(first_dispatch(records, started))
             (usecase,) = (folder / f"nominal-{target}").glob("*/compiled/usecase.yaml")
             info = UseCaseInfo.load(usecase)  # --inject-after names a step as the robot gets it

@@ -10,6 +10,7 @@ in which zone, ten times a second; with blocks on its table, ``/scene/table``
 
 from __future__ import annotations
 
+import os
 import signal
 import threading
 import time
@@ -137,9 +138,18 @@ class SkillRobot(Node):
             self.table.publish(table)
 
 
+def _stop(*_: Any) -> None:
+    """SIGTERM: shut ROS down; a robot that is still there 3 s later ends anyway (once, in a bench's tenth
+    session, the executor's shutdown never returned and the robot outlived its SIGTERM)."""
+    last_resort = threading.Timer(3.0, lambda: os._exit(0))
+    last_resort.daemon = True
+    last_resort.start()
+    rclpy.try_shutdown()
+
+
 def serve(world: World) -> None:
     rclpy.init()
-    signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
+    signal.signal(signal.SIGTERM, _stop)
     node = SkillRobot(world)
     executor = MultiThreadedExecutor(num_threads=4)
     executor.add_node(node)

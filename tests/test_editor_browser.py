@@ -462,6 +462,49 @@ def test_a_new_use_case_from_a_template_checks_clean_saves_with_its_catalogues_a
     assert f"catalogues (from the model's folder): highToLow {tmp_path.resolve() / 'high_to_low.yaml'}" in done.stdout
 
 
+def _insert_pattern(page: Editor, name: str, types: dict[str, str], said: str = "inserted") -> None:
+    page.css("#insert-pattern").click()
+    page.wait_for(lambda d: page.css("#pattern-dialog").is_displayed())
+    Select(page.css("#pattern-name")).select_by_value(name)
+    for kind, chosen in types.items():
+        Select(page.css(f'#pattern-types select[data-pattern-type="{kind}"]')).select_by_value(chosen)
+    page.shot(f"pattern-{name}-dialog")
+    page.css("#pattern-confirm").click()
+    page.wait_for(lambda d: said in page.css("#status").text)
+    page.settle()
+
+
+def test_a_pattern_goes_in_at_the_chosen_state_with_its_catalogue_lines_and_undo_takes_it_back(editor, tmp_path):
+    """Encourage-until-ready at the rehabilitation's last state, its person the model's patient: one edit
+    that checks clean, draws its while-loop, saves with its catalogue lines, and Undo removes all of it."""
+    page = editor()
+    before = set(page.js("return cy.nodes('.state').map(n => n.id())"))
+    _insert_pattern(page, "encourage-until-ready", {}, said="choose")  # nothing selected: it says where to start
+    assert "choose the state encourage until ready: a while-loop starts from first" in page.css("#status").text
+    page.tap("state:exercise-done")
+    _insert_pattern(page, "encourage-until-ready", {"person": "patient"})
+    shown = set(page.js("return cy.nodes('.state').map(n => n.id())"))
+    assert shown - before == {"state:waiting-for-ready", "state:activity-ready"}
+    assert [m["text"] for m in page.js("return S.analysis.messages")] == []
+    assert page.js("return cy.edges().filter(e => e.data('source') === e.data('target')).length") >= 1  # encourage
+    assert page.js("return S.selected") == "state:waiting-for-ready"
+    page.shot("pattern-inserted")
+    _save_as(page, "with-pattern.xml")
+    saved = (tmp_path / "with-pattern.xml").read_text()
+    assert '<while-loop state="waiting-for-ready" until="ready" until-args="?p" exit="begin-activity"/>' in saved
+    assert '<action name="invite-person" from="exercise-done" to="waiting-for-ready">' in saved
+    high = yaml.safe_load((tmp_path / "high_to_low.yaml").read_text())
+    assert high["actions"]["encourage"] == {"parameters": ["r", "p"],
+                                            "commands": [{"command": "say", "args": ["Come on, {p}, you can do it!"]}]}
+    checked = subprocess.run([sys.executable, "-m", "pelea_py.cli", "check", str(tmp_path / "with-pattern.xml")],
+                             capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert checked.returncode == 0 and "no errors" in checked.stdout, checked.stdout + checked.stderr
+    page.css("#undo").click()
+    page.settle()
+    assert set(page.js("return cy.nodes('.state').map(n => n.id())")) == before
+    assert "encourage" not in page.js("return Object.keys(S.catalogues.high_to_low.actions)")
+
+
 def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_path):
     page = editor(model=None, scenario=None)
     page.panel("types")

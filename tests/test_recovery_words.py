@@ -8,7 +8,7 @@ import pytest
 
 from compiler import compile_file
 from pelea_py.app.preflight import SCENARIOS
-from pelea_py.core.recovery_words import told_recovery
+from pelea_py.core.recovery_words import bookkeeping_in_words, told_recovery
 from pelea_py.core.usecase import UseCaseInfo
 
 
@@ -42,6 +42,16 @@ def test_every_island_of_every_shipped_model_is_told_in_its_own_names(scenario):
     for island in info.islands:
         told = told_recovery(info, "an-event", [(island.restorer, []), ("resume-nominal-flow", [])])
         assert f"island {island.name} " in told and island.restoration_point in told and island.restorer not in told
+
+
+def test_a_plans_bookkeeping_steps_are_said_with_the_words_of_the_recovery_told():
+    """The Run panel's plan says restore-island-k and resume-nominal-flow so, from the server (one wording)."""
+    words = bookkeeping_in_words(_info("group-quiz"))
+    quiz = next(i for i in _info("group-quiz").islands if i.name == "quiz")
+    assert words[quiz.restorer] == "island quiz goes on at quiz, with turn and questions-asked as they were"
+    assert words["resume-nominal-flow"] == "back to the flow"
+    assert bookkeeping_in_words(_info("rehabilitation"))["restore-island-2"] == (
+        "island exercise starts again at exercise-ready")
 
 
 def test_an_event_before_any_island_goes_on_where_it_stopped_and_no_plan_says_so():

@@ -35,11 +35,19 @@ def told_recovery(info: UseCaseInfo, event: str, steps: Sequence[Step] | None) -
             first.append(" ".join([name, *args]))
     upcoming = next((" ".join([n, *a]) for n, a in rest if n not in info.bookkeeping and n != RESUME_NOMINAL_FLOW), "")
     doing = f"the robot does {', then '.join(first)}" if first else "the robot does nothing first"
-    sentence = f"{event}: {doing}, then {_goes_on(island, resumed)}"
+    sentence = f"{event}: {doing}, then {goes_on(island, resumed)}"
     return sentence + (f" (next: {upcoming})" if upcoming else "")
 
 
-def _goes_on(island: IslandSpec | None, resumed: bool) -> str:
+def bookkeeping_in_words(info: UseCaseInfo) -> dict[str, str]:
+    """The architecture's own plan steps in words, by name (each island's restorer, the resume): how a
+    plan shown to the therapist says them, with the same words as :func:`told_recovery`."""
+    words = {island.restorer: goes_on(island, False) for island in info.islands if island.restorer}
+    return {**words, RESUME_NOMINAL_FLOW: "back to the flow"}
+
+
+def goes_on(island: IslandSpec | None, resumed: bool) -> str:
+    """How the session goes on after a recovery: the island restored (restarted or resumed), or the flow."""
     if island is None:
         return "the session goes on where it stopped" if resumed else "the session goes on"
     at = f" at {island.restoration_point}" if island.restoration_point else ""

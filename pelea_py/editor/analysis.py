@@ -22,6 +22,8 @@ from compiler.pipeline import TARGETS
 from compiler.recovery import after_an_event
 from compiler.yaml_text import dump
 from pelea_py.app.preflight import HIGH, LOW, Catalogues, PreflightError, check_goals_reachable, check_model
+from pelea_py.core.recovery_words import bookkeeping_in_words
+from pelea_py.core.usecase import UseCaseInfo
 
 _WHERE = re.compile(r"^(?P<file>[^:\n]+):(?P<line>\d+): (?P<warning>warning: )?(?P<text>.*)$", re.S)
 CATALOGUE_FILES = {"high_to_low": HIGH, "low_to_high": LOW}
@@ -49,10 +51,12 @@ class Analysis:
     pddl: dict[str, dict[str, str]] = field(default_factory=dict)  # target -> file -> text
     problems: list[str] = field(default_factory=list)
     islands: dict[str, str] = field(default_factory=dict)  # island -> how it recovers (restarts, resumes ...)
+    step_words: dict[str, str] = field(default_factory=dict)  # a bookkeeping step's name -> it in words
 
     def as_json(self) -> dict[str, Any]:
         return {"messages": [m.as_json() for m in self.messages], "parameters": self.parameters,
-                "pddl": self.pddl, "problems": self.problems, "islands": self.islands}
+                "pddl": self.pddl, "problems": self.problems, "islands": self.islands,
+                "step_words": self.step_words}
 
 
 def catalogue_texts(catalogues: dict[str, Any]) -> dict[str, str]:
@@ -107,6 +111,7 @@ def _check(analysis: Analysis, model: Path, target: str, catalogues: Catalogues,
                                for a in domain.actions}
         model_ = checked.compiled.model
         analysis.islands = {i.name: after_an_event(model_, i) for i in model_.islands} if model_.events else {}
+        analysis.step_words = bookkeeping_in_words(UseCaseInfo.parse(checked.compiled.files["usecase.yaml"]))
         try:  # as pelea check does, on the problem's card as the therapist draws (a proof only, in 1 s)
             found += [_located("warning", w, None, root)
                       for w in check_goals_reachable(checked.compiled, GOAL_PROOF_IN_EDITOR)]

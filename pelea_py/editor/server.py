@@ -11,6 +11,7 @@ for the page, never a server crash.
 from __future__ import annotations
 
 import asyncio
+import copy
 import hmac
 import json
 import mimetypes
@@ -41,6 +42,7 @@ from pelea_py.app.runs import as_namespace, current_run
 from pelea_py.core.files import write_atomically
 from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
 from pelea_py.editor.live import LiveError, RunControl
+from pelea_py.editor.patterns import PatternError, insert, patterns
 from pelea_py.errors import PeleaError
 from pelea_py.report.page import told_in_words
 from pelea_py.report.story import read_trace, tell, timeline_svg
@@ -273,6 +275,37 @@ def _edited(state: EditorState, body: dict[str, Any]) -> tuple[ModelDocument, di
         raise BadRequest(str(error)) from None
 
 
+def _insert_pattern(document: ModelDocument, catalogues: dict[str, Any], pattern: str, at: str | None,
+                    types: dict[str, str], file_name: str) -> dict[str, Any]:
+    """A pattern inserted into the page's model; its actions' catalogue lines named with the parameters
+    the compiler gives them (in the order a catalogue must list them), once the model compiles."""
+    try:
+        inserted = insert(document.tree.getroot(), pattern, at, types)
+    except PatternError as error:
+        raise BadRequest(str(error)) from None
+    analysis = analyse(document, file_name, catalogues)
+    high = copy.deepcopy(catalogues.get("high_to_low") or {})
+    known = analysis.parameters
+    waiting = [action for action in inserted.commands if action not in known]
+    if inserted.commands and not waiting:
+        high.setdefault("format", 1)
+        high.setdefault("domain", document.tree.getroot().get("name", "use-case"))
+        high.setdefault("default", "identity")
+        actions = high.setdefault("actions", {}) or {}
+        high["actions"] = actions
+        for action, commands in inserted.commands.items():
+            actions[action] = {"parameters": [name for name, _ in known[action]], "commands": commands}
+        catalogues = {**catalogues, "high_to_low": high}
+        analysis = analyse(document, file_name, catalogues)
+    said = f"inserted {pattern}: {', '.join(inserted.states + inserted.actions)}"
+    if inserted.renamed:
+        said += f" (renamed: {', '.join(f'{a} → {b}' for a, b in inserted.renamed.items())})"
+    if waiting:
+        said += "; its catalogue lines wait for a model without errors"
+    return {"tree": document.page_tree(), "catalogues": catalogues, "analysis": analysis.as_json(),
+            "states": inserted.states, "actions": inserted.actions, "message": said}
+
+
 def create_app(state: EditorState) -> Starlette:
     """The editor's routes for one model; every one behind the token."""
 
@@ -302,6 +335,19 @@ def create_app(state: EditorState) -> Starlette:
         analysis = await run_in_threadpool(analyse, state.document, name(), state.template_catalogues)
         return JSONResponse({"file": None, "folder": str(state.folder), "tree": state.document.page_tree(),
                              "catalogues": state.template_catalogues, "analysis": analysis.as_json()})
+
+    async def pattern_list(request: Request) -> Response:
+        """The patterns a use case is built from (see pelea_py/editor/patterns.py)."""
+        return JSONResponse({"patterns": [p.as_json() for p in patterns().values()]})
+
+    async def insert_pattern(request: Request) -> Response:
+        body = await _body(request)
+        document, catalogues = _edited(state, body)
+        at, types = body.get("at"), body.get("types") or {}
+        if at is not None and not isinstance(at, str) or not isinstance(types, dict):
+            raise BadRequest("'at' is a state's id (or null), 'types' maps a pattern's type to one of the model's")
+        return JSONResponse(await run_in_threadpool(_insert_pattern, document, catalogues, str(body.get("name")), at,
+                                                    {str(k): str(v) for k, v in types.items()}, name()))
 
     async def check(request: Request) -> Response:
         document, catalogues = _edited(state, await _body(request))
@@ -462,6 +508,8 @@ def create_app(state: EditorState) -> Starlette:
         Route("/api/model", model),
         Route("/api/templates", templates),
         Route("/api/template", from_template, methods=["POST"]),
+        Route("/api/patterns", pattern_list),
+        Route("/api/pattern", insert_pattern, methods=["POST"]),
         Route("/api/check", check, methods=["POST"]),
         Route("/api/save", save, methods=["POST"]),
         Route("/api/export", export, methods=["POST"]),

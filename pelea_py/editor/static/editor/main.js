@@ -10,7 +10,7 @@ import {nodeFor} from './placement.js';
 import {refreshRuns, replayLoad, replayMove, runAttach, runStart, runStop} from './session.js';
 import {dropped, fitView, READABLE_ZOOM, runLayout, showViewHint, STYLE} from './diagram.js';
 import {render, renderPddl, select, showPanel} from './panels.js';
-import {cancelMode, connect, connectToNewState, deleteSelected, exportPddl, fromTemplate, newEvent, newIsland, newState, plan,
+import {cancelMode, connect, connectToNewState, deleteSelected, exportPddl, fromTemplate, insertPattern, newEvent, newIsland, newState, plan,
   save} from './toolbar.js';
 
 // The page's introspection surface, for the browser tests (driver.execute_script) and the console: a
@@ -57,6 +57,7 @@ async function start() {
   document.getElementById('layout').onclick = runLayout;
   document.getElementById('save').onclick = () => save();
   document.getElementById('from-template').onclick = fromTemplate;
+  document.getElementById('insert-pattern').onclick = insertPattern;
   document.getElementById('save-as').onclick = () => save(true);
   document.getElementById('plan').onclick = plan;
   document.getElementById('export').onclick = exportPddl;

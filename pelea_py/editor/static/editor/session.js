@@ -172,16 +172,10 @@ export function renderRun() {
     title: `(${[step.name, ...(step.args || [])].join(' ')})`}, `${i + 1}. ${stepInWords(step)}`)));
 }
 // A plan step as the Run panel says it: the model's actions as they are, the architecture's own
-// bookkeeping in words (its PDDL name on hover).
+// bookkeeping in the words the server gives (those of the recovery told), its PDDL name on hover.
 function stepInWords(step) {
-  const restorer = /^restore-island-(\d+)$/.exec(step.name), island = restorer && islands()[+restorer[1] - 1];
-  if (island) {
-    const name = islandKey(island.node), style = (S.analysis.islands || {})[name] || 'restarts';
-    const how = style.startsWith('resumes') ? `goes on, with ${style.slice('resumes '.length)} as they were` : 'starts again';
-    return `island ${name} ${how} at ${island.node.attrs['restoration-point']}`;
-  }
-  if (step.name === 'resume-nominal-flow') return 'back to the flow';
-  return `(${[step.name, ...(step.args || [])].join(' ')})`;
+  const words = (S.analysis.step_words || {})[step.name];
+  return words || `(${[step.name, ...(step.args || [])].join(' ')})`;
 }
 // The event buttons change with the model, not with each message: a button pressed while the
 // session talks stays the same button, with the objects chosen for it.

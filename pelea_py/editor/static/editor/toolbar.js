@@ -1,4 +1,4 @@
-// The toolbar's commands: new state, action, island and event, delete, save, plan, export.
+// The toolbar's commands: new state, action, island and event, insert a pattern, delete, save, plan, export.
 
 import {S} from './state.js';
 import {
@@ -192,4 +192,44 @@ export async function fromTemplate() {
   render(true);
   summarize();
   setStatus(`a new use case from the template ${chosen}: edit it, then Save to give it a name · unsaved changes`);
+}
+// Insert pattern: one idea the docs teach (a greeting phase, rounds, encourage until ready, an event with
+// its correction, a group turn) put into the model at the selected state, its types the model's own as
+// chosen here, with its catalogue lines; the server merges it (names already taken get a number), and
+// it is one edit: Undo takes it all back.
+export async function insertPattern() {
+  const answer = await api('/api/patterns');
+  if (!answer) return;
+  const at = S.selected && S.selected.startsWith('state:') ? S.selected.slice(6) : null;
+  const dialog = document.getElementById('pattern-dialog'), choice = document.getElementById('pattern-name');
+  const byName = Object.fromEntries(answer.patterns.map(p => [p.name, p]));
+  choice.replaceChildren(...answer.patterns.map(p => h('option', {value: p.name}, p.title)));
+  const modelTypes = kids(child(S.tree, 'types'), 'type').map(t => t.attrs.name);
+  const describe = () => {
+    const chosen = byName[choice.value];
+    document.getElementById('pattern-description').textContent = chosen.description;
+    document.getElementById('pattern-where').textContent = !chosen.at_state ? 'It is added to the events.'
+      : at ? `It starts from the selected state ${at}.` : 'Select the state it starts from first (an empty model needs none).';
+    document.getElementById('pattern-types').replaceChildren(...chosen.types.map(kind => h('label', {class: 'row'},
+      `its ${kind} is `, h('select', {'data-pattern-type': kind},
+        ...[...new Set([...(modelTypes.includes(kind) ? [kind] : []), ...modelTypes])].map(t => h('option', {value: t}, `the model's ${t}`)),
+        ...(modelTypes.includes(kind) ? [] : [h('option', {value: kind, selected: ''}, `a new type ${kind}`)])))));
+  };
+  choice.onchange = describe;
+  describe();
+  const chosen = await new Promise(resolve => {
+    dialog.onclose = () => resolve(dialog.returnValue === 'insert' ? choice.value : null);
+    dialog.returnValue = '';
+    dialog.showModal();
+  });
+  if (!chosen) return;
+  const types = Object.fromEntries([...document.querySelectorAll('#pattern-types select')].map(s => [s.dataset.patternType, s.value]));
+  const merged = await api('/api/pattern', {name: chosen, at: byName[chosen].at_state ? at : null, types,
+                                            tree: S.tree, catalogues: S.catalogues});
+  if (!merged) return;
+  edit(() => { S.tree = merged.tree; S.catalogues = merged.catalogues; });
+  S.analysis = merged.analysis;
+  S.done = merged.message;
+  if (merged.states.length) select(`state:${merged.states[0]}`);
+  summarize();
 }
