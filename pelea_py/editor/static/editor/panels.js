@@ -396,7 +396,8 @@ export function renderPddl() {
 }
 
 export function render(fit = false) {
-  document.getElementById('title').textContent = `${S.tree.attrs.name || 'use case'} — ${S.file || 'new, not saved yet'}`;
+  const title = document.getElementById('title');
+  title.textContent = title.title = `${S.tree.attrs.name || 'use case'} — ${S.file || 'new, not saved yet'}`;
   renderTabs();
   const pddl = S.tab === 'pddl';
   document.getElementById('cy-area').hidden = pddl;
