@@ -505,8 +505,18 @@ def test_a_pattern_goes_in_at_the_chosen_state_with_its_catalogue_lines_and_undo
     assert "encourage" not in page.js("return Object.keys(S.catalogues.high_to_low.actions)")
 
 
+def _guide_step(page: Editor) -> int:
+    """The walk-through's step to do now (the number of steps: all done)."""
+    return int(page.js("return document.getElementById('guide').dataset.step"))
+
+
 def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_path):
+    """Built as the Guide tab says, step by step: the guide opens with the empty use case and ticks each
+    step when the model has it."""
     page = editor(model=None, scenario=None)
+    assert page.css("#guide").is_displayed() and _guide_step(page) == 0
+    assert "First steps" in page.css("#guide").text
+    page.shot("guide-at-start")
     page.panel("types")
     for name in ("robot", "child"):
         _add_row(page, page.css("#types"), "type")
@@ -529,6 +539,7 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
             card = page.driver.find_elements(By.CSS_SELECTOR, "#predicates .card")[-1]
             Select(_row_inputs(page, card, "type")[-1]).select_by_value(kind_)
             page.settle()
+    assert _guide_step(page) == 2  # types and facts are there: the states now
     # three states, two actions: waiting -> child-arrived -> child-greeted
     for _ in range(3):
         page.css("#new-state").click()
@@ -556,6 +567,7 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
             predicate)
         page.settle()
         _fill_last(page, "inspector", "args", args)
+    assert _guide_step(page) == 4
     # an island from the arrived state, and the greeted state dragged into it (here: chosen in its form)
     page.tap("state:child-arrived")
     page.css("#new-island").click()
@@ -601,6 +613,7 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
     Select(rows.find_elements(By.CSS_SELECTOR, 'select[data-attr="tag"]')[-1]).select_by_value("delete")
     page.settle()
     page.shot("new-use-case-event-tab")
+    assert _guide_step(page) == 6
     # the problem: one robot, one child, the child greeted
     page.panel("problems")
     _add_row(page, page.css("#problems"), "problem")
@@ -616,7 +629,16 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
     _fill_last(page, "problems", "args", "nao ana")
     page.wait_for(lambda d: page.css("#status").text.startswith("no errors"))
     page.shot("new-use-case-flow-and-problem")
+    assert _guide_step(page) == 7  # all there but the save
     _save_as(page, "greeting.xml", button="#save")  # a new use case: Save asks for its name in the page
+    page.panel("guide")
+    assert _guide_step(page) == 8 and "Done: the use case is whole" in page.css("#guide").text
+    page.shot("guide-done")
+    page.css("#undo").click()  # undone, its step is to do again
+    page.settle()
+    assert _guide_step(page) < 8
+    page.css("#redo").click()
+    page.settle()
     model = tmp_path / "greeting.xml"
     use_case = read_model(model)
     assert [s for s in use_case.states] == ["waiting", "child-arrived", "child-greeted"]

@@ -7,6 +7,7 @@
 import {S} from './state.js';
 import {api, drawWith, edit, redo, setStatus, snapshot, summarize, undo} from './edits.js';
 import {nodeFor} from './placement.js';
+import {states} from './tree.js';
 import {refreshRuns, replayLoad, replayMove, runAttach, runStart, runStop} from './session.js';
 import {dropped, fitView, READABLE_ZOOM, runLayout, showViewHint, STYLE} from './diagram.js';
 import {render, renderPddl, select, showPanel} from './panels.js';
@@ -84,6 +85,7 @@ async function start() {
   S.saved = snapshot();
   render(true);
   summarize();
+  if (!states().length) showPanel('guide');  // a new, empty use case starts with the walk-through
   await refreshRuns();
   document.body.dataset.ready = 'true';
 }

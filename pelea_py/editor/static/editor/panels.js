@@ -1,6 +1,7 @@
 // The side panels (the selected element's form, types, predicates, functions, problems, catalogue, checks,
 // plan), the canvas tabs and the PDDL view, and render(): the whole page redrawn from the state.
 
+import {renderGuide} from './guide.js';
 import {S} from './state.js';
 import {
   actions, allActionNames, attach, child, EFFECTS, el, EVENT_ORDER, events, findState, flow, functionNames,
@@ -404,7 +405,7 @@ export function render(fit = false) {
   document.getElementById('pddl-view').hidden = !pddl;
   if (pddl) renderPddl(); else { S.cy.resize(); drawCanvas(fit); }
   renderInspector(); renderTypes(); renderPredicates(); renderFunctions(); renderProblems(); renderCatalogue();
-  renderMessages(); renderPlan(); renderRun(); renderEventButtons();
+  renderMessages(); renderPlan(); renderRun(); renderEventButtons(); renderGuide();
   const problem = document.getElementById('problem');
   const chosen = problem.value;
   problem.replaceChildren(...kids(child(S.tree, 'problems'), 'problem').map(p => h('option', {selected: p.attrs.name === chosen}, p.attrs.name)));
