@@ -6,6 +6,7 @@ passes its asserts but looks broken is broken).
 
 from __future__ import annotations
 
+import json
 import re
 import shutil
 import signal
@@ -462,7 +463,9 @@ def test_a_new_use_case_from_a_template_checks_clean_saves_with_its_catalogues_a
     assert f"catalogues (from the model's folder): highToLow {tmp_path.resolve() / 'high_to_low.yaml'}" in done.stdout
 
 
-def _insert_pattern(page: Editor, name: str, types: dict[str, str], said: str = "inserted") -> None:
+def _insert_pattern(page: Editor, name: str, types: dict[str, str], said: str = "") -> None:
+    """Insert pattern NAME with the dialog; done when it is one more edit (or, refused, the status says SAID)."""
+    edits = page.js("return S.undo.length")
     page.css("#insert-pattern").click()
     page.wait_for(lambda d: page.css("#pattern-dialog").is_displayed())
     Select(page.css("#pattern-name")).select_by_value(name)
@@ -470,7 +473,10 @@ def _insert_pattern(page: Editor, name: str, types: dict[str, str], said: str = 
         Select(page.css(f'#pattern-types select[data-pattern-type="{kind}"]')).select_by_value(chosen)
     page.shot(f"pattern-{name}-dialog")
     page.css("#pattern-confirm").click()
-    page.wait_for(lambda d: said in page.css("#status").text)
+    if said:
+        page.wait_for(lambda d: said in page.css("#status").text)
+    else:
+        page.wait_for(lambda d: page.js("return S.undo.length") > edits)
     page.settle()
 
 
@@ -652,6 +658,150 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
 
     outcome = solve(load_task(tmp_path / "out" / "domain.pddl", tmp_path / "out" / "problem.pddl").problem)
     assert outcome.solved and [a for a, _ in outcome.steps] == ["see-child", "greet-child"]
+
+
+#: Counts what a person does in the page, as the page sees it: a click (a button, a tab, a checkbox), a
+#: field typed and left, a choice in a list, a tap on the diagram (a click on the canvas is its tap).
+_COUNT_UI_ACTIONS = """
+window.uiActions = {click: 0, typed: 0, chosen: 0, tap: 0};
+document.addEventListener('click', e => {
+  if (!e.target.closest('#cy') && !['SELECT', 'OPTION'].includes(e.target.tagName)) uiActions.click++;
+}, true);
+document.addEventListener('change', e => {
+  if (e.target.tagName === 'SELECT') uiActions.chosen++;
+  else if (e.target.tagName === 'INPUT' && e.target.type !== 'checkbox') uiActions.typed++;
+}, true);
+cy.on('tap', () => uiActions.tap++);
+"""
+
+
+def _rename(page: Editor, element: str, attr: str, value: str) -> None:
+    page.tap(element)
+    page.type_into(page.css(f'#inspector input[data-attr="{attr}"]'), value)
+
+
+def test_a_memory_game_is_built_from_a_template_and_patterns_in_few_ui_actions_and_runs(editor, tmp_path):
+    """The therapist's memory game (residents take turns to find pairs of cards; the robot encourages
+    one who hesitates at the end), built as a person would: New from template (the group quiz), the
+    phases and moves renamed, Insert pattern (encourage until ready), an action to a new state, the
+    events renamed, a goal added, Save. Every UI action is counted by the page; the game checks clean
+    and runs to its goal through a resident leaving mid-round."""
+    page = editor(model=None, scenario=None)
+    page.js(_COUNT_UI_ACTIONS)
+    page.css("#from-template").click()
+    page.wait_for(lambda d: page.css("#template-dialog").is_displayed())
+    Select(page.css("#template-name")).select_by_value("group-quiz")
+    page.css("#template-confirm").click()
+    page.wait_for(lambda d: "from the template group-quiz" in page.css("#status").text)
+    page.settle()
+    for old, new in (("quiz", "round"), ("asked", "cards-shown"), ("answered", "cards-turned")):
+        _rename(page, f"state:{old}", "id", new)
+    for old, new in (("start-quiz", "start-game"), ("ask-question", "show-cards"), ("give-feedback", "judge-pair"),
+                     ("end-quiz", "end-game")):
+        _rename(page, f"action:{old}", "name", new)
+    _rename(page, "island:quiz", "name", "game")
+    page.tap("state:closing")  # the resident who hesitates to tidy up is encouraged until ready
+    _insert_pattern(page, "encourage-until-ready", {"person": "resident"})
+    page.tap("state:activity-ready")
+    page.driver.find_element(By.XPATH, "//*[@id='inspector']//button[text()='+ action from here']").click()
+    spot = page.js("const b = cy.elements().renderedBoundingBox(), c = cy.container();"
+                   "return [(b.x1 + b.x2) / 2, Math.min(b.y2 + 60, c.clientHeight - 20), c.clientWidth, c.clientHeight]")
+    from selenium.webdriver.common.action_chains import ActionChains
+    ActionChains(page.driver).move_to_element_with_offset(page.css("#cy"), spot[0] - spot[2] / 2,
+                                                          spot[1] - spot[3] / 2).click().perform()
+    page.settle()
+    page.type_into(page.css('#inspector input[data-attr="id"]'), "tidied-up")
+    made = page.js("return cy.edges().filter(e => e.target().id() === 'state:tidied-up').id()")
+    _rename(page, made, "name", "thank-resident")
+    _add_row(page, page.css("#inspector"), "add")
+    Select(page.driver.find_elements(By.CSS_SELECTOR, '#inspector select[data-attr="predicate"]')[-1]).select_by_value(
+        "greeted")
+    page.settle()
+    for old, new in (("resident-dozes", "resident-tired"), ("resident-leaves", "resident-left"), ("loud-noise", "noise")):
+        page.css(f'[data-tab="event:{old}"]').click()
+        page.settle()
+        page.type_into(page.css('#inspector input[data-attr="name"]'), new)
+    page.panel("problems")
+    page.type_into(page.driver.find_elements(By.CSS_SELECTOR, '#problems input[data-attr="name"]')[0], "memory-afternoon")
+    _add_row(page, page.css("#problems"), "fact")  # the last 'fact' button: a goal
+    _fill_last(page, "problems", "predicate", "activity-begun", select=True)
+    _fill_last(page, "problems", "args", "ann")
+    page.css('[data-tab="flow"]').click()
+    page.css("#fit").click()
+    page.settle()
+    page.shot("memory-game-built")
+    assert [m["text"] for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == [], page.js(
+        "return JSON.stringify(S.tree.children.find(c => c.tag === 'workflow').children.filter(c => c.tag === 'action' && c.attrs.name === 'thank-resident'))")
+    _save_as(page, "memory-game.xml", button="#save")
+    counted = page.js("return uiActions")
+    total = sum(counted.values())
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    (SHOTS / "memory-game-ui-actions.json").write_text(json.dumps({"total": total, **counted}, indent=2))
+    assert total <= 200, counted  # the issue's bound, from a template (the first try from nothing took 415)
+    game = read_model(tmp_path / "memory-game.xml")
+    assert (len(game.states), len(game.actions), len(game.islands), len(game.events)) == (9, 12, 2, 3)
+    assert len(game.for_loops) == 1 and len(game.while_loops) == 1
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", str(tmp_path / "memory-game.xml"), "--set",
+                           "sim_robot.command_duration=0.05", "--inject-after", "show-cards#2", "resident-left bob",
+                           "--runs-dir", str(tmp_path / "runs")], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert done.returncode == 0 and "GOAL REACHED" in done.stdout, done.stdout[-3000:]
+    assert "-> (encourage nao ann)" in done.stdout and "-> (begin-activity nao ann)" in done.stdout  # the while-loop
+
+
+def test_a_memory_game_is_built_from_nothing_with_patterns_in_few_ui_actions_and_runs(editor, tmp_path):
+    """The same game from an empty use case, with patterns only: a greeting phase, encourage until ready,
+    rounds made an island of their own, three events, a problem. Counted by the page; it checks clean
+    and runs to its goal through the resident walking away mid-round."""
+    page = editor(model=None, scenario=None)
+    page.js(_COUNT_UI_ACTIONS)
+    _insert_pattern(page, "greeting-phase", {})  # an empty model: it brings its own start
+    page.panel("problems")  # the problem first: the rounds' bound goes into every problem there is
+    _add_row(page, page.css("#problems"), "problem")
+    for name, kind in (("nao", "robot"), ("ann", "person")):
+        _add_row(page, page.css("#problems"), "object")
+        _fill_last(page, "problems", "name", name)
+        _fill_last(page, "problems", "type", kind, select=True)
+    page.tap("state:person-greeted")
+    _insert_pattern(page, "encourage-until-ready", {})
+    page.tap("state:activity-ready")
+    _insert_pattern(page, "rounds", {})
+    page.tap("state:round-ready")
+    page.css("#new-island").click()
+    page.settle()
+    page.tap("state:round-over")
+    Select(page.css('#inspector select[data-attr="island"]')).select_by_value("island-1")
+    page.settle()
+    for _ in range(3):
+        _insert_pattern(page, "event-with-correction", {})
+    for old, new in (("person-walks-away-2", "resident-tired"), ("person-walks-away-3", "noise")):
+        page.css(f'[data-tab="event:{old}"]').click()
+        page.settle()
+        page.type_into(page.css('#inspector input[data-attr="name"]'), new)
+    page.panel("problems")
+    for predicate, args in (("greeted", "nao ann"), ("rounds-done", "nao")):
+        _add_row(page, page.css("#problems"), "fact")  # the last 'fact' button: a goal
+        _fill_last(page, "problems", "predicate", predicate, select=True)
+        _fill_last(page, "problems", "args", args)
+    page.css('[data-tab="flow"]').click()
+    page.css("#fit").click()
+    page.settle()
+    page.shot("memory-game-from-nothing")
+    assert [m["text"] for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == []
+    _save_as(page, "memory-game.xml", button="#save")
+    counted = page.js("return uiActions")
+    total = sum(counted.values())
+    (SHOTS / "memory-game-from-nothing-ui-actions.json").write_text(json.dumps({"total": total, **counted}, indent=2))
+    assert total <= 200, counted
+    game = read_model(tmp_path / "memory-game.xml")
+    assert (len(game.states), len(game.islands), len(game.events)) == (8, 2, 3)
+    assert len(game.for_loops) == 1 and len(game.while_loops) == 1
+    high = yaml.safe_load((tmp_path / "high_to_low.yaml").read_text())
+    assert {"greet-person", "encourage", "play-round", "call-person-back"} <= set(high["actions"])
+    done = subprocess.run([sys.executable, "-m", "pelea_py.cli", "run", str(tmp_path / "memory-game.xml"), "--set",
+                           "sim_robot.command_duration=0.05", "--inject-after", "play-round#2", "person-walks-away ann",
+                           "--runs-dir", str(tmp_path / "runs")], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert done.returncode == 0 and "GOAL REACHED" in done.stdout, done.stdout[-3000:]
+    assert "-> (call-person-back ann)" in done.stdout and "say \"Come on" not in done.stdout
 
 
 def test_new_effects_and_loops_start_without_an_error(editor, tmp_path):

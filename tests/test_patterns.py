@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 import yaml
+from lxml import etree
 
 from compiler.document import ModelDocument
 from pelea_py.app.preflight import SCENARIOS
@@ -88,3 +89,17 @@ def test_a_pattern_that_cannot_go_in_as_asked_says_why_and_changes_nothing(name,
     assert document.normal_form() == before
     with pytest.raises(BadRequest, match=said):
         _insert_pattern(document, catalogues, name, at, types, "model.xml")
+
+
+def test_a_patterns_catalogue_lines_come_while_a_problem_is_still_half_written():
+    """A problem with its objects and nothing else yet is an error of its own: the pattern's lines still get the
+    parameters the workflow gives them."""
+    document = ModelDocument.new("x")
+    first = _insert_pattern(document, {}, "greeting-phase", None, {}, "model.xml")
+    problems = document.tree.getroot().find("problems")
+    objects = etree.SubElement(etree.SubElement(problems, "problem", name="p1"), "objects")
+    etree.SubElement(objects, "object", name="nao", type="robot")
+    answer = _insert_pattern(document, first["catalogues"], "encourage-until-ready", "person-greeted", {}, "model.xml")
+    assert _errors(answer)  # the half-written problem
+    lines = answer["catalogues"]["high_to_low"]["actions"]
+    assert lines["encourage"]["parameters"] == ["r", "p"] and "greet-person" in lines

@@ -9,16 +9,20 @@ there.
 
 from __future__ import annotations
 
+import copy
 import re
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from lxml import etree
+
 from compiler import ModelError
 from compiler.document import ModelDocument, element_at
 from compiler.formalize import Formalizer
 from compiler.pipeline import TARGETS
+from compiler.reader import read_model
 from compiler.recovery import after_an_event
 from compiler.yaml_text import dump
 from pelea_py.app.preflight import HIGH, LOW, Catalogues, PreflightError, check_goals_reachable, check_model
@@ -63,6 +67,23 @@ def catalogue_texts(catalogues: dict[str, Any]) -> dict[str, str]:
     """The catalogue files the page's tables stand for (a table left empty: no file, identity)."""
     return {CATALOGUE_FILES[key]: dump(data) for key, data in catalogues.items()
             if key in CATALOGUE_FILES and data}
+
+
+def action_parameters(document: ModelDocument, file_name: str) -> dict[str, list[str]]:
+    """Each action's parameters in the compiler's order, from the workflow alone (no problem, no check): a
+    model whose problems or checks are not right yet still has them (a pattern's catalogue lines need them); {} when the
+    model cannot be read at all."""
+    root = copy.deepcopy(document.tree.getroot())
+    for problem in root.findall("problems/problem"):  # an action's parameters never depend on a problem
+        problem.getparent().remove(problem)
+    with tempfile.TemporaryDirectory(prefix="pelea-editor-") as folder:
+        model = Path(folder) / file_name
+        model.write_bytes(etree.tostring(root))
+        try:
+            domain = Formalizer(read_model(model)).domain()
+        except (ModelError, ValueError, KeyError):
+            return {}
+    return {a.name: [name.lstrip("?") for name, _ in a.parameters] for a in domain.actions}
 
 
 #: Every edit is checked: the planner gets a second to prove a goal unreachable (a few ms is usual).

@@ -40,7 +40,7 @@ from compiler.output import write_outputs
 from pelea_py.app.preflight import SCENARIOS, find_catalogues
 from pelea_py.app.runs import as_namespace, current_run
 from pelea_py.core.files import write_atomically
-from pelea_py.editor.analysis import CATALOGUE_FILES, analyse, catalogue_texts
+from pelea_py.editor.analysis import CATALOGUE_FILES, action_parameters, analyse, catalogue_texts
 from pelea_py.editor.live import LiveError, RunControl
 from pelea_py.editor.patterns import PatternError, insert, patterns
 from pelea_py.errors import PeleaError
@@ -285,7 +285,9 @@ def _insert_pattern(document: ModelDocument, catalogues: dict[str, Any], pattern
         raise BadRequest(str(error)) from None
     analysis = analyse(document, file_name, catalogues)
     high = copy.deepcopy(catalogues.get("high_to_low") or {})
-    known = analysis.parameters
+    known = {name: [p for p, _ in params] for name, params in analysis.parameters.items()}
+    if any(action not in known for action in inserted.commands):  # a slip elsewhere: from the workflow alone
+        known = action_parameters(document, file_name)
     waiting = [action for action in inserted.commands if action not in known]
     if inserted.commands and not waiting:
         high.setdefault("format", 1)
@@ -294,14 +296,14 @@ def _insert_pattern(document: ModelDocument, catalogues: dict[str, Any], pattern
         actions = high.setdefault("actions", {}) or {}
         high["actions"] = actions
         for action, commands in inserted.commands.items():
-            actions[action] = {"parameters": [name for name, _ in known[action]], "commands": commands}
+            actions[action] = {"parameters": known[action], "commands": commands}
         catalogues = {**catalogues, "high_to_low": high}
         analysis = analyse(document, file_name, catalogues)
     said = f"inserted {pattern}: {', '.join(inserted.states + inserted.actions)}"
     if inserted.renamed:
         said += f" (renamed: {', '.join(f'{a} → {b}' for a, b in inserted.renamed.items())})"
     if waiting:
-        said += "; its catalogue lines wait for a model without errors"
+        said += "; its catalogue lines wait for a model that reads (fix the error first, then insert it again)"
     return {"tree": document.page_tree(), "catalogues": catalogues, "analysis": analysis.as_json(),
             "states": inserted.states, "actions": inserted.actions, "message": said}
 

@@ -3,7 +3,7 @@
 // of a name the same.
 
 import {S} from './state.js';
-import {attach, child, el, kids, predicateNames, remove} from './tree.js';
+import {actions, attach, child, el, events, findState, kids, predicateNames, remove} from './tree.js';
 import {edit, redraw, setStatus} from './edits.js';
 
 export function h(tag, props = {}, ...content) {
@@ -61,17 +61,48 @@ export function rows(parent, tags, columns, {order = null, fresh = null, title =
   list.append(h('button', {class: 'small', 'data-add': tags[0], onclick: add}, `+ ${title || tags[0]}`));
   return list;
 }
-// A predicate chosen for a fact of the workflow fills in its arguments as variables named after the
-// predicate's parameters (?robot ?patient), to be renamed if two differ; a problem's facts name
-// objects, which only the therapist knows.
-const withVariables = (item, name) => {
-  if (item.attrs.args) return;
-  const signature = kids(child(S.tree, 'predicates'), 'predicate').find(p => p.attrs.name === name);
-  const params = signature ? kids(signature, 'param').map(p => `?${p.attrs.name}`) : [];
-  if (params.length) item.attrs.args = params.join(' ');
+// A predicate chosen for a fact or an effect fills in its arguments, unless those written fit it: an
+// effect takes its action's own variables by type (greeted ?r ?c in an action of ?r ?c), else — and a
+// state's fact always — variables named after the predicate's parameters (?robot ?patient), to be
+// renamed if two differ; a problem's facts name objects, which only the therapist knows.
+export const fillArguments = (item, name) => {
+  const arity = parametersOf(name).length;
+  const given = (item.attrs.args || '').split(/\s+/).filter(Boolean);
+  if (given.length === arity && arity) return;
+  if (!arity) { delete item.attrs.args; return; }
+  const action = ownerOf(item);
+  const own = action ? (S.analysis.parameters[action.attrs.name] || variablesOf(action.attrs.from)) : [];
+  item.attrs.args = argumentsFor(name, own).join(' ');
 };
+const parametersOf = name => {
+  const signature = kids(child(S.tree, 'predicates'), 'predicate').find(p => p.attrs.name === name);
+  return signature ? kids(signature, 'param') : [];
+};
+// The action (or corrective action) an effect belongs to; none for a state's fact.
+const ownerOf = item => [...actions().map(a => a.node), ...events().flatMap(e => kids(e, 'corrective-action'))]
+  .find(a => a.children.includes(item)) || null;
+// The arguments of predicate ``name`` from variables [[name, type], ...]: the one variable of a
+// parameter's type, else one named after the parameter.
+export function argumentsFor(name, own) {
+  return parametersOf(name).map(param => {
+    const same = own.filter(([, type]) => type === param.attrs.type);
+    return same.length === 1 ? `?${same[0][0].replace(/^\?/, '')}` : `?${param.attrs.name}`;
+  });
+}
+// The variables of a state's facts, [[name, type], ...], typed by the predicates' parameters.
+export function variablesOf(stateId) {
+  const found = findState(stateId), seen = new Map();
+  const signatures = kids(child(S.tree, 'predicates'), 'predicate');
+  for (const fact of found ? kids(found.node, 'fact') : []) {
+    const params = kids(signatures.find(p => p.attrs.name === fact.attrs.predicate) || {children: []}, 'param');
+    (fact.attrs.args || '').split(/\s+/).forEach((arg, i) => {
+      if (arg.startsWith('?') && params[i] && !seen.has(arg)) seen.set(arg, params[i].attrs.type);
+    });
+  }
+  return [...seen].map(([variable, type]) => [variable.slice(1), type]);
+}
 const predicateColumn = variables => ({attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate',
-  then: variables ? withVariables : null});
+  then: variables ? fillArguments : null});
 export const factColumns = (negation = true, objects = false) => [predicateColumn(!objects),
   {attr: 'args', label: objects ? 'objects (nao p1)' : 'args (?x ?y)'},
   ...(negation ? [{attr: 'negated', check: true, label: 'not'}] : [])];

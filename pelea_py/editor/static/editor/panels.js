@@ -10,7 +10,9 @@ import {
 } from './tree.js';
 import {edit, said, setStatus} from './edits.js';
 import {flagClass, flags, keyOfPath, nodeFor} from './placement.js';
-import {attrInput, attrSelect, effectColumns, factColumns, field, h, nameInput, nameTaken, rows} from './forms.js';
+import {
+  argumentsFor, attrInput, attrSelect, effectColumns, fillArguments, factColumns, field, h, nameInput, nameTaken, rows, variablesOf
+} from './forms.js';
 import {refreshRuns, renderEventButtons, renderRun} from './session.js';
 import {drawCanvas} from './diagram.js';
 
@@ -108,28 +110,11 @@ function addLoop(state, tag) {
 // exactly one, else a variable named after the parameter, as a state's new fact has.
 function freshEffect(action) {
   const predicate = predicateNames()[0] || '';
-  const signature = kids(child(S.tree, 'predicates'), 'predicate').find(p => p.attrs.name === predicate);
-  // [[variable, type], ...]: as compiled, else (a model that does not compile yet) as the facts of the
-  // state the action leaves type them
-  const own = S.analysis.parameters[action.attrs.name] || variablesOf(action.attrs.from);
-  const args = (signature ? kids(signature, 'param') : []).map(param => {
-    const same = own.filter(([, type]) => type === param.attrs.type);
-    return same.length === 1 ? `?${same[0][0].replace(/^\?/, '')}` : `?${param.attrs.name}`;
-  });
+  // as compiled, else (a model that does not compile yet) as the facts of the state the action leaves type them
+  const args = argumentsFor(predicate, S.analysis.parameters[action.attrs.name] || variablesOf(action.attrs.from));
   const effect = el('add', {predicate});
   if (args.length) effect.attrs.args = args.join(' ');
   return effect;
-}
-function variablesOf(stateId) {
-  const found = findState(stateId), seen = new Map();
-  const signatures = kids(child(S.tree, 'predicates'), 'predicate');
-  for (const fact of found ? kids(found.node, 'fact') : []) {
-    const params = kids(signatures.find(p => p.attrs.name === fact.attrs.predicate) || {children: []}, 'param');
-    (fact.attrs.args || '').split(/\s+/).forEach((arg, i) => {
-      if (arg.startsWith('?') && params[i] && !seen.has(arg)) seen.set(arg, params[i].attrs.type);
-    });
-  }
-  return [...seen].map(([variable, type]) => [variable.slice(1), type]);
 }
 function sensedPredicateNames() {
   return kids(child(S.tree, 'predicates'), 'predicate').filter(p => p.attrs.kind === 'sensed').map(p => p.attrs.name);
@@ -152,7 +137,8 @@ function actionForm(node) {
       params.length ? params.map(p => `?${p[0]} - ${p[1]}`).join('  ') : '(inferred when the model checks)')),
     h('p', {class: 'hint'}, 'The precondition is the state it leaves; list only what the action changes.'),
     h('h4', {}, 'effects'),
-    rows(node, EFFECTS, [{attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate (add, delete)'},
+    rows(node, EFFECTS, [{attr: 'predicate', options: () => ['', ...predicateNames()], label: 'predicate (add, delete)',
+      then: fillArguments},
       {attr: 'function', options: () => ['', ...functionNames()], label: 'function (increase, decrease, assign)'},
       {attr: 'args', label: 'args'}, {attr: 'value', label: 'value', class: 'narrow'}],
     {fresh: () => freshEffect(node), title: 'effect'})];
@@ -377,7 +363,7 @@ function showStep(step) {
 function renderTabs() {
   const nav = document.getElementById('canvas-tabs');
   const tab = (id, label, cls = '') => h('button', {class: `${cls}${S.tab === id ? ' active' : ''}`, 'data-tab': id,
-    onclick: () => { S.tab = id; S.selected = null; render(true); }}, label);
+    onclick: () => { S.tab = id; S.selected = null; render(true); if (id.startsWith('event:')) showPanel('inspector'); }}, label);
   const sensed = S.live.view && S.live.view.event ? S.live.view.event.split(' ')[0] : null;
   nav.replaceChildren(tab('flow', 'Nominal flow'), ...events().map(e => tab(`event:${e.attrs.name}`, `⚡ ${e.attrs.name}`,
     `event-tab${sensed === e.attrs.name ? ' live-event' : ''}`)),
