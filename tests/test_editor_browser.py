@@ -730,8 +730,7 @@ def test_a_memory_game_is_built_from_a_template_and_patterns_in_few_ui_actions_a
     page.css("#fit").click()
     page.settle()
     page.shot("memory-game-built")
-    assert [m["text"] for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == [], page.js(
-        "return JSON.stringify(S.tree.children.find(c => c.tag === 'workflow').children.filter(c => c.tag === 'action' && c.attrs.name === 'thank-resident'))")
+    assert [m["text"] for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == []
     _save_as(page, "memory-game.xml", button="#save")
     counted = page.js("return uiActions")
     total = sum(counted.values())
