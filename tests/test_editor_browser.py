@@ -675,6 +675,21 @@ cy.on('tap', () => uiActions.tap++);
 """
 
 
+def _saved_and_counted(page: Editor, shot: str) -> dict:
+    """Fit, a clean check, Save as memory-game.xml: the UI actions the page counted, kept in test-output."""
+    page.css('[data-tab="flow"]').click()
+    page.css("#fit").click()
+    page.settle()
+    page.shot(shot)
+    assert [m["text"] for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == []
+    _save_as(page, "memory-game.xml", button="#save")
+    counted = page.js("return uiActions")
+    counted["total"] = sum(counted.values())
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    (SHOTS / f"{shot}-ui-actions.json").write_text(json.dumps(counted, indent=2))
+    return counted
+
+
 def _rename(page: Editor, element: str, attr: str, value: str) -> None:
     page.tap(element)
     page.type_into(page.css(f'#inspector input[data-attr="{attr}"]'), value)
@@ -726,17 +741,8 @@ def test_a_memory_game_is_built_from_a_template_and_patterns_in_few_ui_actions_a
     _add_row(page, page.css("#problems"), "fact")  # the last 'fact' button: a goal
     _fill_last(page, "problems", "predicate", "activity-begun", select=True)
     _fill_last(page, "problems", "args", "ann")
-    page.css('[data-tab="flow"]').click()
-    page.css("#fit").click()
-    page.settle()
-    page.shot("memory-game-built")
-    assert [m["text"] for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == []
-    _save_as(page, "memory-game.xml", button="#save")
-    counted = page.js("return uiActions")
-    total = sum(counted.values())
-    SHOTS.mkdir(parents=True, exist_ok=True)
-    (SHOTS / "memory-game-ui-actions.json").write_text(json.dumps({"total": total, **counted}, indent=2))
-    assert total <= 200, counted  # the issue's bound, from a template (the first try from nothing took 415)
+    counted = _saved_and_counted(page, "memory-game-from-a-template")
+    assert counted["total"] <= 200, counted  # the issue's bound, from a template (the first try from nothing took 415)
     game = read_model(tmp_path / "memory-game.xml")
     assert (len(game.states), len(game.actions), len(game.islands), len(game.events)) == (9, 12, 2, 3)
     assert len(game.for_loops) == 1 and len(game.while_loops) == 1
@@ -781,16 +787,8 @@ def test_a_memory_game_is_built_from_nothing_with_patterns_in_few_ui_actions_and
         _add_row(page, page.css("#problems"), "fact")  # the last 'fact' button: a goal
         _fill_last(page, "problems", "predicate", predicate, select=True)
         _fill_last(page, "problems", "args", args)
-    page.css('[data-tab="flow"]').click()
-    page.css("#fit").click()
-    page.settle()
-    page.shot("memory-game-from-nothing")
-    assert [m["text"] for m in page.js("return S.analysis.messages") if m["severity"] == "error"] == []
-    _save_as(page, "memory-game.xml", button="#save")
-    counted = page.js("return uiActions")
-    total = sum(counted.values())
-    (SHOTS / "memory-game-from-nothing-ui-actions.json").write_text(json.dumps({"total": total, **counted}, indent=2))
-    assert total <= 200, counted
+    counted = _saved_and_counted(page, "memory-game-from-nothing")
+    assert counted["total"] <= 200, counted
     game = read_model(tmp_path / "memory-game.xml")
     assert (len(game.states), len(game.islands), len(game.events)) == (8, 2, 3)
     assert len(game.for_loops) == 1 and len(game.while_loops) == 1

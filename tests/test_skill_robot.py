@@ -58,20 +58,26 @@ class SkillRobot:
         self._log.close()
 
 
-@pytest.fixture()
-def skill_session(tmp_path):
-    """Start the skill robot with OPTIONS, then ``pelea run rehabilitation --robot …`` with ARGS on its domain."""
+def _sessions(tmp_path: Path, scenario: str, catalogue: Path, world: tuple[str, ...]):
+    """A starter of (skill robot with OPTIONS, ``pelea run SCENARIO --robot CATALOGUE`` with ARGS on its domain),
+    and what it started, for the fixture to close in reverse."""
     started: list = []
 
-    def start(options: list[str], args: list[str] = ()) -> tuple[SkillRobot, Session]:
+    def start(options: list[str], args: tuple[str, ...] | list[str] = ()) -> tuple[SkillRobot, Session]:
         domain = private_domain_id()
-        robot = SkillRobot(tmp_path, domain, *options)
+        robot = SkillRobot(tmp_path, domain, *options, world=world)
         started.append(robot)
-        session = Session(tmp_path, ["rehabilitation", "--robot", str(CATALOGUE), "--timeout", "120", *args],
-                          domain_id=domain)
+        session = Session(tmp_path, [scenario, "--robot", str(catalogue), "--timeout", "120", *args], domain_id=domain)
         started.append(session)
         return robot, session
 
+    return start, started
+
+
+@pytest.fixture()
+def skill_session(tmp_path):
+    """The skill robot in the rehabilitation's world, then ``pelea run rehabilitation --robot …``."""
+    start, started = _sessions(tmp_path, "rehabilitation", CATALOGUE, REHABILITATION)
     yield start
     for each in reversed(started):
         each.close()
@@ -230,18 +236,8 @@ BLOCKS_CATALOGUE = ROOT / "catalogues" / "blocks-game" / "skill_robot.yaml"
 
 @pytest.fixture()
 def blocks_session(tmp_path):
-    """The skill robot at its table of blocks with OPTIONS, then ``pelea run blocks-game --robot …``."""
-    started: list = []
-
-    def start(options: list[str], args: tuple[str, ...] = ()) -> tuple[SkillRobot, Session]:
-        domain = private_domain_id()
-        robot = SkillRobot(tmp_path, domain, *options, world=BLOCKS)
-        started.append(robot)
-        session = Session(tmp_path, ["blocks-game", "--robot", str(BLOCKS_CATALOGUE), "--timeout", "120", *args],
-                          domain_id=domain)
-        started.append(session)
-        return robot, session
-
+    """The skill robot at its table of blocks, then ``pelea run blocks-game --robot …``."""
+    start, started = _sessions(tmp_path, "blocks-game", BLOCKS_CATALOGUE, BLOCKS)
     yield start
     for each in reversed(started):
         each.close()
