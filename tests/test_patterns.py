@@ -103,3 +103,16 @@ def test_a_patterns_catalogue_lines_come_while_a_problem_is_still_half_written()
     assert _errors(answer)  # the half-written problem
     lines = answer["catalogues"]["high_to_low"]["actions"]
     assert lines["encourage"]["parameters"] == ["r", "p"] and "greet-person" in lines
+
+
+def test_rounds_inserted_twice_count_with_counters_of_their_own():
+    """The second rounds are other states and another counter and bound (numbered), on the same facts."""
+    document, catalogues = _rehabilitation()
+    first = _insert_pattern(document, catalogues, "rounds", "exercise-done", {}, "model.xml")
+    second = _insert_pattern(document, first["catalogues"], "rounds", "rounds-finished", {}, "model.xml")
+    assert second["analysis"]["messages"] == [], second["analysis"]["messages"]
+    loops = list(document.tree.getroot().iter("for-loop"))
+    assert [(loop.get("state"), loop.get("counter"), loop.get("bound")) for loop in loops][-2:] == [
+        ("round-ready", "round-counter", "rounds"), ("round-ready-2", "round-counter-2", "rounds-2")]
+    values = [v.get("function") for v in document.tree.getroot().iterfind("problems/problem/init/value")]
+    assert {"rounds", "rounds-2"} <= set(values)

@@ -31,11 +31,16 @@ PATTERNS = Path(__file__).resolve().parent / "patterns"
 HERE = "@here"
 #: The model's sections in the order the format writes them.
 SECTIONS = ("description", "types", "predicates", "functions", "workflow", "events", "problems")
-#: Attributes that name a state, an action, an island, a fact or a number, by what they name.
-STATE_KEYS = ("from", "to", "state", "restoration-point", "start")
-ACTION_KEYS = ("last", "exit")
-FACT_KEYS = ("predicate", "until")
-NUMBER_KEYS = ("function", "counter", "bound")
+#: What each kind of name is called on its own element, and the attributes that refer to it elsewhere.
+NAMED = {"state": ("id", ("from", "to", "state", "restoration-point", "start")),
+         "action": ("name", ("last", "exit")),
+         "corrective-action": ("name", ()),
+         "predicate": ("name", ("predicate", "until")),
+         "function": ("name", ("function", "counter", "bound")),
+         "island": ("name", ()),
+         "event": ("name", ())}
+#: Actions and corrective actions share one space of names (both are the domain's actions).
+SPACE = {"corrective-action": "action"}
 
 
 class PatternError(PeleaError, ValueError):
@@ -94,8 +99,9 @@ def insert(model: etree._Element, name: str, at: str | None, types: dict[str, st
         raise PatternError(f"choose the state {known[name].title.lower()} starts from first (click it), then insert")
     type_of = _types(model, pattern, types or {})
     names = _names(model, pattern, type_of)
-    names[HERE] = at if at is not None else _unique("start", states)
-    inserted = Inserted(renamed={old: new for old, new in names.items() if old != new and old != HERE})
+    names["state"][HERE] = at if at is not None else _unique("start", states)
+    inserted = Inserted(renamed={old: new for space in names.values() for old, new in space.items()
+                                 if old != new and old != HERE})
     _rename(pattern, names, type_of)
     if at is not None:
         for state in list(pattern.iterfind("workflow/state")):
@@ -127,26 +133,25 @@ def _signature(predicate: etree._Element, type_of: dict[str, str]) -> tuple:
     return params, predicate.get("kind", ""), predicate.get("persistent", "false")
 
 
-def _names(model: etree._Element, pattern: etree._Element, type_of: dict[str, str]) -> dict[str, str]:
-    """The name each of the pattern's names gets in the model: its own, or numbered where that is taken."""
-    names: dict[str, str] = {}
+def _names(model: etree._Element, pattern: etree._Element, type_of: dict[str, str]) -> dict[str, dict[str, str]]:
+    """The name each of the pattern's names gets in the model, per kind (a state and a fact may share a
+    name): its own, or numbered where the model has it already; a fact of the same signature is shared."""
+    names: dict[str, dict[str, str]] = {kind: {} for kind in ("state", "action", "predicate", "function", "island",
+                                                              "event")}
     theirs = {p.get("name"): p for p in model.iterfind("predicates/predicate")}
     for fact in pattern.iterfind("predicates/predicate"):
         own = fact.get("name", "")
         same = own in theirs and _signature(theirs[own], type_of) == _signature(fact, type_of)
-        names[own] = own if same or own not in theirs else _unique(own, set(theirs) | set(names.values()))
-    numbers = {f.get("name") for f in model.iterfind("functions/function")}
-    for number in pattern.iterfind("functions/function"):
-        names[number.get("name", "")] = _unique(number.get("name", ""), numbers)
-    for kind, found in (("state", "id"), ("island", "name"), ("event", "name")):
-        taken = {e.get(found) for e in model.iter(kind)}
+        names["predicate"][own] = own if same or own not in theirs else _unique(own, set(theirs))
+    for kind, (key, _) in NAMED.items():
+        if kind == "predicate":
+            continue
+        space = SPACE.get(kind, kind)
+        taken = {e.get(key) for tag, (k, _) in NAMED.items() if SPACE.get(tag, tag) == space for e in model.iter(tag)}
         for element in pattern.iter(kind):
-            if element.get(found) != HERE:
-                names[element.get(found, "")] = _unique(element.get(found, ""), taken)
-    actions = {e.get("name") for e in model.iter("action", "corrective-action")}
-    for element in pattern.iter("action", "corrective-action"):
-        if element.getparent().tag != "catalogue":
-            names[element.get("name", "")] = _unique(element.get("name", ""), actions)
+            own = element.get(key, "")
+            if own != HERE and element.getparent().tag != "catalogue":
+                names[space][own] = _unique(own, taken | set(names[space].values()) - {own})
     return names
 
 
@@ -159,16 +164,15 @@ def _unique(name: str, taken: set) -> str:
     return f"{name}-{number}"
 
 
-def _rename(pattern: etree._Element, names: dict[str, str], type_of: dict[str, str]) -> None:
+def _rename(pattern: etree._Element, names: dict[str, dict[str, str]], type_of: dict[str, str]) -> None:
     for element in pattern.iter(etree.Element):
-        for key in (*STATE_KEYS, *ACTION_KEYS, *FACT_KEYS, *NUMBER_KEYS):
-            if element.get(key) in names:
-                element.set(key, names[element.get(key)])
-        if element.tag in ("state",) and element.get("id") in names:
-            element.set("id", names[element.get("id")])
-        if element.tag in ("predicate", "function", "island", "event", "action", "corrective-action") \
-                and element.get("name") in names:
-            element.set("name", names[element.get("name")])
+        for kind, (key, refs) in NAMED.items():
+            space = names[SPACE.get(kind, kind)]
+            for attr in refs:
+                if element.get(attr) in space:
+                    element.set(attr, space[element.get(attr)])
+            if element.tag == kind and element.get(key) in space:  # a catalogue's <action> too
+                element.set(key, space[element.get(key)])
         if element.tag in ("type", "param") and element.get("type" if element.tag == "param" else "name") in type_of:
             key = "type" if element.tag == "param" else "name"
             element.set(key, type_of[element.get(key)])

@@ -227,9 +227,8 @@ export async function insertPattern() {
   const merged = await api('/api/pattern', {name: chosen, at: byName[chosen].at_state ? at : null, types,
                                             tree: S.tree, catalogues: S.catalogues});
   if (!merged) return;
+  S.done = merged.message;  // said by the check the edit starts (the status says "checking…" until then)
   edit(() => { S.tree = merged.tree; S.catalogues = merged.catalogues; });
   S.analysis = merged.analysis;
-  S.done = merged.message;
   if (merged.states.length) select(`state:${merged.states[0]}`);
-  summarize();
 }
