@@ -283,11 +283,8 @@ def _insert_pattern(document: ModelDocument, catalogues: dict[str, Any], pattern
         inserted = insert(document.tree.getroot(), pattern, at, types)
     except PatternError as error:
         raise BadRequest(str(error)) from None
-    analysis = analyse(document, file_name, catalogues)
     high = copy.deepcopy(catalogues.get("high_to_low") or {})
-    known = {name: [p for p, _ in params] for name, params in analysis.parameters.items()}
-    if any(action not in known for action in inserted.commands):  # a slip elsewhere: from the workflow alone
-        known = action_parameters(document, file_name)
+    known = action_parameters(document, file_name)  # from the workflow alone: a slip elsewhere does not matter
     waiting = [action for action in inserted.commands if action not in known]
     if inserted.commands and not waiting:
         high.setdefault("format", 1)
@@ -298,7 +295,7 @@ def _insert_pattern(document: ModelDocument, catalogues: dict[str, Any], pattern
         for action, commands in inserted.commands.items():
             actions[action] = {"parameters": known[action], "commands": commands}
         catalogues = {**catalogues, "high_to_low": high}
-        analysis = analyse(document, file_name, catalogues)
+    analysis = analyse(document, file_name, catalogues)  # once, with the pattern's catalogue lines
     said = f"inserted {pattern}: {', '.join(inserted.states + inserted.actions)}"
     if inserted.renamed:
         said += f" (renamed: {', '.join(f'{a} → {b}' for a, b in inserted.renamed.items())})"
