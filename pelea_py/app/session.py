@@ -178,7 +178,26 @@ def _unstall(observer, launcher: Launcher) -> None:
 
 def _drain(executor, observer, quiet: float = 0.3, limit: float = 15.0) -> None:
     """Spin until the trace has heard nothing for ``quiet`` seconds (at most ``limit``): everything the
-    nodes sent before the outcome is in the trace, even when a flood had put the trace behind."""
+    nodes sent before the outcome is in the trace, even when a flood had put the trace behind.
+
+    While strangers' messages fill the trace's readers, DDS refuses the session's samples there and
+    their writers offer them again at their next heartbeat; a reader delivers a writer's samples in
+    order, so one refused sample holds back every later one of its writer. Once strangers were heard,
+    the drain therefore also lasts :data:`REDELIVERY` seconds past the last of them (the run's trace
+    lost the last results of a session otherwise).
+    """
     until = time.monotonic() + limit
-    while time.monotonic() < until and time.monotonic() - observer.last_heard < quiet:
+    while time.monotonic() < until and not drained(observer, quiet, time.monotonic()):
         executor.spin_once(timeout_sec=0.02)
+
+
+#: Seconds a writer may take to offer again what a full reader refused: Fast DDS's writers send a
+#: heartbeat every 3 s by default, and the reader asks for what it lacks on the next one.
+REDELIVERY = 3.5
+
+
+def drained(observer, quiet: float, now: float) -> bool:
+    """Whether the trace has heard everything the session sent: quiet for ``quiet`` s, and strangers gone for long
+    enough that every writer has offered again what the trace's readers refused while they were full."""
+    strangers_gone = observer.last_stranger is None or now - observer.last_stranger >= REDELIVERY
+    return now - observer.last_heard >= quiet and strangers_gone
