@@ -117,6 +117,10 @@ def test_a_person_leaving_mid_action_cancels_the_goal_on_its_server_and_the_sess
     said = robot.output()
     assert "p1 left" in said
     assert "canceled /skill/play_motion #3" in said  # the server saw the cancel of the goal in flight
+    # The server's feedback (50 Hz) is the robot node's progress line, at most one a second per goal.
+    log = (session.trace_path().parent / "logs" / "sim_robot.log").read_text()
+    progress = [line for line in log.splitlines() if "progress of perform-pose on /skill/play_motion: {'progress': " in line]
+    assert 1 <= len(progress) <= 2 * said.count("goal /skill/play_motion #"), progress
     reasons = [r["reason"] for r in session.bodies("/pelea/replan_request")]
     assert any("patient-left p1" in r and "during (execute-pose nao p1 s1 e1), which is stopped" in r
                for r in reasons), reasons

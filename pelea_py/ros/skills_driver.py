@@ -27,6 +27,10 @@ from pelea_py.core.payloads import Outcome, Reading, RobotCommand, RobotEvent
 from pelea_py.core.robot_catalogue import Binding, RobotCatalogue, lookup
 from pelea_py.core.usecase import UseCaseInfo
 from pelea_py.ros.interface_types import fill, import_type, load_checked, plain
+from pelea_py.ros.node_log import NodeLog
+
+#: Seconds between two progress lines of one command: a server sends feedback at tens of hertz.
+PROGRESS_EVERY = 1.0
 
 STATUS_WORDS = {GoalStatus.STATUS_ABORTED: "aborted", GoalStatus.STATUS_CANCELED: "canceled",
                 GoalStatus.STATUS_SUCCEEDED: "succeeded", GoalStatus.STATUS_UNKNOWN: "ended in an unknown state"}
@@ -50,6 +54,10 @@ class RosSkillsDriver:
     def __init__(self, node: Node, catalogue: RobotCatalogue, info: UseCaseInfo, *, server_wait: float = 10.0,
                  changed: Callable[[], None] = lambda: None) -> None:
         self.node = node
+        # rclpy's own logger finds its caller in every loaded module, even for a throttled line (1.7 ms a
+        # call): at every feedback message of a 50 Hz server that was CPU the session's hops wanted.
+        self.log: NodeLog = getattr(node, "log", None) or NodeLog(node.get_logger().name)
+        self.last_progress: dict[str, float] = {}  # server -> when its last progress line was written
         self.catalogue = catalogue
         self.info = info
         self.changed = changed
@@ -137,7 +145,7 @@ class RosSkillsDriver:
     def cancel(self, command: RobotCommand) -> None:
         run, self.run = self.run, None
         if run is not None and run.goal is not None:
-            self.node.get_logger().info(f"cancelling the goal in flight of {run.command.step.text()}")
+            self.log.info(f"cancelling the goal in flight of {run.command.step.text()}")
             run.goal.cancel_goal_async()
 
     def ready(self) -> bool:
@@ -146,7 +154,7 @@ class RosSkillsDriver:
         waiting = sorted({rule.topic for rule in self.catalogue.sensors} - set(self.latest))
         if waiting and not self.said_waiting:
             self.said_waiting = True
-            self.node.get_logger().info(f"waiting for the first message on {', '.join(waiting)}")
+            self.log.info(f"waiting for the first message on {', '.join(waiting)}")
         return not waiting
 
     def readings(self) -> list[Reading]:
@@ -266,9 +274,13 @@ class RosSkillsDriver:
         run.outcome = outcome
 
     def _progress(self, binding: Binding, server: str, message: Any) -> None:
-        feedback = plain(message.feedback)
-        self.node.get_logger().info(f"progress of {binding.command} on {server}: {feedback}",
-                                    throttle_duration_sec=1.0)
+        """A feedback message: a progress line at most every :data:`PROGRESS_EVERY` seconds, the others
+        dropped unread."""
+        now = time.monotonic()
+        if now - self.last_progress.get(server, -PROGRESS_EVERY) < PROGRESS_EVERY:
+            return
+        self.last_progress[server] = now
+        self.log.info(f"progress of {binding.command} on {server}: {plain(message.feedback)}")
 
     # -- sensors ---------------------------------------------------------------------------------
     def _sensor_callback(self, topic: str) -> Callable[[Any], None]:
