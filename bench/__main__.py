@@ -75,6 +75,16 @@ DESIGN_FACTS = (
     "(`ros/fastdds_split_profile.xml`), on time.",
     "A flood on every topic (the robustness test's intruder) delayed a hop of the session by up to 5.4 s: the "
     "stall watch waits 8 s before it calls a node deaf, under execution's default 10 s action time-out.",
+    "Under that flood the run's trace, the one reader of every topic, fell up to 6 s behind; a reader hands on a "
+    "writer's samples in order, so one refused while it was full holds the later ones until the writer's next "
+    "heartbeat: the trace closed 0.08 s after the flood's last message lacked the session's last four results in "
+    "1 of 6 runs of the robustness tests, and dispatches still came 0.47 s after it once the end waited 3.5 s "
+    "past the last stranger's message (`REDELIVERY` in `pelea_py/app/session.py`).",
+    "rclpy's logger finds its caller before it looks at `throttle_duration_sec`: the ros driver's throttled "
+    "progress line cost 1.7 ms at each feedback message of the skill robot's 50 Hz servers. With the feedback "
+    "read only when a line is due, the ros driver's event → corrective goal accepted is p50 18.8 / p90 21.5 ms "
+    "(10 sessions) and 18.0 / 23.9 ms (20 sessions); the driver as it was, measured in between the same way: "
+    "20.0 / 26.7 ms (10 sessions; a run the day before: 22.5 / 37.5).",
     "CI once saw a robot node outlive its SIGKILLed launcher by 60 s without a word from its exit guard "
     "(a thread that needs the interpreter lock): the guard now re-arms faulthandler's lock-free watchdog.",
 )
