@@ -79,7 +79,7 @@ DESIGN_FACTS = (
     "writer's samples in order, so one refused while it was full holds the later ones until the writer's next "
     "heartbeat: the trace closed 0.08 s after the flood's last message lacked the session's last four results in "
     "1 of 6 runs of the robustness tests, and dispatches still came 0.47 s after it once the end waited 3.5 s "
-    "past the last stranger's message (`REDELIVERY` in `pelea_py/app/session.py`).",
+    "past a flood's last message (`REDELIVERY` in `pelea_py/app/session.py`).",
     "rclpy's logger finds its caller before it looks at `throttle_duration_sec`: the ros driver's throttled "
     "progress line cost 1.7 ms at each feedback message of the skill robot's 50 Hz servers. With the feedback "
     "read only when a line is due, the ros driver's event → corrective goal accepted is p50 18.8 / p90 21.5 ms "

@@ -28,6 +28,7 @@ from pelea_py.app.injection import Injector
 from pelea_py.app.recording import RECORDING_NAME, Recording
 from pelea_py.app.sides import Split
 from pelea_py.core import topics
+from pelea_py.core.flood import FloodGauge
 from pelea_py.core.payloads import RobotEvent
 from pelea_py.core.stall import Stall, StallWatch
 from pelea_py.core.topics import TOPICS, ros_name
@@ -76,7 +77,7 @@ class Observer(Node):
         self.measured = -MEASURE_EVERY
         self.unflushed = False
         self.last_heard = time.monotonic()  # when the last message came: the end of a run waits for quiet
-        self.last_stranger: float | None = None  # when the last message not of this session came (see session._drain)
+        self.flood = FloodGauge()  # strangers' messages by the second: a flood fills the trace's readers (see session)
         self.create_timer(0.1, self.flush)  # written in batches: a flood must not cost a system call per message
         self.echo = echo
         self.started = time.monotonic()
@@ -134,10 +135,10 @@ class Observer(Node):
             record = trace_record(topic, message.data, self.wire.check)
             self._write(record)
             if "rejected" in record:
-                self.last_stranger = self.last_heard
+                self.flood.heard(self.last_heard)
                 self.rejections.count(topic, record["rejected"])
             elif "other_run" in record:
-                self.last_stranger = self.last_heard
+                self.flood.heard(self.last_heard)
                 self.note_other_run(record["other_run"])
             elif is_real(record, self.session):
                 self._record(topic, message.data, record)

@@ -182,9 +182,10 @@ def _drain(executor, observer, quiet: float = 0.3, limit: float = 15.0) -> None:
 
     While strangers' messages fill the trace's readers, DDS refuses the session's samples there and
     their writers offer them again at their next heartbeat; a reader delivers a writer's samples in
-    order, so one refused sample holds back every later one of its writer. Once strangers were heard,
-    the drain therefore also lasts :data:`REDELIVERY` seconds past the last of them (the run's trace
-    lost the last results of a session otherwise).
+    order, so one refused sample holds back every later one of its writer. After a flood of strangers'
+    messages (:class:`pelea_py.core.flood.FloodGauge`; a neighbouring run's traffic is none), the drain
+    therefore also lasts :data:`REDELIVERY` seconds past its last message (the run's trace lost the last
+    results of a session otherwise).
     """
     until = time.monotonic() + limit
     while time.monotonic() < until and not drained(observer, quiet, time.monotonic()):
@@ -197,7 +198,7 @@ REDELIVERY = 3.5
 
 
 def drained(observer, quiet: float, now: float) -> bool:
-    """Whether the trace has heard everything the session sent: quiet for ``quiet`` s, and strangers gone for long
+    """Whether the trace has heard everything the session sent: quiet for ``quiet`` s, and a flood over for long
     enough that every writer has offered again what the trace's readers refused while they were full."""
-    strangers_gone = observer.last_stranger is None or now - observer.last_stranger >= REDELIVERY
-    return now - observer.last_heard >= quiet and strangers_gone
+    flooded = observer.flood.last
+    return now - observer.last_heard >= quiet and (flooded is None or now - flooded >= REDELIVERY)
