@@ -83,8 +83,9 @@ DESIGN_FACTS = (
     "rclpy's logger finds its caller before it looks at `throttle_duration_sec`: the ros driver's throttled "
     "progress line cost 1.7 ms at each feedback message of the skill robot's 50 Hz servers. With the feedback "
     "read only when a line is due, the ros driver's event → corrective goal accepted is p50 18.8 / p90 21.5 ms "
-    "(10 sessions) and 18.0 / 23.9 ms (20 sessions); the driver as it was, measured in between the same way: "
-    "20.0 / 26.7 ms (10 sessions; a run the day before: 22.5 / 37.5).",
+    "(10 sessions) and 18.0 / 23.9 ms (20 sessions); the driver as it was, measured the same way right after "
+    "them: 20.0 / 26.7 ms (10 sessions, `bench/results/as-it-was-ros-driver-20261225-021804.json`; a run the "
+    "day before: 22.5 / 37.5).",
     "CI once saw a robot node outlive its SIGKILLed launcher by 60 s without a word from its exit guard "
     "(a thread that needs the interpreter lock): the guard now re-arms faulthandler's lock-free watchdog.",
 )

@@ -76,7 +76,7 @@ class Observer(Node):
         self.budget = TRACE_CAP
         self.measured = -MEASURE_EVERY
         self.unflushed = False
-        self.last_heard = time.monotonic()  # when the last message came: the end of a run waits for quiet
+        self.last_heard = time.monotonic()  # when the session's last message came: the end of a run waits for quiet
         self.flood = FloodGauge()  # strangers' messages by the second: a flood fills the trace's readers (see session)
         self.create_timer(0.1, self.flush)  # written in batches: a flood must not cost a system call per message
         self.echo = echo
@@ -131,16 +131,19 @@ class Observer(Node):
 
     def _receiver(self, topic: str):
         def receive(message: String) -> None:
-            self.last_heard = time.monotonic()
+            now = time.monotonic()
             record = trace_record(topic, message.data, self.wire.check)
             self._write(record)
-            if "rejected" in record:
-                self.flood.heard(self.last_heard)
-                self.rejections.count(topic, record["rejected"])
-            elif "other_run" in record:
-                self.flood.heard(self.last_heard)
-                self.note_other_run(record["other_run"])
-            elif is_real(record, self.session):
+            if "rejected" in record or "other_run" in record:
+                # a stranger's: it keeps no run's end waiting, unless it comes as a flood (see session.drained)
+                self.flood.heard(now)
+                if "rejected" in record:
+                    self.rejections.count(topic, record["rejected"])
+                else:
+                    self.note_other_run(record["other_run"])
+                return
+            self.last_heard = now
+            if is_real(record, self.session):
                 self._record(topic, message.data, record)
                 try:
                     self.stalls.heard(topic, record["message"]["body"], self.session_time(), record["message"]["sender"])

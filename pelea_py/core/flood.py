@@ -8,27 +8,22 @@ flood makes the end of a run wait for the writers to offer again what a full rea
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections import deque
 
 #: Strangers' messages within one second that make a flood (a neighbouring run sends a few dozen;
 #: the trace takes several thousand a second).
 FLOOD_RATE = 500
 
 
-@dataclass
 class FloodGauge:
-    """Strangers' messages counted per second of arrival; ``last`` is when the last one of a flood came."""
+    """Strangers' messages as they come; ``last`` is when the last one of a flood came: a message with
+    ``rate - 1`` others within the second before it."""
 
-    rate: int = FLOOD_RATE
-    second: float = float("-inf")  # when the second being counted began
-    count: int = 0
-    after_flood: bool = False  # the second before this one was a flood: its tail is the flood's too
-    last: float | None = None
+    def __init__(self, rate: int = FLOOD_RATE) -> None:
+        self.recent: deque[float] = deque(maxlen=rate)  # the arrival times of the last ``rate`` of them
+        self.last: float | None = None
 
     def heard(self, now: float) -> None:
-        if now - self.second >= 1.0:
-            self.after_flood = now - self.second < 2.0 and self.count >= self.rate
-            self.second, self.count = now, 0
-        self.count += 1
-        if self.count >= self.rate or self.after_flood:
+        self.recent.append(now)
+        if len(self.recent) == self.recent.maxlen and now - self.recent[0] <= 1.0:
             self.last = now

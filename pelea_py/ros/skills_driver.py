@@ -29,7 +29,7 @@ from pelea_py.core.usecase import UseCaseInfo
 from pelea_py.ros.interface_types import fill, import_type, load_checked, plain
 from pelea_py.ros.node_log import NodeLog
 
-#: Seconds between two progress lines of one command: a server sends feedback at tens of hertz.
+#: Seconds between two progress lines of one goal: a server sends feedback at tens of hertz.
 PROGRESS_EVERY = 1.0
 
 STATUS_WORDS = {GoalStatus.STATUS_ABORTED: "aborted", GoalStatus.STATUS_CANCELED: "canceled",
@@ -56,8 +56,9 @@ class RosSkillsDriver:
         self.node = node
         # rclpy's own logger finds its caller in every loaded module, even for a throttled line (1.7 ms a
         # call): at every feedback message of a 50 Hz server that was CPU the session's hops wanted.
-        self.log: NodeLog = getattr(node, "log", None) or NodeLog(node.get_logger().name)
-        self.last_progress: dict[str, float] = {}  # server -> when its last progress line was written
+        own = getattr(node, "log", None)
+        self.log = own if isinstance(own, NodeLog) else NodeLog(node.get_logger().name)
+        self.last_progress: dict[str, float] = {}  # server -> when the progress line of its goal was written
         self.catalogue = catalogue
         self.info = info
         self.changed = changed
@@ -193,6 +194,7 @@ class RosSkillsDriver:
             name = run.server = self._name(binding, run.command, command.robot)
             if binding.kind == "action":
                 goal = fill(kind.Goal(), values, command.command)
+                self.last_progress.pop(name, None)  # a new goal's first feedback is a line of its own
                 future = self.clients[name].send_goal_async(
                     goal, feedback_callback=lambda message, b=binding, n=name: self._progress(b, n, message))
                 future.add_done_callback(lambda f, r=run, b=binding: self._accepted(r, b, f))
