@@ -463,6 +463,16 @@ def test_a_new_use_case_from_a_template_checks_clean_saves_with_its_catalogues_a
     assert f"catalogues (from the model's folder): highToLow {tmp_path.resolve() / 'high_to_low.yaml'}" in done.stdout
 
 
+def _new_island(page: Editor, start: str, joining: str) -> None:
+    """A new island from state ``start`` (its restoration point), and state ``joining`` put in it from its form."""
+    page.tap(f"state:{start}")
+    page.css("#new-island").click()
+    page.settle()
+    page.tap(f"state:{joining}")
+    Select(page.css('#inspector select[data-attr="island"]')).select_by_value("island-1")
+    page.settle()
+
+
 def _insert_pattern(page: Editor, name: str, types: dict[str, str], said: str = "") -> None:
     """Insert pattern NAME with the dialog; done when it is one more edit (or, refused, the status says SAID)."""
     edits = page.js("return S.undo.length")
@@ -575,12 +585,7 @@ def test_a_new_use_case_built_in_the_page_alone_compiles_and_solves(editor, tmp_
         _fill_last(page, "inspector", "args", args)
     assert _guide_step(page) == 4
     # an island from the arrived state, and the greeted state dragged into it (here: chosen in its form)
-    page.tap("state:child-arrived")
-    page.css("#new-island").click()
-    page.settle()
-    page.tap("state:child-greeted")
-    Select(page.css('#inspector select[data-attr="island"]')).select_by_value("island-1")
-    page.settle()
+    _new_island(page, "child-arrived", "child-greeted")
     page.css('[data-tab="flow"]').click()
     page.shot("new-use-case-nominal-flow")
     # the event and its corrective action
@@ -770,12 +775,7 @@ def test_a_memory_game_is_built_from_nothing_with_patterns_in_few_ui_actions_and
     _insert_pattern(page, "encourage-until-ready", {})
     page.tap("state:activity-ready")
     _insert_pattern(page, "rounds", {})
-    page.tap("state:round-ready")
-    page.css("#new-island").click()
-    page.settle()
-    page.tap("state:round-over")
-    Select(page.css('#inspector select[data-attr="island"]')).select_by_value("island-1")
-    page.settle()
+    _new_island(page, "round-ready", "round-over")
     for _ in range(3):
         _insert_pattern(page, "event-with-correction", {})
     for old, new in (("person-walks-away-2", "resident-tired"), ("person-walks-away-3", "noise")):

@@ -177,7 +177,7 @@ def _unstall(observer, launcher: Launcher) -> None:
 
 
 def _drain(executor, observer, quiet: float = 0.3, limit: float = 15.0) -> None:
-    """Spin until the trace has heard nothing for ``quiet`` seconds (at most ``limit``): everything the
+    """Spin until the trace has heard nothing of the session for ``quiet`` seconds (at most ``limit``): everything the
     nodes sent before the outcome is in the trace, even when a flood had put the trace behind.
 
     While strangers' messages fill the trace's readers, DDS refuses the session's samples there and
